@@ -114,34 +114,34 @@ bool BreakupTracker::is_central_bond(int bond, int n) {
 }
 
 const ChainEvent* BreakupTracker::first_breakup() const {
-  for (const auto& e : events_)
+  for (const auto& e : m_.events)
     if (e.kind == ChainEvent::Breakup) return &e;
   return nullptr;
 }
 
 void BreakupTracker::update(double t, const ChainGeometry& g, const Vec3s& x, double radius) {
-  if (g.fragments > fragments_) {
-    breakups_ += g.fragments - fragments_;
+  if (g.fragments > m_.fragments) {
+    m_.breakups += g.fragments - m_.fragments;
     ChainEvent e{ChainEvent::Breakup, t, 0, {-1, -1}, g.fragments};
     // Which bond of the last intact chain opened: the widest of its bonds now.
-    if (last_path_.size() == x.size() && fragments_ == 1) {
+    if (m_.last_path.size() == x.size() && m_.fragments == 1) {
       double widest = -1;
-      for (std::size_t k = 0; k + 1 < last_path_.size(); ++k) {
-        const double gap = (x[last_path_[k + 1]] - x[last_path_[k]]).norm() - 2 * radius;
+      for (std::size_t k = 0; k + 1 < m_.last_path.size(); ++k) {
+        const double gap = (x[m_.last_path[k + 1]] - x[m_.last_path[k]]).norm() - 2 * radius;
         if (gap > widest) {
           widest = gap;
           e.bond = static_cast<int>(k) + 1;
-          e.beads = {last_path_[k], last_path_[k + 1]};
+          e.beads = {m_.last_path[k], m_.last_path[k + 1]};
         }
       }
     }
-    events_.push_back(e);
-  } else if (g.fragments < fragments_) {
-    reattachments_ += fragments_ - g.fragments;
-    events_.push_back({ChainEvent::Reattachment, t, 0, {-1, -1}, g.fragments});
+    m_.events.push_back(e);
+  } else if (g.fragments < m_.fragments) {
+    m_.reattachments += m_.fragments - g.fragments;
+    m_.events.push_back({ChainEvent::Reattachment, t, 0, {-1, -1}, g.fragments});
   }
-  fragments_ = g.fragments;
-  if (g.fragments == 1 && !g.path.empty()) last_path_ = g.path;
+  m_.fragments = g.fragments;
+  if (g.fragments == 1 && !g.path.empty()) m_.last_path = g.path;
 }
 
 }  // namespace magchain

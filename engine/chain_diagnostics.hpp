@@ -12,6 +12,7 @@
 #pragma once
 #include <array>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "engine/vec.hpp"
@@ -44,24 +45,31 @@ struct ChainEvent {
 
 class BreakupTracker {
  public:
+  // What the tracker carries from one update to the next (for exact checkpoints).
+  struct Memory {
+    int fragments = 1;
+    int breakups = 0, reattachments = 0;
+    std::vector<int> last_path;
+    std::vector<ChainEvent> events;
+  };
+
   BreakupTracker() = default;
+  explicit BreakupTracker(Memory memory) : m_(std::move(memory)) {}
+  const Memory& memory() const { return m_; }
   // x: the bead centres the geometry g was computed from.
   void update(double t, const ChainGeometry& g, const Vec3s& x, double radius);
 
-  bool broke() const { return breakups_ > 0; }
-  int breakups() const { return breakups_; }
-  int reattachments() const { return reattachments_; }
-  const std::vector<ChainEvent>& events() const { return events_; }
+  bool broke() const { return m_.breakups > 0; }
+  int breakups() const { return m_.breakups; }
+  int reattachments() const { return m_.reattachments; }
+  const std::vector<ChainEvent>& events() const { return m_.events; }
   const ChainEvent* first_breakup() const;
   // Whether a 1-based bond index is one of the central bonds of an N-bead chain
   // (the two bonds of the central bead for odd N, the middle bond for even N).
   static bool is_central_bond(int bond, int n);
 
  private:
-  int fragments_ = 1;
-  int breakups_ = 0, reattachments_ = 0;
-  std::vector<int> last_path_;
-  std::vector<ChainEvent> events_;
+  Memory m_;
 };
 
 }  // namespace magchain

@@ -11,40 +11,52 @@ double breakup_threshold(const Simulation& sim) {
   return p.diagnostics.breakup_factor * gap;
 }
 
-ChainRunResult run_chain(Simulation& sim, const ChainRunOptions& opt,
-                         const SampleCallback& on_sample) {
-  ChainRunResult r;
-  r.threshold = breakup_threshold(sim);
-  const double radius = sim.state().beads.radius;
-  BreakupTracker tracker;
-  std::vector<std::pair<double, double>> lags;  // (t, chain lag) of intact samples
-  std::vector<double> central;
+bool is_sample_step(const Simulation& sim) {
+  const std::int64_t step = sim.state().step;
+  return step % sim.setup().sample_every == 0 || step == sim.setup().steps;
+}
+
+ChainGeometry observe_chain(const Simulation& sim, const ChainRunOptions& opt,
+                            ChainProgress& progress, bool sample) {
+  const SimState& s = sim.state();
+  const double radius = s.beads.radius;
+  ChainGeometry g = analyze_chain(s.beads.x, radius, s.field_phase, breakup_threshold(sim));
+  if (s.beads.size() >= 2) progress.tracker.update(s.t, g, s.beads.x, radius);
+  progress.started = true;
+  if (!sample) return g;
   const double period = sim.setup().omega > 0 ? 2 * M_PI / sim.setup().omega : sim.setup().t_end;
   const double window_start = sim.setup().t_end - opt.steady_window * period;
+  if (s.t >= window_start - 1e-9 && g.fragments == 1 && std::isfinite(g.chain_lag)) {
+    progress.lags.emplace_back(s.t, g.chain_lag);
+    progress.central.push_back(g.central_angle);
+  }
+  return g;
+}
+
+ChainRunResult run_chain(Simulation& sim, const ChainRunOptions& opt,
+                         const SampleCallback& on_sample, ChainProgress* resumed) {
+  ChainRunResult r;
+  r.threshold = breakup_threshold(sim);
+  ChainProgress fresh;
+  ChainProgress& progress = resumed ? *resumed : fresh;
+  const BreakupTracker& tracker = progress.tracker;
 
   auto observe = [&](bool sample) {
+    ChainGeometry g = observe_chain(sim, opt, progress, sample);
+    if (!sample || !on_sample) return true;
     const SimState& s = sim.state();
-    ChainGeometry g = analyze_chain(s.beads.x, radius, s.field_phase, r.threshold);
-    if (s.beads.size() >= 2) tracker.update(s.t, g, s.beads.x, radius);
-    if (!sample) return true;
-    if (s.t >= window_start - 1e-9 && g.fragments == 1 && std::isfinite(g.chain_lag)) {
-      lags.emplace_back(s.t, g.chain_lag);
-      central.push_back(g.central_angle);
-    }
-    if (!on_sample) return true;
     ChainSample cs{s.t, s.step, s.field_phase, std::move(g), tracker.breakups(),
                    tracker.reattachments()};
     return on_sample(sim, cs);
   };
 
-  bool go = observe(true);
+  // A resumed run's current state was observed (and sampled) before the checkpoint.
+  bool go = progress.started ? true : observe(true);
   const std::int64_t total = sim.setup().steps;
   try {
     while (go && sim.state().step < total) {
       sim.step();
-      const bool sample = sim.state().step % sim.setup().sample_every == 0 ||
-                          sim.state().step == total;
-      go = observe(sample);
+      go = observe(is_sample_step(sim));
       if (opt.stop_at_breakup && tracker.broke()) break;
     }
     r.completed = sim.state().step >= total || (opt.stop_at_breakup && tracker.broke());
@@ -62,6 +74,8 @@ ChainRunResult run_chain(Simulation& sim, const ChainRunOptions& opt,
     r.first_breakup_bond = e->bond;
     r.first_breakup_beads = e->beads;
   }
+  const auto& lags = progress.lags;
+  const auto& central = progress.central;
   if (r.completed && !r.broke && lags.size() >= 4) {
     double lo = lags.front().second, hi = lo, sum = 0, csum = 0;
     for (const auto& [t, l] : lags) {

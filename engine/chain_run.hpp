@@ -5,6 +5,8 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "engine/chain_diagnostics.hpp"
 #include "engine/simulation.hpp"
@@ -43,11 +45,34 @@ struct ChainRunResult {
   double threshold = 0;  // breakup gap used
 };
 
+// What a chain run carries from step to step besides the simulation: the breakup
+// tracker (updated at every step) and the steady-state window (chain lags and central
+// angles of the intact samples of the last rotation). Saved with exact checkpoints
+// (engine/checkpoint.hpp), so a resumed run reports the same events and summary.
+struct ChainProgress {
+  bool started = false;  // the initial state was observed (a resumed run does not redo it)
+  BreakupTracker tracker;
+  std::vector<std::pair<double, double>> lags;  // (t, chain lag)
+  std::vector<double> central;
+};
+
+// Observes the simulation's current state into progress: the geometry, a tracker
+// update, and (when `sample`) the steady-state window. What run_chain does after each
+// step; also for sessions that step a simulation themselves (app/engine_session).
+ChainGeometry observe_chain(const Simulation& sim, const ChainRunOptions& options,
+                            ChainProgress& progress, bool sample);
+// Whether the state just reached is a row of the series (every sample_every steps and
+// the last step of the run).
+bool is_sample_step(const Simulation& sim);
+
 // on_sample returns false to stop the run early (for example on an interrupt).
 using SampleCallback = std::function<bool(const Simulation&, const ChainSample&)>;
 
+// progress: where a resumed run stands (from a checkpoint), updated as the run goes;
+// null: a fresh run from the simulation's current state.
 ChainRunResult run_chain(Simulation& sim, const ChainRunOptions& options,
-                         const SampleCallback& on_sample = nullptr);
+                         const SampleCallback& on_sample = nullptr,
+                         ChainProgress* progress = nullptr);
 
 // Surface gap at which a bond counts as broken for this run.
 double breakup_threshold(const Simulation& sim);
