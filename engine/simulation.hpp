@@ -15,6 +15,9 @@
 
 namespace magchain {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 // Everything fixed once a parameter set is resolved for a run.
 struct RunSetup {
   double omega = 0;            // field angular frequency (absolute)
@@ -86,7 +89,25 @@ class Simulation {
   // Only for make_simulation, which fixes the automatic time step once the model exists.
   RunSetup& setup_for_init() { return setup_; }
 
+  // Exact checkpoint (engine/checkpoint.hpp is the entry point): write_state writes
+  // everything that influences later steps (the common state, then the model's own);
+  // read_state reads all of it into a simulation made from the same parameters, checks
+  // it fits (counts, time step) before changing anything, and throws CheckpointError
+  // naming the byte offset otherwise.
+  virtual void write_state(CheckpointWriter& out) const = 0;
+  virtual void read_state(CheckpointReader& in) = 0;
+
  protected:
+  // The part of the checkpoint every model shares: SimState, StepStats and omega.
+  struct CommonState {
+    SimState state;
+    StepStats stats;
+    double omega = 0;
+  };
+  void write_common(CheckpointWriter& out) const;
+  CommonState read_common(CheckpointReader& in) const;  // changes nothing
+  void apply_common(CommonState common);
+
   // Advances the beads by dt from state_.t; the field angle at time t + tau is
   // psi(tau). Returns the number of substeps used; may add to stats_.
   virtual int advance(double dt) = 0;

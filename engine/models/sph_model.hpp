@@ -74,6 +74,14 @@ class SphModel final : public Simulation {
   LubricationLaw::Resistance lubrication_resistance(int a, int b) const;
   Vec3 bead_separation(int a, int b) const;  // minimum image of X_a - X_b
 
+  // Exact checkpoint (engine/models/sph_checkpoint.cpp): the particle arrays in their
+  // current order, the displacements since the last list build, the positions of that
+  // build (the list is rebuilt from them on restore: same entries, same order), the
+  // build counter (the next rebuild and reorder happen at the same step), the beads'
+  // rigid-body state.
+  void write_state(CheckpointWriter& out) const override;
+  void read_state(CheckpointReader& in) override;
+
  protected:
   int advance(double dt) override;
 

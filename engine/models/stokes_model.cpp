@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "engine/checkpoint_codec.hpp"
 #include "engine/magnetic_dipole.hpp"
 
 namespace magchain {
@@ -194,6 +195,14 @@ void StokesModel::substep_inertial(double t0, double h) {
     if (angle > 0)
       b.q[i] = (Quat(Eigen::AngleAxisd(angle, b.w[i].normalized())) * b.q[i]).normalized();
   }
+}
+
+void StokesModel::write_state(CheckpointWriter& out) const { write_common(out); }
+
+void StokesModel::read_state(CheckpointReader& in) {
+  CommonState c = read_common(in);
+  in.expect_end();
+  apply_common(std::move(c));
 }
 
 void StokesModel::check_finite() const {

@@ -54,6 +54,11 @@ class StokesModel final : public Simulation {
 
   double drag_coefficient() const { return zeta_; }
 
+  // The stokes model carries nothing between steps beyond the common state (its
+  // resistance matrix and Cholesky factor are rebuilt at every solve).
+  void write_state(CheckpointWriter& out) const override;
+  void read_state(CheckpointReader& in) override;
+
  protected:
   int advance(double dt) override;
 

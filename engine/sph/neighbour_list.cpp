@@ -79,16 +79,19 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
   const double Lx = box_.L[0], Ly = box_.L[1], Lz = box_.L[2];
   const double ix = box_.inv[0], iy = box_.inv[1], iz = box_.inv[2];
   // Positions in cell order, so the candidates of a row of cells are contiguous.
-  std::vector<double> sx(n), sy(n), sz(n);
+  // Kept after the build: build_positions() gives them back for checkpoints.
+  sx_.resize(static_cast<std::size_t>(n));
+  sy_.resize(static_cast<std::size_t>(n));
+  sz_.resize(static_cast<std::size_t>(n));
   for (std::int64_t k = 0; k < n; ++k) {
     const std::int32_t j = cell_particles_[k];
-    sx[k] = x[j];
-    sy[k] = y[j];
-    sz[k] = z[j];
+    sx_[k] = x[j];
+    sy_[k] = y[j];
+    sz_[k] = z[j];
   }
-  const double* SX = sx.data();
-  const double* SY = sy.data();
-  const double* SZ = sz.data();
+  const double* SX = sx_.data();
+  const double* SY = sy_.data();
+  const double* SZ = sz_.data();
   // Visits the candidates of i in a fixed order (cell by cell, in cell order). Adjacent
   // cells along z are scanned as one contiguous run; the squared distances of a run are
   // computed in a vectorised loop into buf and handed to f(buf, first, count).
@@ -161,6 +164,20 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
     }
     if (longest <= stride_) break;
     stride_ = longest + longest / 8 + 8;
+  }
+}
+
+void NeighbourList::build_positions(std::vector<double>& x, std::vector<double>& y,
+                                    std::vector<double>& z) const {
+  const std::size_t n = cell_particles_.size();
+  x.resize(n);
+  y.resize(n);
+  z.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto j = static_cast<std::size_t>(cell_particles_[k]);
+    x[j] = sx_[k];
+    y[j] = sy_[k];
+    z[j] = sz_[k];
   }
 }
 

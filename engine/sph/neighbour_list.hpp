@@ -38,6 +38,10 @@ class NeighbourList {
   double skin() const { return skin_; }
   std::int64_t pairs() const;  // entries of the list (each pair counted from both sides)
   int cells(int k) const { return n_[k]; }
+  // The positions of the last build, in particle order (exact checkpoints: building
+  // again from them gives the same list, entry for entry).
+  void build_positions(std::vector<double>& x, std::vector<double>& y,
+                       std::vector<double>& z) const;
   int reach() const { return reach_; }
 
  private:
@@ -53,6 +57,7 @@ class NeighbourList {
   std::vector<std::int32_t> count_;
   std::vector<std::int32_t> neighbours_;
   std::vector<std::int32_t> cell_start_, cell_particles_;
+  std::vector<double> sx_, sy_, sz_;  // positions of the last build, in cell order
 };
 
 }  // namespace magchain::sph
