@@ -1,11 +1,13 @@
 # The magchain program: command wiring, scenario loading, output files.
 add_library(magchain_app STATIC
   scenario_loader.cpp cmd_run.cpp cmd_theory.cpp cmd_sweep.cpp cmd_keys.cpp
-  run_output.cpp progress.cpp frame_pipeline.cpp)
+  run_output.cpp progress.cpp frame_pipeline.cpp
+  checkpoint_file.cpp simulation_source.cpp engine_session.cpp render_worker.cpp cmd_step.cpp)
+find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint files
 target_include_directories(magchain_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(magchain_app PRIVATE MAGCHAIN_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(magchain_app PUBLIC magchain_engine magchain_render tomlplusplus::tomlplusplus fmt::fmt
-  nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads PRIVATE magchain_warnings)
+  nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads PRIVATE ZLIB::ZLIB magchain_warnings)
 
 add_executable(magchain main.cpp)
 target_link_libraries(magchain PRIVATE magchain_app magchain_warnings)

@@ -42,6 +42,13 @@ int cmd_sweep(const SweepOptions& options);
 
 int cmd_keys();
 
+struct StepOptions {
+  std::string source;  // scenario file or name, or a checkpoint file
+  std::vector<std::string> overrides;
+  bool quiet = false;
+};
+int cmd_step(const StepOptions& options);
+
 // Exit codes.
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;     // the run failed (blow-up)

@@ -51,6 +51,12 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--hi", sweep.hi, "initial bracket high end, multiple of Eq. 27's w_c")->check(CLI::PositiveNumber);
   sweep_cmd->add_option("--threads", sweep.threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
 
+  StepOptions step;
+  auto* step_cmd = app.add_subcommand("step", "interactive, scriptable session: commands on stdin, one JSON reply line each");
+  step_cmd->add_option("source", step.source, "scenario file or name, or a checkpoint file (save PATH)")->required();
+  step_cmd->add_option("--set", step.overrides, "override a scenario key: --set key=value")->take_all()->allow_extra_args(false);
+  step_cmd->add_flag("--quiet,-q", step.quiet, "no greeting on stderr");
+
   auto* keys_cmd = app.add_subcommand("keys", "list every scenario key with its default, unit and range");
 
   try {
@@ -63,5 +69,6 @@ int main(int argc, char** argv) {
   if (*theory_cmd) return cmd_theory(theory);
   if (*sweep_cmd) return cmd_sweep(sweep);
   if (*keys_cmd) return cmd_keys();
+  if (*step_cmd) return cmd_step(step);
   return kExitBadInput;
 }

@@ -8,7 +8,9 @@ file(GLOB MAGCHAIN_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*
 add_executable(magchain_cli_tests ${MAGCHAIN_CLI_TESTS})
 target_compile_definitions(magchain_cli_tests PRIVATE
   MAGCHAIN_BIN="$<TARGET_FILE:magchain>" MAGCHAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(magchain_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main magchain_warnings)
+# magchain_render: read_png, to look at the frames `magchain step` renders.
+target_link_libraries(magchain_cli_tests PRIVATE magchain_render nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main magchain_warnings)
 add_dependencies(magchain_cli_tests magchain)
 gtest_discover_tests(magchain_cli_tests DISCOVERY_TIMEOUT 60)
 add_subdirectory(render)
+add_subdirectory(pipeline)
