@@ -3,6 +3,9 @@
 # rebuilds with AddressSanitizer + UndefinedBehaviorSanitizer and runs it again.
 # MAGCHAIN_SKIP_SANITIZE=1 skips the sanitizer pass. The long SPH flow validations
 # (SphFlow.*, about 35 s in the release build) run in the release pass only.
+# Last, the threaded pipeline (engine session, render threads, frame pipeline, the
+# program's run and step sessions) under ThreadSanitizer, built alone (a few minutes);
+# MAGCHAIN_SKIP_TSAN=1 skips it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -17,4 +20,21 @@ if [ "${MAGCHAIN_SKIP_SANITIZE:-0}" != 1 ]; then
   # tests/render/lsan.supp: leaks inside libOSMesa itself (not magchain's) are suppressed.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions="$PWD/tests/render/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E "^SphFlow\."
+fi
+if [ "${MAGCHAIN_SKIP_TSAN:-0}" != 1 ]; then
+  echo "== the pipeline tests with ThreadSanitizer =="
+  cmake -S . -B build-tsan -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGCHAIN_TSAN=ON \
+    -DMAGCHAIN_BENCH=OFF >/dev/null
+  # Only what the pipeline tests need: the program (the CLI and render-run tests start
+  # it) and three test programs.
+  cmake --build build-tsan -j "$(nproc)" --target magchain magchain_pipeline_tests magchain_render_tests \
+    magchain_cli_tests
+  # LP_NUM_THREADS=0: llvmpipe rasterizes on the calling (render) thread. Its own worker
+  # threads synchronise through futexes inside libOSMesa, which ThreadSanitizer cannot
+  # see (false reports of races on Mesa's mutexes); images are the same bits either way.
+  # The SPH scenes of these tests use fluid.threads = 1: OpenMP's runtime is not
+  # instrumented either.
+  LP_NUM_THREADS=0 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
+    ctest --test-dir build-tsan --output-on-failure -j "$(nproc)" \
+    -R "^(EngineSession|RenderWorker|FramePipeline|RenderRun|MovingChain|Overlay|StepCli)\."
 fi
