@@ -5,6 +5,8 @@ file(GLOB MAGCHAIN_ENGINE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/sph/*.cpp)
 add_library(magchain_engine STATIC ${MAGCHAIN_ENGINE_SOURCES})
 target_include_directories(magchain_engine PUBLIC ${PROJECT_SOURCE_DIR})
-# sqrt and friends need not set errno: lets them inline and vectorise (results unchanged).
-target_compile_options(magchain_engine PRIVATE -fno-math-errno)
+# sqrt and friends need not set errno, and nothing reads the floating-point exception
+# flags: lets them inline, and branches around conversions be made branch-free and
+# vectorised (results unchanged).
+target_compile_options(magchain_engine PRIVATE -fno-math-errno -fno-trapping-math)
 target_link_libraries(magchain_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE magchain_warnings)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace magchain::sph {
 
@@ -16,12 +17,16 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
   struct alignas(64) Rec {
     double x, y, z, vx, vy, vz, pd2, id2;
   };
-  std::vector<Rec> rec(static_cast<std::size_t>(n));
+  // Record n is the one of the padding entries of the list rows: NaN, so that the
+  // r < rcut test drops them.
+  std::vector<Rec> rec(static_cast<std::size_t>(n) + 1);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t i = 0; i < n; ++i) {
     const double id2 = 1.0 / (p.d[i] * p.d[i]);
     rec[i] = {p.x[i], p.y[i], p.z[i], vxs[i], vys[i], vzs[i], p.p[i] * id2, id2};
   }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  rec[nl.pad_index()] = {nan, nan, nan, nan, nan, nan, nan, nan};
   const std::int32_t* nb = nl.neighbours().data();
   const Rec* R = rec.data();
   const double Lx = box.L[0], Ly = box.L[1], Lz = box.L[2];
@@ -40,7 +45,7 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
     double fx = 0, fy = 0, fz = 0;
     // SIMD reduction: the lanes' order is fixed by the binary, so each particle's sum is
     // the same for any thread count.
-    const std::int64_t kb = nl.begin(i), ke = nl.end(i);
+    const std::int64_t kb = nl.begin(i), ke = nl.padded_end(i);
 #pragma omp simd reduction(+ : fx, fy, fz)
     for (std::int64_t k = kb; k < ke; ++k) {
       const std::int32_t j = nb[k];
@@ -49,9 +54,9 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
       const double dy = PeriodicBox::image(yi - nj.y, Ly, iy);
       const double dz = PeriodicBox::image(zi - nj.z, Lz, iz);
       const double r2 = dx * dx + dy * dy + dz * dz;
-      // Pairs in the skin (rcut <= r) contribute exactly zero through the clamps.
+      // Pairs in the skin (rcut <= r) and padding entries contribute exactly zero.
       // (Coincident particles, r2 = 0, contribute zero instead of a NaN.)
-      const double inv_r = 1.0 / std::sqrt(std::max(r2, 1e-300));
+      const double inv_r = inv_sqrt(r2);
       const double q = r2 * inv_r * inv_h;
       const double a = std::max(3 - q, 0.0), b = std::max(2 - q, 0.0), c = std::max(1 - q, 0.0);
       const double a2 = a * a, b2 = b * b, c2 = c * c;
@@ -60,10 +65,10 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
       const double ev_over_r = (dx * dvx + dy * dvy + dz * dvz) * (inv_r * inv_r);  // (e.v)/r
       // Force along e_ij = (dx, dy, dz)/r; divide by r once for both terms.
       const double coef = (-(Pi + nj.pd2) + visc * (Ii + nj.id2) * ev_over_r) * (dw * inv_r);
-      const double use = r2 < rc2 ? coef : 0.0;
-      fx += use * dx;
-      fy += use * dy;
-      fz += use * dz;
+      const bool in = r2 < rc2;
+      fx += in ? coef * dx : 0.0;
+      fy += in ? coef * dy : 0.0;
+      fz += in ? coef * dz : 0.0;
     }
     p.ax[i] = fx * inv_m;
     p.ay[i] = fy * inv_m;

@@ -3,6 +3,7 @@
 // each bracket present only while positive; sigma = 1/(120 pi h^3) in 3D. The paper
 // (Sec. III A) and the authors' code use h = dx, so the cut-off is 3 dx.
 #pragma once
+#include <algorithm>
 #include <cmath>
 
 namespace magchain::sph {
@@ -37,5 +38,9 @@ struct QuinticKernel {
 
   double w0() const { return 66.0 * sigma; }  // W(0): 3^5 - 6 2^5 + 15
 };
+
+// 1/sqrt(r2) of the pair passes. r2 below 1e-300 is taken as 1e-300 (coincident
+// particles then contribute zero: W'(0) = 0); r2 = NaN gives NaN.
+inline double inv_sqrt(double r2) { return 1.0 / std::sqrt(std::max(r2, 1e-300)); }
 
 }  // namespace magchain::sph

@@ -1,6 +1,9 @@
 #include "engine/sph/neighbour_list.hpp"
 
 #include <omp.h>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -58,6 +61,43 @@ std::vector<std::int32_t> NeighbourList::cell_order(const std::vector<double>& x
   return order;
 }
 
+namespace {
+
+// Writes the candidates j of i (j != i) with squared distance below r2 to out, in
+// candidate order; returns how many. out has room for m + kRowPad entries.
+int compact_within(double xi, double yi, double zi, std::int32_t i, const double* cx,
+                   const double* cy, const double* cz, const std::int32_t* cj, int m, double r2,
+                   std::int32_t* out) {
+  int cnt = 0, k = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  const __m512d vx = _mm512_set1_pd(xi), vy = _mm512_set1_pd(yi), vz = _mm512_set1_pd(zi);
+  const __m512d vr2 = _mm512_set1_pd(r2);
+  const __m256i vi = _mm256_set1_epi32(i);
+  for (; k + 8 <= m; k += 8) {
+    const __m512d dx = _mm512_sub_pd(vx, _mm512_loadu_pd(cx + k));
+    const __m512d dy = _mm512_sub_pd(vy, _mm512_loadu_pd(cy + k));
+    const __m512d dz = _mm512_sub_pd(vz, _mm512_loadu_pd(cz + k));
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                     _mm512_mul_pd(dz, dz));
+    const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(cj + k));
+    const __mmask8 keep = _mm512_cmp_pd_mask(d2, vr2, _CMP_LT_OQ) & ~_mm256_cmpeq_epi32_mask(j, vi);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + cnt), _mm256_maskz_compress_epi32(keep, j));
+    cnt += __builtin_popcount(keep);
+  }
+#endif
+  // The same test as above, one candidate at a time (branch-free: every candidate is
+  // written, the count advances only for the ones kept).
+  for (; k < m; ++k) {
+    const double dx = xi - cx[k], dy = yi - cy[k], dz = zi - cz[k];
+    const double d2 = (dx * dx + dy * dy) + dz * dz;
+    out[cnt] = cj[k];
+    cnt += (d2 < r2) & (cj[k] != i);
+  }
+  return cnt;
+}
+
+}  // namespace
+
 void NeighbourList::build(const std::vector<double>& x, const std::vector<double>& y,
                           const std::vector<double>& z) {
   const std::int64_t n = static_cast<std::int64_t>(x.size());
@@ -75,9 +115,9 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
     std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::int64_t i = 0; i < n; ++i) cell_particles_[fill[cell[i]]++] = static_cast<std::int32_t>(i);
   }
+  pad_index_ = static_cast<std::int32_t>(n);
   const double r2 = radius_ * radius_;
-  const double Lx = box_.L[0], Ly = box_.L[1], Lz = box_.L[2];
-  const double ix = box_.inv[0], iy = box_.inv[1], iz = box_.inv[2];
+  const double L[3] = {box_.L[0], box_.L[1], box_.L[2]};
   // Positions in cell order, so the candidates of a row of cells are contiguous.
   std::vector<double> sx(n), sy(n), sz(n);
   for (std::int64_t k = 0; k < n; ++k) {
@@ -86,50 +126,14 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
     sy[k] = y[j];
     sz[k] = z[j];
   }
-  const double* SX = sx.data();
-  const double* SY = sy.data();
-  const double* SZ = sz.data();
-  // Visits the candidates of i in a fixed order (cell by cell, in cell order). Adjacent
-  // cells along z are scanned as one contiguous run; the squared distances of a run are
-  // computed in a vectorised loop into buf and handed to f(buf, first, count).
-  auto visit = [&](std::int64_t i, std::vector<double>& buf, auto&& f) {
-    const int c = cell[i];
-    const int cx = c / (n_[1] * n_[2]), cy = (c / n_[2]) % n_[1], cz = c % n_[2];
-    const double xi = x[i], yi = y[i], zi = z[i];
-    auto scan = [&](int first, int last) {  // candidates [first, last) of the sorted arrays
-      const int m = last - first;
-      if (m <= 0) return;
-      if (static_cast<int>(buf.size()) < m) buf.resize(static_cast<std::size_t>(2 * m));
-      double* b = buf.data();
-#pragma omp simd
-      for (int k = 0; k < m; ++k) {
-        const double dx = PeriodicBox::image(xi - SX[first + k], Lx, ix);
-        const double dy = PeriodicBox::image(yi - SY[first + k], Ly, iy);
-        const double dz = PeriodicBox::image(zi - SZ[first + k], Lz, iz);
-        b[k] = dx * dx + dy * dy + dz * dz;
-      }
-      f(b, first, m);
-    };
-    for (int ox = -reach_; ox <= reach_; ++ox)
-      for (int oy = -reach_; oy <= reach_; ++oy) {
-        const int nx = (cx + ox + n_[0]) % n_[0], ny = (cy + oy + n_[1]) % n_[1];
-        const int row = (nx * n_[1] + ny) * n_[2];
-        int run_first = -1, run_last = -1, prev = -2;
-        for (int oz = -reach_; oz <= reach_; ++oz) {
-          const int nz = (cz + oz + n_[2]) % n_[2];
-          if (nz == prev + 1) {
-            run_last = cell_start_[row + nz + 1];
-          } else {
-            scan(run_first, run_last);
-            run_first = cell_start_[row + nz];
-            run_last = cell_start_[row + nz + 1];
-          }
-          prev = nz;
-        }
-        scan(run_first, run_last);
-      }
+  // Periodic shift of the image of cell index c + o (o within the stencil): the cells
+  // past an edge are the ones of the other side, moved by one box length.
+  auto shift = [&](int c, int o, int k) {
+    const int m = c + o;
+    return m < 0 ? -L[k] : (m >= n_[k] ? L[k] : 0.0);
   };
-  // One pass into rows of a fixed stride; if a row overflows, grow the stride and redo.
+  // One pass into rows of a fixed stride (a multiple of kRowPad); if a row overflows,
+  // grow the stride and redo.
   count_.assign(n, 0);
   if (stride_ == 0) stride_ = 64;
   for (;;) {
@@ -137,30 +141,59 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
     int longest = 0;
 #pragma omp parallel num_threads(threads_) reduction(max : longest)
     {
-      std::vector<double> buf(256);
-      std::vector<std::int32_t> found(1024);
+      // The candidates of one cell: the particles of its stencil, each as the image
+      // nearest to that cell, in a fixed order (cell by cell, in particle order), so
+      // every particle of the cell scans the same contiguous arrays without images.
+      std::vector<double> cx, cy, cz;
+      std::vector<std::int32_t> cj, found;
 #pragma omp for schedule(static)
-      for (std::int64_t i = 0; i < n; ++i) {
-        int c = 0;
-        // Branch-free compaction of the candidates of a run: every candidate is written,
-        // the count advances only for the ones within the radius (no mispredictions).
-        visit(i, buf, [&](const double* b, int first, int m) {
-          if (static_cast<int>(found.size()) < c + m) found.resize(static_cast<std::size_t>(2 * (c + m)));
-          std::int32_t* out = found.data();
-          for (int k = 0; k < m; ++k) {
-            const std::int32_t j = cell_particles_[first + k];
-            out[c] = j;
-            c += (b[k] < r2) & (j != i);
+      for (int c = 0; c < ncell; ++c) {
+        const int first = cell_start_[c], last = cell_start_[c + 1];
+        if (first == last) continue;
+        const int ix = c / (n_[1] * n_[2]), iy = (c / n_[2]) % n_[1], iz = c % n_[2];
+        cx.clear();
+        cy.clear();
+        cz.clear();
+        cj.clear();
+        auto take = [&](int from, int to, double ox, double oy, double oz) {
+          for (int k = from; k < to; ++k) {
+            cx.push_back(sx[k] + ox);
+            cy.push_back(sy[k] + oy);
+            cz.push_back(sz[k] + oz);
+            cj.push_back(cell_particles_[k]);
           }
-        });
-        std::copy(found.begin(), found.begin() + std::min(c, stride_),
-                  neighbours_.begin() + i * stride_);
-        count_[i] = c;
-        longest = std::max(longest, c);
+        };
+        for (int ox = -reach_; ox <= reach_; ++ox)
+          for (int oy = -reach_; oy <= reach_; ++oy) {
+            const int nx = (ix + ox + n_[0]) % n_[0], ny = (iy + oy + n_[1]) % n_[1];
+            const double shx = shift(ix, ox, 0), shy = shift(iy, oy, 1);
+            const int row = (nx * n_[1] + ny) * n_[2];
+            // Adjacent cells along z form one contiguous run (a run never wraps).
+            for (int oz = -reach_; oz <= reach_;) {
+              const int nz0 = (iz + oz + n_[2]) % n_[2];
+              int len = 1;
+              while (oz + len <= reach_ && nz0 + len < n_[2] && (iz + oz + len + n_[2]) % n_[2] == nz0 + len) ++len;
+              take(cell_start_[row + nz0], cell_start_[row + nz0 + len], shx, shy, shift(iz, oz, 2));
+              oz += len;
+            }
+          }
+        const int m = static_cast<int>(cj.size());
+        found.resize(static_cast<std::size_t>(m) + kRowPad);
+        for (int s = first; s < last; ++s) {
+          const std::int32_t i = cell_particles_[s];
+          const int cnt = compact_within(sx[s], sy[s], sz[s], i, cx.data(), cy.data(), cz.data(),
+                                         cj.data(), m, r2, found.data());
+          const int kept = std::min(cnt, stride_);
+          const int padded = std::min((cnt + kRowPad - 1) / kRowPad * kRowPad, stride_);
+          std::copy(found.begin(), found.begin() + kept, neighbours_.begin() + i * stride_);
+          std::fill(neighbours_.begin() + i * stride_ + kept, neighbours_.begin() + i * stride_ + padded, pad_index_);
+          count_[i] = cnt;
+          longest = std::max(longest, cnt);
+        }
       }
     }
-    if (longest <= stride_) break;
-    stride_ = longest + longest / 8 + 8;
+    if (longest + kRowPad - 1 <= stride_) break;
+    stride_ = (longest + longest / 8 + 2 * kRowPad) / kRowPad * kRowPad;
   }
 }
 

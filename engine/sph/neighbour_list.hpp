@@ -2,9 +2,14 @@
 // particle's neighbours within rcut + skin in a fixed order (cell by cell, in particle
 // order), so the sums over them are the same for any thread count. Cells are half the
 // list radius wide (a 5 x 5 x 5 stencil) when at least 5 fit across the box, else the
-// full radius (3 x 3 x 3, at least 3 cells). The list is stored in rows of a fixed
-// stride (row i at i * stride, count[i] entries), filled in one pass. The list
-// is rebuilt when a particle has moved more than skin/2 since the last build.
+// full radius (3 x 3 x 3, at least 3 cells). The build works cell by cell: the
+// particles of a cell's stencil are gathered once, as the images nearest to that cell,
+// and every particle of the cell scans them. The list is stored in rows of a fixed
+// stride (row i at i * stride, count[i] entries), filled in one pass; after its
+// entries, each row is padded up to a multiple of kRowPad with pad_index() (the
+// particle count), so vectorised passes run whole vectors: they give index
+// pad_index() a record that contributes nothing. The list is rebuilt when a particle
+// has moved more than skin/2 since the last build.
 // Particles can be reordered along the cells for memory locality.
 #pragma once
 #include <cstdint>
@@ -29,9 +34,15 @@ class NeighbourList {
   std::vector<std::int32_t> cell_order(const std::vector<double>& x, const std::vector<double>& y,
                                        const std::vector<double>& z) const;
 
-  // Neighbours of i: neighbours()[begin(i) .. end(i)).
+  static constexpr int kRowPad = 8;
+  // Neighbours of i: neighbours()[begin(i) .. end(i)); up to padded_end(i) the row holds
+  // pad_index() entries.
   std::int64_t begin(std::int64_t i) const { return i * stride_; }
   std::int64_t end(std::int64_t i) const { return i * stride_ + count_[i]; }
+  std::int64_t padded_end(std::int64_t i) const {
+    return i * stride_ + (count_[i] + kRowPad - 1) / kRowPad * kRowPad;
+  }
+  std::int32_t pad_index() const { return pad_index_; }
   int count(std::int64_t i) const { return count_[i]; }
   const std::vector<std::int32_t>& neighbours() const { return neighbours_; }
   double radius() const { return radius_; }
@@ -50,6 +61,7 @@ class NeighbourList {
   int threads_ = 0;
   double cell_size_[3];
   int stride_ = 0;
+  std::int32_t pad_index_ = 0;
   std::vector<std::int32_t> count_;
   std::vector<std::int32_t> neighbours_;
   std::vector<std::int32_t> cell_start_, cell_particles_;

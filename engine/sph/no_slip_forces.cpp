@@ -96,7 +96,7 @@ void compute_no_slip_accelerations(Particles& p, const std::vector<std::int32_t>
         Pi = Pj;
       }
       const double Ij = 1.0 / (p.d[j] * p.d[j]);
-      const double inv_r = 1.0 / std::sqrt(std::max(r2, 1e-300));
+      const double inv_r = inv_sqrt(r2);
       const double q = r2 * inv_r * inv_h;
       const double a = std::max(3 - q, 0.0), b = std::max(2 - q, 0.0), c = std::max(1 - q, 0.0);
       const double a2 = a * a, b2 = b * b, c2 = c * c;
