@@ -3,7 +3,7 @@
 //   Kolmogorov flow: amplitude of u_x against F/(nu k^2) after 3 decay times from the
 //   steady profile; Taylor-Green (2D) vortex: amplitude after one decay time against
 //   U exp(-2 nu k^2 t). One wavelength of 12 a, eta0 = 0.2, rho0 = 1, cs = 2, U = 0.05.
-//   ./build/bench/sph_validation [--dx 0.5,0.3333333333333333,0.25]
+//   ./build/bench/sph_validation [--dx 0.5,0.3333333333333333,0.25] [--h-over-dx 1,1.5]
 #include <fmt/core.h>
 
 #include <chrono>
@@ -46,15 +46,27 @@ double error(double dx, double ratio, bool tg, std::size_t* particles) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<double> dxs = {0.5, 1.0 / 3.0, 0.25};
-  if (argc == 3 && std::string(argv[1]) == "--dx") {
-    dxs.clear();
-    std::stringstream ss(argv[2]);
-    for (std::string s; std::getline(ss, s, ',');) dxs.push_back(std::stod(s));
+  std::vector<double> dxs = {0.5, 1.0 / 3.0, 0.25}, ratios = {1.0, 1.5};
+  auto list = [](const char* text) {
+    std::vector<double> v;
+    std::stringstream ss(text);
+    for (std::string s; std::getline(ss, s, ',');) v.push_back(std::stod(s));
+    return v;
+  };
+  for (int a = 1; a < argc; ++a) {
+    const std::string opt = argv[a];
+    if (a + 1 < argc && opt == "--dx") {
+      dxs = list(argv[++a]);
+    } else if (a + 1 < argc && opt == "--h-over-dx") {
+      ratios = list(argv[++a]);
+    } else {
+      fmt::print(stderr, "usage: {} [--dx 0.5,0.3333333333333333,0.25] [--h-over-dx 1,1.5]\n", argv[0]);
+      return opt == "--help" ? 0 : 2;
+    }
   }
   fmt::print("{:>8} {:>5} {:>16} {:>16} {:>9}\n", "dx", "h/dx", "Kolmogorov err", "TaylorGreen err",
              "seconds");
-  for (double ratio : {1.0, 1.5})
+  for (double ratio : ratios)
     for (double dx : dxs) {
       const auto t0 = std::chrono::steady_clock::now();
       std::size_t n1 = 0, n2 = 0;
