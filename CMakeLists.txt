@@ -37,6 +37,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(zstd REQUIRED)
+find_package(ZLIB REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(render)

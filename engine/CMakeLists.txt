@@ -2,9 +2,11 @@
 # beyond its own state I/O.
 file(GLOB MAGCHAIN_ENGINE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/models/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/sph/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/sph/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
 add_library(magchain_engine STATIC ${MAGCHAIN_ENGINE_SOURCES})
 target_include_directories(magchain_engine PUBLIC ${PROJECT_SOURCE_DIR})
 # sqrt and friends need not set errno: lets them inline and vectorise (results unchanged).
 target_compile_options(magchain_engine PRIVATE -fno-math-errno)
-target_link_libraries(magchain_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE magchain_warnings)
+# The state stream (engine/io): zstd frames, CRC-32 of zlib for the index and footer.
+target_link_libraries(magchain_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE zstd::libzstd_shared ZLIB::ZLIB magchain_warnings)

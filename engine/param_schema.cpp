@@ -222,6 +222,28 @@ std::vector<ParamSpec> make_schema() {
                    1, true, 1e3,
                    [](Params& p) -> double& { return p.diagnostics.breakup_factor; }));
 
+  t.push_back(boolean("output.stream", "write the state stream DIR/run.mcs",
+                      [](Params& p) -> bool& { return p.output.stream; }));
+  t.push_back(integer("output.stream_every", "samples of the series between stream frames", 1,
+                      1 << 30, [](Params& p) -> int& { return p.output.stream_every; }));
+  t.push_back(text("output.stream_fluid", "sph: fluid particles stored per stream frame",
+                   {"slice", "all", "none"},
+                   [](Params& p) -> std::string& { return p.output.stream_fluid; }));
+  t.push_back(real("output.stream_slice", "a",
+                   "stream_fluid = \"slice\": thickness of the slab around y = box.ly/2 stored", 0,
+                   true, big, [](Params& p) -> double& { return p.output.stream_slice; }));
+  t.push_back(real("output.stream_quantum_x", "a",
+                   "lossy fluid positions: rounded to multiples of this (0 = float32, lossless)",
+                   0, false, 1, [](Params& p) -> double& { return p.output.stream_quantum_x; }));
+  t.push_back(real("output.stream_quantum_v", "",
+                   "lossy fluid velocities: rounded to multiples of this (0 = float32, lossless)",
+                   0, false, 1, [](Params& p) -> double& { return p.output.stream_quantum_v; }));
+  t.push_back(integer("output.stream_level", "zstd compression level of the stream", 1, 19,
+                      [](Params& p) -> int& { return p.output.stream_level; }));
+  t.push_back(integer("output.checkpoint_every",
+                      "stream frames between checkpoints stored in the stream; 0 = none", 0,
+                      1 << 30, [](Params& p) -> int& { return p.output.checkpoint_every; }));
+
   t.push_back(then(real("units.B0", "T", "field strength", 0, true, 100,
                         [](Params& p) -> double& { return p.units.B0; }),
                    units_given));

@@ -103,6 +103,18 @@ struct DiagnosticsParams {
   double breakup_factor = 2.0;  // a bond is broken when its gap >= factor * equilibrium gap
 };
 
+// The state stream `run` writes (DIR/run.mcs, README "State stream format").
+struct OutputParams {
+  bool stream = true;               // write DIR/run.mcs
+  int stream_every = 1;             // samples of the series between stream frames
+  std::string stream_fluid = "slice";  // sph particles per frame: "all", "slice", "none"
+  double stream_slice = 4.0;        // slice: thickness [a] of the slab |y - ly/2| <= slice/2
+  double stream_quantum_x = 0.0;    // > 0: lossy fluid positions, rounded to this [a]
+  double stream_quantum_v = 0.0;    // > 0: lossy fluid velocities, rounded to this
+  int stream_level = 1;             // zstd level
+  int checkpoint_every = 0;         // stream frames between checkpoint blobs; 0 = none
+};
+
 struct UnitsParams {  // optional physical inputs (paper Sec. V)
   bool given = false;
   double B0 = 0.015;    // T
@@ -125,6 +137,7 @@ struct Params {
   LubricationParams lubrication;
   TimeParams time;
   DiagnosticsParams diagnostics;
+  OutputParams output;
   UnitsParams units;
 };
 

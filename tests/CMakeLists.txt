@@ -12,3 +12,13 @@ target_link_libraries(magchain_cli_tests PRIVATE nlohmann_json::nlohmann_json GT
 add_dependencies(magchain_cli_tests magchain)
 gtest_discover_tests(magchain_cli_tests DISCOVERY_TIMEOUT 60)
 add_subdirectory(render)
+
+# The state stream (engine/io) and its commands (run writes it, play reads it).
+file(GLOB MAGCHAIN_STREAM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stream/*.cpp)
+add_executable(magchain_stream_tests ${MAGCHAIN_STREAM_TESTS})
+target_compile_definitions(magchain_stream_tests PRIVATE
+  MAGCHAIN_BIN="$<TARGET_FILE:magchain>" MAGCHAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(magchain_stream_tests PRIVATE magchain_app zstd::libzstd_shared GTest::gtest GTest::gtest_main
+  magchain_warnings)
+add_dependencies(magchain_stream_tests magchain)
+gtest_discover_tests(magchain_stream_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,124 @@
+#include "engine/io/state_stream_writer.hpp"
+
+#include <zlib.h>
+#include <zstd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+#include "engine/io/byte_buffer.hpp"
+#include "engine/io/stream_record.hpp"
+
+namespace magchain::stream {
+
+namespace {
+std::uint32_t crc(const std::uint8_t* p, std::size_t n) {
+  return static_cast<std::uint32_t>(::crc32(::crc32(0L, Z_NULL, 0), p, static_cast<uInt>(n)));
+}
+
+void skippable(ByteWriter& w, std::uint32_t magic, const std::vector<std::uint8_t>& payload) {
+  w.put<std::uint32_t>(magic);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(payload.size()));
+  w.raw(payload.data(), payload.size());
+}
+}  // namespace
+
+std::vector<std::uint8_t> encode_index(const std::vector<FrameEntry>& entries) {
+  ByteWriter p;
+  p.raw(kIndexTag, 4);
+  p.put<std::uint32_t>(kFormatVersion);
+  p.put<std::uint64_t>(entries.size());
+  for (const auto& e : entries) {
+    p.put<std::uint64_t>(e.offset);
+    p.put<std::uint64_t>(e.size);
+    p.put<double>(e.t);
+    p.put<std::int64_t>(e.step);
+    p.put<std::uint32_t>(e.flags);
+    p.put<std::uint32_t>(0);
+  }
+  p.put<std::uint32_t>(crc(p.bytes().data(), p.bytes().size()));
+  ByteWriter w;
+  skippable(w, kSkippableIndexMagic, p.bytes());
+  return std::move(w.bytes());
+}
+
+std::vector<std::uint8_t> encode_footer(std::uint64_t index_offset, std::uint64_t frame_count) {
+  ByteWriter p;
+  p.put<std::uint64_t>(index_offset);
+  p.put<std::uint64_t>(frame_count);
+  p.put<std::uint32_t>(crc(p.bytes().data(), 16));
+  p.raw(kFooterTag, 4);
+  ByteWriter w;
+  skippable(w, kSkippableFooterMagic, p.bytes());
+  return std::move(w.bytes());
+}
+
+StateStreamWriter::StateStreamWriter(std::string path, StreamHeader header, StreamOptions options)
+    : path_(std::move(path)), header_(std::move(header)), options_(options) {
+  header_.version = kFormatVersion;
+  file_ = std::fopen(path_.c_str(), "wb");
+  if (!file_) throw std::runtime_error(path_ + ": cannot create the state stream: " + std::strerror(errno));
+  cctx_ = ZSTD_createCCtx();
+  if (!cctx_) throw std::runtime_error("zstd: cannot create a compression context");
+  ZSTD_CCtx_setParameter(cctx_, ZSTD_c_compressionLevel, options_.level);
+  ZSTD_CCtx_setParameter(cctx_, ZSTD_c_checksumFlag, 1);
+  ZSTD_CCtx_setParameter(cctx_, ZSTD_c_contentSizeFlag, 1);
+  const auto frame = compress(encode_header(header_));
+  write(frame.data(), frame.size());
+  std::fflush(file_);
+}
+
+StateStreamWriter::~StateStreamWriter() {
+  try {
+    close();
+  } catch (...) {
+  }
+  if (cctx_) ZSTD_freeCCtx(cctx_);
+}
+
+std::vector<std::uint8_t> StateStreamWriter::compress(const std::vector<std::uint8_t>& payload) {
+  std::vector<std::uint8_t> out(ZSTD_compressBound(payload.size()));
+  const std::size_t n = ZSTD_compress2(cctx_, out.data(), out.size(), payload.data(), payload.size());
+  if (ZSTD_isError(n)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(n));
+  out.resize(n);
+  return out;
+}
+
+void StateStreamWriter::write(const void* p, std::size_t n) {
+  if (!file_) throw std::runtime_error(path_ + ": the state stream is closed");
+  if (std::fwrite(p, 1, n, file_) != n)
+    throw std::runtime_error(path_ + ": cannot write the state stream: " + std::strerror(errno));
+  offset_ += n;
+}
+
+void StateStreamWriter::append(const Snapshot& snapshot, const std::vector<std::uint8_t>& checkpoint) {
+  const auto payload = encode_snapshot(header_, entries_.size(), snapshot, checkpoint);
+  const auto frame = compress(payload);
+  FrameEntry e;
+  e.offset = offset_;
+  e.size = frame.size();
+  e.t = snapshot.t;
+  e.step = snapshot.step;
+  e.flags = checkpoint.empty() ? 0 : kHasCheckpoint;
+  write(frame.data(), frame.size());
+  if (std::fflush(file_) != 0) throw std::runtime_error(path_ + ": cannot write the state stream: " + std::strerror(errno));
+  payload_ += payload.size();
+  compressed_ += frame.size();
+  entries_.push_back(e);
+}
+
+void StateStreamWriter::close() {
+  if (!file_) return;
+  const std::uint64_t index_offset = offset_;
+  const auto index = encode_index(entries_);
+  const auto footer = encode_footer(index_offset, entries_.size());
+  write(index.data(), index.size());
+  write(footer.data(), footer.size());
+  const bool ok = std::fflush(file_) == 0;
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (!ok || !closed) throw std::runtime_error(path_ + ": cannot finish the state stream: " + std::strerror(errno));
+}
+
+}  // namespace magchain::stream
