@@ -1,7 +1,8 @@
 # The magchain program: command wiring, scenario loading, output files.
 add_library(magchain_app STATIC
   scenario_loader.cpp cmd_run.cpp cmd_theory.cpp cmd_sweep.cpp cmd_keys.cpp
-  run_output.cpp progress.cpp frame_pipeline.cpp)
+  run_output.cpp progress.cpp frame_pipeline.cpp stream_pipeline.cpp
+  view_overrides.cpp cmd_play.cpp vtk_export.cpp)
 target_include_directories(magchain_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(magchain_app PRIVATE MAGCHAIN_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(magchain_app PUBLIC magchain_engine magchain_render tomlplusplus::tomlplusplus fmt::fmt

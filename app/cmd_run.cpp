@@ -6,7 +6,6 @@
 #include <fstream>
 
 #include <chrono>
-#include <regex>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -16,8 +15,11 @@
 #include "app/frame_pipeline.hpp"
 #include "app/progress.hpp"
 #include "app/run_output.hpp"
+#include "app/stream_pipeline.hpp"
+#include "app/view_overrides.hpp"
 #include "app/scenario_loader.hpp"
 #include "engine/chain_run.hpp"
+#include "engine/io/run_stream_header.hpp"
 #include "engine/param_schema.hpp"
 
 namespace magchain {
@@ -45,34 +47,11 @@ double fmt_deg(double rad) { return rad * 180.0 / M_PI; }
 
 extern "C" char** environ;
 
-std::string toml_string(const std::string& s) {
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') q += '\\';
-    q += c;
-  }
-  return q + "\"";
-}
-
 // The rendering options of `run`, as overrides of render.* keys (after the user's
 // --set, so an option wins), so that they are checked like the scenario's keys.
 std::vector<std::string> render_overrides(const RunOptions& o) {
-  std::vector<std::string> v;
-  if (!o.size.empty()) {
-    static const std::regex wxh(R"(\s*(-?[0-9]+)\s*[xX]\s*(-?[0-9]+)\s*)");
-    std::smatch m;
-    if (!std::regex_match(o.size, m, wxh))
-      throw std::runtime_error("--size " + o.size + ": expected WxH, e.g. 1280x720 (render.width x render.height)");
-    v.push_back("render.width=" + m[1].str());
-    v.push_back("render.height=" + m[2].str());
-  }
-  if (!o.view.empty()) v.push_back("render.view=" + toml_string(o.view));
-  if (!o.colormap.empty()) v.push_back("render.colormap=" + toml_string(o.colormap));
+  std::vector<std::string> v = view_overrides(o);
   if (o.frame_every != std::numeric_limits<int>::min()) v.push_back("render.frame_every=" + std::to_string(o.frame_every));
-  if (!std::isnan(o.slab)) v.push_back(fmt::format("render.slab={}", o.slab));
-  if (!std::isnan(o.color_max)) v.push_back(fmt::format("render.color_max={}", o.color_max));
-  if (o.whole_box) v.push_back("render.whole_box=true");
-  if (o.no_overlay) v.push_back("render.overlay.enabled=false");
   if (o.frames) v.push_back("render.frames=true");
   if (o.movie) v.push_back("render.movie=true");
   if (o.no_frames) {
@@ -154,6 +133,7 @@ int cmd_run(const RunOptions& o) {
   std::unique_ptr<Simulation> sim;
   std::string dir;
   std::string ffmpeg;
+  stream::StreamHeader stream_header;
   try {
     std::vector<std::string> overrides = o.overrides;
     for (auto& r : render_overrides(o)) overrides.push_back(std::move(r));
@@ -163,6 +143,7 @@ int cmd_run(const RunOptions& o) {
     dir = o.out.empty() ? "out/" + sc.params.name : o.out;
     prepare_output(dir);
     if (sc.render.frames) prepare_frames(dir + "/frames");
+    if (sc.params.output.stream) stream_header = stream::run_stream_header(*sim, sc.effective);
   } catch (const ScenarioError& e) {
     for (const auto& m : e.messages()) fmt::print(stderr, "error: {}\n", m);
     return kExitBadInput;
@@ -209,6 +190,26 @@ int cmd_run(const RunOptions& o) {
                  rset.width, rset.height, rset.frame_every, dir, pipeline->context_description());
   }
 
+  // The state stream: its header now, its frames from the writer thread.
+  std::unique_ptr<StreamPipeline> stream_out;
+  const OutputParams& oset = sc.params.output;
+  const stream::FluidStorage stored_fluid = stream_header.fluid;
+  if (oset.stream) {
+    try {
+      stream_out = std::make_unique<StreamPipeline>(dir + "/run.mcs", std::move(stream_header),
+                                                    stream::StreamOptions{oset.stream_level});
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: output.stream: {}\n", e.what());
+      return kExitBadInput;
+    }
+    if (oset.checkpoint_every > 0 && !o.checkpoint)
+      fmt::print(stderr, "warning: output.checkpoint_every: this build does not write checkpoints yet; "
+                         "the stream has none\n");
+    if (!o.quiet)
+      fmt::print(stderr, "  stream: {}/run.mcs, a frame every {} samples, fluid: {}\n", dir, oset.stream_every,
+                 stream::fluid_storage_name(stored_fluid));
+  }
+
   g_interrupted = false;
   auto previous = std::signal(SIGINT, on_sigint);
   int code = kExitOk;
@@ -235,7 +236,8 @@ int cmd_run(const RunOptions& o) {
     std::int64_t sample_index = 0, frame_index = 0, last_frame_step = 0;
     auto last_frame_time = std::chrono::steady_clock::now();
     std::vector<std::pair<double, double>> pending;
-    bool render_failed = false;
+    bool render_failed = false, stream_failed = false;
+    std::int64_t stream_sample = 0, stream_frames = 0;
     FrameInfo base_info;
     base_info.omega_c = s.omega_c_eq27;
     base_info.breakup_gap = breakup_threshold(*sim);
@@ -244,6 +246,16 @@ int cmd_run(const RunOptions& o) {
       base_info.box = Vec3(sc.params.box.lx, sc.params.box.ly, sc.params.box.lz);
     }
     const ChainRunResult r = run_chain(*sim, ChainRunOptions{}, [&](const Simulation& sm, const ChainSample& cs) {
+      if (stream_out && stream_sample++ % oset.stream_every == 0) {
+        std::vector<std::uint8_t> checkpoint;
+        if (o.checkpoint && oset.checkpoint_every > 0 && stream_frames % oset.checkpoint_every == 0)
+          checkpoint = o.checkpoint(sm);
+        ++stream_frames;
+        if (stream_out->submit(sm.snapshot(), std::move(checkpoint), o.drop_frames) == StreamPipeline::Result::Failed) {
+          stream_failed = true;
+          return false;
+        }
+      }
       if (pipeline) {
         pending.emplace_back(cs.t, cs.geometry.central_angle);
         if (sample_index++ % rset.frame_every == 0) {
@@ -259,11 +271,26 @@ int cmd_run(const RunOptions& o) {
                                           ? static_cast<double>(cs.step - last_frame_step) / dt
                                           : std::numeric_limits<double>::quiet_NaN();
           job.history.swap(pending);
-          last_frame_time = now;
-          last_frame_step = cs.step;
-          if (!pipeline->submit(std::move(job))) {
-            render_failed = true;
-            return false;
+          if (o.drop_frames) {
+            const auto offer = pipeline->try_submit(job);
+            if (offer == FramePipeline::Offer::Failed) {
+              render_failed = true;
+              return false;
+            }
+            if (offer == FramePipeline::Offer::Full) {
+              pending.swap(job.history);  // the next frame plots these samples
+              --frame_index;
+            } else {
+              last_frame_time = now;
+              last_frame_step = cs.step;
+            }
+          } else {
+            last_frame_time = now;
+            last_frame_step = cs.step;
+            if (!pipeline->submit(std::move(job))) {
+              render_failed = true;
+              return false;
+            }
           }
         }
       }
@@ -294,10 +321,26 @@ int cmd_run(const RunOptions& o) {
                            {"height", rset.height}, {"frame_every", rset.frame_every},
                            {"engine_wait_seconds", fstats.wait_seconds}};
     }
+    StreamPipelineStats sstats;
+    std::string stream_error;
+    if (stream_out) {
+      try {
+        sstats = stream_out->finish();
+      } catch (const std::exception& e) {
+        stream_error = e.what();
+      }
+      summary["stream"] = {{"path", dir + "/run.mcs"}, {"frames", sstats.frames}, {"dropped", sstats.dropped},
+                           {"checkpoints", sstats.checkpoints}, {"bytes", sstats.file_bytes},
+                           {"stream_every", oset.stream_every}, {"engine_wait_seconds", sstats.wait_seconds}};
+    }
+    if (pipeline) summary["render"]["dropped"] = fstats.dropped;
     write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
 
     if (!r.error.empty()) {
       fmt::print(stderr, "error: the run failed: {}\n", r.error);
+      code = kExitFailure;
+    } else if (stream_failed || !stream_error.empty()) {
+      fmt::print(stderr, "error: output.stream: {}\n", stream_error.empty() ? "the stream writer stopped" : stream_error);
       code = kExitFailure;
     } else if (render_failed || !render_error.empty()) {
       fmt::print(stderr, "error: frames: {}\n", render_error.empty() ? "the renderer stopped" : render_error);
@@ -326,10 +369,17 @@ int cmd_run(const RunOptions& o) {
     else
       fmt::print("  did not break; no steady phase lag within the last rotation\n");
     fmt::print("  outputs: {0}/series.csv{1}, {0}/summary.json\n", dir, fluid_only ? "" : ", " + dir + "/bonds.csv");
+    if (stream_out) {
+      fmt::print("  stream: {}/run.mcs ({} frames{}, {:.3g} MB, compression ratio {:.2f}; the engine waited {:.2f} s for it)\n",
+                 dir, sstats.frames, sstats.dropped ? fmt::format(", {} dropped", sstats.dropped) : "",
+                 static_cast<double>(sstats.file_bytes) / 1e6,
+                 sstats.compressed_bytes ? static_cast<double>(sstats.payload_bytes) / static_cast<double>(sstats.compressed_bytes) : 1.0,
+                 sstats.wait_seconds);
+    }
     if (pipeline) {
       const double n = std::max<double>(1.0, static_cast<double>(fstats.frames));
-      fmt::print("  frames: {} in {}/frames ({:.1f} ms render, {:.1f} ms PNG per frame; the engine waited {:.2f} s for them)\n",
-                 fstats.frames, dir, 1e3 * fstats.render_seconds / n, 1e3 * fstats.write_seconds / n,
+      fmt::print("  frames: {} in {}/frames{} ({:.1f} ms render, {:.1f} ms PNG per frame; the engine waited {:.2f} s for them)\n",
+                 fstats.frames, dir, fstats.dropped ? fmt::format(", {} dropped", fstats.dropped) : "", 1e3 * fstats.render_seconds / n, 1e3 * fstats.write_seconds / n,
                  fstats.wait_seconds);
       if (rset.movie && !ffmpeg.empty() && fstats.frames > 0 && code != kExitFailure) {
         try {

@@ -1,23 +1,55 @@
 // The subcommands of `magchain`. Each returns the process exit code.
 #pragma once
+#include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
 
 namespace magchain {
 
-struct RunOptions {
+class Simulation;
+
+// How frames look: options of `run` and `play` that become render.* overrides.
+struct ViewOptions {
+  bool no_overlay = false, whole_box = false;
+  std::string view, size, colormap;  // size: WxH
+  double slab = std::numeric_limits<double>::quiet_NaN(), color_max = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
+};
+
+struct RunOptions : ViewOptions {
   std::string scenario;
   std::string out;  // empty: out/<scenario name>
   std::vector<std::string> overrides;
   bool quiet = false;
   // Rendering options: each becomes an override of a render.* key (applied after --set).
-  bool frames = false, no_frames = false, movie = false, no_overlay = false, whole_box = false;
-  std::string view, size, colormap;  // size: WxH
+  bool frames = false, no_frames = false, movie = false;
   int frame_every = std::numeric_limits<int>::min();   // min: not given
-  double slab = std::numeric_limits<double>::quiet_NaN(), color_max = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
+  // Drop stream frames and PNG frames that find their queue full instead of waiting
+  // (counted and reported); by default the engine waits and nothing is lost.
+  bool drop_frames = false;
+  // The checkpoint stored every output.checkpoint_every stream frames (opaque bytes;
+  // unset: no checkpoints). Called on the engine thread between steps.
+  std::function<std::vector<std::uint8_t>(const Simulation&)> checkpoint;
 };
 int cmd_run(const RunOptions& options);
+
+// `magchain play STREAM`: header and index, re-rendered frames, VTK export, follow.
+struct PlayOptions : ViewOptions {
+  std::string stream;
+  bool info = false, json = false;
+  std::string out;   // PNG frames into this folder
+  std::string vtk;   // VTK XML PolyData (.vtp) per frame plus series.pvd into this folder
+  std::vector<std::string> overrides;  // render.* keys
+  std::int64_t frame = -1;  // one frame
+  double time = std::numeric_limits<double>::quiet_NaN();  // the frame at this time
+  std::int64_t from = -1, to = -1;  // a range of frames (inclusive)
+  double from_time = std::numeric_limits<double>::quiet_NaN(), to_time = std::numeric_limits<double>::quiet_NaN();
+  bool follow = false;     // keep reading a stream still being written
+  double timeout = 60;     // follow: give up after this long without a new frame [s]
+  bool quiet = false;
+};
+int cmd_play(const PlayOptions& options);
 
 struct TheoryOptions {
   std::string scenario;  // empty: defaults

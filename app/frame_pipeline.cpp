@@ -89,6 +89,13 @@ bool FramePipeline::submit(FrameJob job) {
   return ok;
 }
 
+FramePipeline::Offer FramePipeline::try_submit(FrameJob& job) {
+  if (jobs_.try_push(job)) return Offer::Queued;
+  if (jobs_.closed()) return Offer::Failed;
+  ++stats_.dropped;
+  return Offer::Full;
+}
+
 FramePipelineStats FramePipeline::finish() {
   if (!finished_) {
     finished_ = true;

@@ -33,6 +33,19 @@ class BoundedQueue {
     not_empty_.notify_one();
     return true;
   }
+  // Does not block: moves item in and returns true when there is room; false (item
+  // untouched) when full or closed.
+  bool try_push(T& item) {
+    std::lock_guard<std::mutex> lock(m_);
+    if (closed_ || q_.size() >= capacity_) return false;
+    q_.push_back(std::move(item));
+    not_empty_.notify_one();
+    return true;
+  }
+  bool closed() {
+    std::lock_guard<std::mutex> lock(m_);
+    return closed_;
+  }
   // Blocks while empty; nullopt once closed and drained.
   std::optional<T> pop() {
     std::unique_lock<std::mutex> lock(m_);
@@ -67,6 +80,7 @@ struct FrameJob {
 
 struct FramePipelineStats {
   std::int64_t frames = 0;
+  std::int64_t dropped = 0;   // try_submit() found the queue full (run --drop-frames)
   double render_seconds = 0;  // on the render thread
   double write_seconds = 0;   // on the writer thread
   double wait_seconds = 0;    // the engine's time blocked in submit()
@@ -84,6 +98,10 @@ class FramePipeline {
   void wait_ready();
   // Queues a frame (blocks while the render queue is full). False once a stage failed.
   bool submit(FrameJob job);
+  // Queues a frame if there is room (never blocks). Full: the job is left as it was
+  // and counted as dropped; Failed: a stage failed.
+  enum class Offer { Queued, Full, Failed };
+  Offer try_submit(FrameJob& job);
   // Drains the queues, joins the threads; throws the first error of a stage.
   FramePipelineStats finish();
   std::string context_description() const { return context_; }

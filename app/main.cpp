@@ -4,6 +4,19 @@
 
 #include "app/commands.hpp"
 
+namespace {
+// --view --size --colormap --slab --color-max --whole-box --no-overlay (run and play).
+void add_view_options(CLI::App* cmd, magchain::ViewOptions& v) {
+  cmd->add_option("--view", v.view, "fig2 (fluid slice by speed) or fig4 (bonds, field line, sectors) (render.view)");
+  cmd->add_option("--size", v.size, "image size WxH, e.g. 1280x720 (render.width, render.height)");
+  cmd->add_option("--slab", v.slab, "fig2: thickness of the fluid slice [a] (render.slab)");
+  cmd->add_option("--colormap", v.colormap, "jet, viridis or gray (render.colormap)");
+  cmd->add_option("--color-max", v.color_max, "speed at the top of the colour scale, 0 = per frame (render.color_max)");
+  cmd->add_flag("--whole-box", v.whole_box, "fig2: show the whole periodic box (render.whole_box)");
+  cmd->add_flag("--no-overlay", v.no_overlay, "no Dear ImGui overlay (render.overlay.enabled = false)");
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace magchain;
   CLI::App app{"magchain: chains of superparamagnetic beads in a rotating magnetic field"};
@@ -19,14 +32,10 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--frames", run.frames, "write DIR/frames/frame_NNNNNN.png while simulating (render.frames)");
   run_cmd->add_flag("--no-frames", run.no_frames, "no frames, whatever the scenario's [render] says");
   run_cmd->add_flag("--movie", run.movie, "also DIR/movie.mp4 through ffmpeg (render.movie; implies --frames)");
-  run_cmd->add_option("--view", run.view, "fig2 (fluid slice by speed) or fig4 (bonds, field line, sectors) (render.view)");
-  run_cmd->add_option("--size", run.size, "image size WxH, e.g. 1280x720 (render.width, render.height)");
   run_cmd->add_option("--frame-every", run.frame_every, "samples of the series between frames (render.frame_every)");
-  run_cmd->add_option("--slab", run.slab, "fig2: thickness of the fluid slice [a] (render.slab)");
-  run_cmd->add_option("--colormap", run.colormap, "jet, viridis or gray (render.colormap)");
-  run_cmd->add_option("--color-max", run.color_max, "speed at the top of the colour scale, 0 = per frame (render.color_max)");
-  run_cmd->add_flag("--whole-box", run.whole_box, "fig2: show the whole periodic box (render.whole_box)");
-  run_cmd->add_flag("--no-overlay", run.no_overlay, "no Dear ImGui overlay (render.overlay.enabled = false)");
+  add_view_options(run_cmd, run);
+  run_cmd->add_flag("--drop-frames", run.drop_frames,
+                    "drop stream and PNG frames that find their queue full instead of waiting (counted, reported)");
 
   TheoryOptions theory;
   auto* theory_cmd = app.add_subcommand("theory", "critical frequencies w_c(N) of every model (Eqs. 21, 27, 33-37)");
@@ -51,6 +60,25 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--hi", sweep.hi, "initial bracket high end, multiple of Eq. 27's w_c")->check(CLI::PositiveNumber);
   sweep_cmd->add_option("--threads", sweep.threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
 
+  PlayOptions play;
+  auto* play_cmd = app.add_subcommand("play", "a state stream (DIR/run.mcs): header and index, re-rendered frames, VTK export");
+  play_cmd->add_option("stream", play.stream, "the stream file, e.g. out/quick/run.mcs")->required();
+  play_cmd->add_flag("--info", play.info, "print the header and the seek index");
+  play_cmd->add_flag("--json", play.json, "--info as JSON");
+  play_cmd->add_option("--out", play.out, "render the selected frames into DIR/frame_NNNNNN.png (N: stream frame)");
+  play_cmd->add_option("--vtk", play.vtk, "export the selected frames as DIR/frame_NNNNNN.vtp and DIR/series.pvd (VTK XML)");
+  play_cmd->add_option("--set", play.overrides, "override a render.* key: --set render.key=value")->take_all()->allow_extra_args(false);
+  add_view_options(play_cmd, play);
+  play_cmd->add_option("--frame", play.frame, "only stream frame K (from 0)")->check(CLI::NonNegativeNumber);
+  play_cmd->add_option("--time", play.time, "only the last frame at or before time T");
+  play_cmd->add_option("--from", play.from, "first frame of a range")->check(CLI::NonNegativeNumber);
+  play_cmd->add_option("--to", play.to, "last frame of a range (inclusive)")->check(CLI::NonNegativeNumber);
+  play_cmd->add_option("--from-time", play.from_time, "range: frames with t >= T");
+  play_cmd->add_option("--to-time", play.to_time, "range: frames with t <= T");
+  play_cmd->add_flag("--follow", play.follow, "keep reading a stream still being written, until its index appears");
+  play_cmd->add_option("--timeout", play.timeout, "--follow: stop after this many seconds without a new frame")->check(CLI::PositiveNumber);
+  play_cmd->add_flag("--quiet,-q", play.quiet, "--follow: no line per frame");
+
   auto* keys_cmd = app.add_subcommand("keys", "list every scenario key with its default, unit and range");
 
   try {
@@ -62,6 +90,7 @@ int main(int argc, char** argv) {
   if (*run_cmd) return cmd_run(run);
   if (*theory_cmd) return cmd_theory(theory);
   if (*sweep_cmd) return cmd_sweep(sweep);
+  if (*play_cmd) return cmd_play(play);
   if (*keys_cmd) return cmd_keys();
   return kExitBadInput;
 }

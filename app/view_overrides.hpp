@@ -1,0 +1,17 @@
+// The view options shared by `run` and `play` (--view --size --colormap --slab
+// --color-max --whole-box --no-overlay) as overrides of render.* keys, so that they
+// are checked like the scenario's own keys.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+
+namespace magchain {
+
+// Throws std::runtime_error for a malformed --size.
+std::vector<std::string> view_overrides(const ViewOptions& o);
+
+std::string toml_string(const std::string& s);  // a TOML basic string
+
+}  // namespace magchain
