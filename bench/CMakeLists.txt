@@ -15,3 +15,6 @@ target_link_libraries(bench_render PRIVATE magchain_app magchain_render fmt::fmt
 
 add_executable(bench_sph_chain bench_sph_chain.cpp)
 target_link_libraries(bench_sph_chain PRIVATE magchain_engine fmt::fmt magchain_warnings)
+
+add_executable(bench_stream bench_stream.cpp)
+target_link_libraries(bench_stream PRIVATE magchain_engine fmt::fmt magchain_warnings)

@@ -29,19 +29,7 @@ std::vector<double> parse_list(const std::string& s) {
 }
 
 Params chain_case(const std::vector<double>& box, double dx, int threads) {
-  Params p = scenes::sph_box(box[0], box[1], box[2], dx, 1.0);  // the paper's fluid
-  p.name = "bench_sph_chain";
-  p.beads.count = 7;
-  p.beads.layout = "straight";
-  p.fluid.threads = threads;
-  p.magnetic.F0 = 1.63;
-  p.field.omega_is_ratio = true;
-  p.field.omega_ratio = 1.6;
-  p.repulsion.F = 0.02115;
-  p.repulsion.range = 0.001;
-  p.time.duration = 0;
-  p.time.rotations = 1;
-  return p;
+  return scenes::sph_chain(box[0], box[1], box[2], dx, threads);
 }
 
 }  // namespace

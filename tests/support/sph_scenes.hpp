@@ -74,4 +74,23 @@ inline Params sph_beads(double lx, double ly, double lz, double dx, double durat
   return p;
 }
 
+// The SPH chain benchmark's case (issue 4): the N = 7 chain at 1.6 w_c (Eq. 27) with the
+// paper's Sec. IV parameters in a box (32 x 16 x 32 at dx = a/2: 131 k particles), one
+// field rotation.
+inline Params sph_chain(double lx, double ly, double lz, double dx, int threads) {
+  Params p = sph_box(lx, ly, lz, dx, 1.0);  // the paper's fluid
+  p.name = "bench_sph_chain";
+  p.beads.count = 7;
+  p.beads.layout = "straight";
+  p.fluid.threads = threads;
+  p.magnetic.F0 = 1.63;
+  p.field.omega_is_ratio = true;
+  p.field.omega_ratio = 1.6;
+  p.repulsion.F = 0.02115;
+  p.repulsion.range = 0.001;
+  p.time.duration = 0;
+  p.time.rotations = 1;
+  return p;
+}
+
 }  // namespace magchain::scenes
