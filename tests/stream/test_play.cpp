@@ -356,6 +356,22 @@ TEST_F(Play, VtkExportHoldsTheFramesPointsAndValues) {
                             (dir_ / "vtk" / name).string() + "' '" + (dir_ / "vtk/series.pvd").string() + "'";
     EXPECT_EQ(std::system(cmd.c_str()), 0);
   }
+  // VTK's own reader (Debian's python3-vtk9, when installed; not a dependency): the
+  // same point count and the first bead's position and velocity.
+  if (std::system("/usr/bin/python3 -c 'import vtk' >/dev/null 2>&1") == 0) {
+    char expect[256];
+    std::snprintf(expect, sizeof expect, "%zu %.17g %.17g", n, f.snapshot.beads.x[0].x(), f.snapshot.beads.v[0].z());
+    const std::string py =
+        "import sys, vtk\n"
+        "r = vtk.vtkXMLPolyDataReader(); r.SetFileName(sys.argv[1]); r.Update()\n"
+        "d = r.GetOutput()\n"
+        "got = '%d %.17g %.17g' % (d.GetNumberOfPoints(), d.GetPoint(0)[0], d.GetPointData().GetArray('velocity').GetTuple3(0)[2])\n"
+        "sys.exit(0 if r.GetErrorCode() == 0 and d.GetNumberOfVerts() == d.GetNumberOfPoints() and got == sys.argv[2] else 1)\n";
+    std::ofstream(dir_ / "check.py") << py;
+    const std::string cmd = "/usr/bin/python3 '" + (dir_ / "check.py").string() + "' '" + (dir_ / "vtk" / name).string() +
+                            "' '" + expect + "'";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << "VTK's vtkXMLPolyDataReader disagrees: " << expect;
+  }
   const auto piece = xml.substr(xml.find("<Piece "), xml.find('>', xml.find("<Piece ")) - xml.find("<Piece "));
   EXPECT_EQ(attribute(piece, "NumberOfPoints"), std::to_string(n));
   EXPECT_EQ(attribute(piece, "NumberOfVerts"), std::to_string(n));
