@@ -202,8 +202,8 @@ int cmd_play(const PlayOptions& o) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitBadInput;
   }
-  if (render && h.fluid == stream::FluidStorage::Slice &&
-      (sc.render.slab > h.slice_thickness + 1e-12 || sc.render.whole_box) && sc.render.view == "fig2")
+  if (render && h.fluid == stream::FluidStorage::Slice && sc.render.view == "fig2" &&
+      sc.render.slab > h.slice_thickness + 1e-12 && h.slice_thickness < h.setup_value("box.ly", 0))
     fmt::print(stderr, "warning: the stream stores only the fluid slice |y - {:g}| <= {:g} (output.stream_slice); "
                        "the view shows no particle outside it\n", h.slice_y0, 0.5 * h.slice_thickness);
 

@@ -138,3 +138,17 @@ TEST_F(RunStream, DropFramesCountsWhatItDropsAndKeepsFramesConsecutive) {
   std::snprintf(past, sizeof past, "frame_%06lld.png", static_cast<long long>(frames));
   EXPECT_FALSE(fs::exists(dir_ / "run/frames" / past));
 }
+
+TEST_F(RunStream, TwoRunsWriteTheSameBits) {
+  ASSERT_EQ(cmd_run(options({})), kExitOk);
+  const auto read = [&] {
+    std::ifstream in(dir_ / "run/run.mcs", std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  const std::string first = read();
+  ASSERT_GT(first.size(), 1000u);
+  ASSERT_EQ(cmd_run(options({})), kExitOk);
+  EXPECT_TRUE(first == read()) << "the stream of the same run differs";
+}
