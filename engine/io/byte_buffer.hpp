@@ -68,6 +68,7 @@ class ByteReader {
   }
   void raw(void* out, std::size_t n, const char* what) {
     need(n, what);
+    if (n == 0) return;  // out may be the null data() of an empty vector
     std::memcpy(out, p_ + pos_, n);
     pos_ += n;
   }

@@ -10,7 +10,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <new>
+#include <algorithm>
 
 #include "engine/io/byte_buffer.hpp"
 
@@ -184,15 +184,37 @@ std::vector<std::uint8_t> StateStreamReader::decompress(std::uint64_t off, const
   if (n == ZSTD_CONTENTSIZE_ERROR || n == ZSTD_CONTENTSIZE_UNKNOWN)
     throw StreamError(off, "the zstd frame does not state its content size");
   if (n > kMaxPayload) throw StreamError(off, "the zstd frame claims " + std::to_string(n) + " bytes of content");
-  std::vector<std::uint8_t> out;
-  try {
-    out.resize(n);
-  } catch (const std::bad_alloc&) {
-    throw StreamError(off, "the zstd frame claims " + std::to_string(n) + " bytes of content: out of memory");
+  // The buffer grows with what actually decodes, so a damaged content size does not
+  // make us allocate it; zstd checks the size and the checksum at the frame's end.
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(std::min<unsigned long long>(n, 4 * frame.size() + 65536)));
+  ZSTD_DCtx_reset(dctx_, ZSTD_reset_session_only);
+  ZSTD_inBuffer in{frame.data(), frame.size(), 0};
+  ZSTD_outBuffer ob{out.data(), out.size(), 0};
+  for (;;) {
+    const std::size_t in_before = in.pos, out_before = ob.pos;
+    const std::size_t r = ZSTD_decompressStream(dctx_, &ob, &in);
+    if (ZSTD_isError(r)) {
+      ZSTD_DCtx_reset(dctx_, ZSTD_reset_session_only);
+      throw StreamError(off, std::string("zstd: ") + ZSTD_getErrorName(r));
+    }
+    if (r == 0) break;  // the frame is complete and its checksum matched
+    if (ob.pos == ob.size) {
+      if (out.size() >= n) {
+        if (in.pos > in_before || ob.pos > out_before) continue;  // e.g. the checksum is still to read
+        ZSTD_DCtx_reset(dctx_, ZSTD_reset_session_only);
+        throw StreamError(off, "the zstd frame holds more than the " + std::to_string(n) + " bytes it says");
+      }
+      out.resize(static_cast<std::size_t>(std::min<unsigned long long>(n, 2 * out.size())));
+      ob.dst = out.data();
+      ob.size = out.size();
+    } else if (in.pos == in.size) {
+      ZSTD_DCtx_reset(dctx_, ZSTD_reset_session_only);
+      throw StreamError(off, "the zstd frame is cut off");
+    }
   }
-  const std::size_t r = ZSTD_decompressDCtx(dctx_, out.data(), out.size(), frame.data(), frame.size());
-  if (ZSTD_isError(r)) throw StreamError(off, std::string("zstd: ") + ZSTD_getErrorName(r));
-  if (r != n) throw StreamError(off, "the zstd frame's content is shorter than it says");
+  if (in.pos != in.size) throw StreamError(off, "bytes after the end of the zstd frame");
+  if (ob.pos != n) throw StreamError(off, "the zstd frame's content is shorter than it says");
+  out.resize(ob.pos);
   return out;
 }
 
@@ -210,6 +232,7 @@ bool StateStreamReader::load_index() {
   if (crc(f.data() + 8, 16) != le32(f.data() + 24)) return damaged(foot_off, "footer checksum mismatch");
   const std::uint64_t index_off = le64(f.data() + 8), count = le64(f.data() + 16);
   if (index_off < header_end_ || index_off + 8 > foot_off) return damaged(foot_off, "footer points outside the file");
+  if (count > (foot_off - index_off) / kIndexEntrySize) return damaged(foot_off, "impossible frame count " + std::to_string(count));
   const auto ih = read_bytes(index_off, 8);
   if (le32(ih.data()) != kSkippableIndexMagic) return damaged(index_off, "no index frame where the footer points");
   const std::uint64_t psize = le32(ih.data() + 4);

@@ -131,6 +131,28 @@ TEST_F(Play, PlaybackRendersTheSamePngsAsTheRun) {
   EXPECT_NE(slurp(dir_ / "fig4/frame_000007.png"), slurp(dir_ / "run/frames/frame_000007.png"));
 }
 
+TEST_F(Play, SphPlaybackFromTheStoredSliceRendersTheSamePngs) {
+  // Two beads in an SPH box; the stream keeps the default 4 a slice of the fluid, the
+  // view draws its 2 a slab: the frames are the same bits.
+  std::ofstream(dir_ / "sph.toml") << "name = \"sph\"\n[beads]\ncount = 2\n[fluid]\nmodel = \"sph\"\ndx = 0.5\n"
+                                      "[box]\nlx = 10\nly = 6\nlz = 10\n[field]\nomega_ratio = 0.8\n[time]\nduration = 1.5\n"
+                                      "samples_per_rotation = 20000\n";
+  const Result run = magchain("run sph.toml --out run -q --frames --frame-every 1 --size 200x150 "
+                              "--set render.overlay.speed=false --set render.movie=false");
+  ASSERT_EQ(run.code, 0) << run.err;
+  StateStreamReader r((dir_ / "run/run.mcs").string());
+  EXPECT_EQ(r.header().fluid, FluidStorage::Slice);
+  ASSERT_GT(r.frames(), 10u);
+  ASSERT_EQ(magchain("play run/run.mcs --out replay").code, 0);
+  for (std::size_t k = 0; k < r.frames(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06zu.png", k);
+    const std::string a = slurp(dir_ / "run/frames" / name);
+    ASSERT_FALSE(a.empty()) << name;
+    EXPECT_TRUE(a == slurp(dir_ / "replay" / name)) << name << " differs between the run and its playback";
+  }
+}
+
 TEST_F(Play, SeekByTimeAndRangesPickTheRightFrames) {
   ASSERT_EQ(magchain("run quick --out run -q --no-frames --set time.rotations=0.1").code, 0);
   std::vector<FrameEntry> e;
