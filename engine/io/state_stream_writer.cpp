@@ -7,7 +7,10 @@
 #include <cstring>
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include "engine/io/byte_buffer.hpp"
+#include "engine/io/state_stream_reader.hpp"
 #include "engine/io/stream_record.hpp"
 
 namespace magchain::stream {
@@ -59,14 +62,46 @@ StateStreamWriter::StateStreamWriter(std::string path, StreamHeader header, Stre
   header_.version = kFormatVersion;
   file_ = std::fopen(path_.c_str(), "wb");
   if (!file_) throw std::runtime_error(path_ + ": cannot create the state stream: " + std::strerror(errno));
+  make_context();
+  const auto frame = compress(encode_header(header_));
+  write(frame.data(), frame.size());
+  std::fflush(file_);
+}
+
+void StateStreamWriter::make_context() {
   cctx_ = ZSTD_createCCtx();
   if (!cctx_) throw std::runtime_error("zstd: cannot create a compression context");
   ZSTD_CCtx_setParameter(cctx_, ZSTD_c_compressionLevel, options_.level);
   ZSTD_CCtx_setParameter(cctx_, ZSTD_c_checksumFlag, 1);
   ZSTD_CCtx_setParameter(cctx_, ZSTD_c_contentSizeFlag, 1);
-  const auto frame = compress(encode_header(header_));
-  write(frame.data(), frame.size());
-  std::fflush(file_);
+}
+
+StateStreamWriter StateStreamWriter::append_to(const std::string& path, std::size_t keep, StreamOptions options) {
+  StateStreamWriter w;
+  w.path_ = path;
+  w.options_ = options;
+  {
+    StateStreamReader r(path);
+    if (keep > r.frames())
+      throw std::runtime_error(path + ": cannot continue after frame " + std::to_string(keep) + ": the stream has " +
+                               std::to_string(r.frames()) + " good frames");
+    w.header_ = r.header();
+    w.entries_.assign(r.entries().begin(), r.entries().begin() + static_cast<std::ptrdiff_t>(keep));
+    w.offset_ = keep ? w.entries_.back().offset + w.entries_.back().size : r.header_size();
+  }
+  if (::truncate(path.c_str(), static_cast<off_t>(w.offset_)) != 0)
+    throw std::runtime_error(path + ": cannot cut the state stream: " + std::strerror(errno));
+  w.file_ = std::fopen(path.c_str(), "ab");
+  if (!w.file_) throw std::runtime_error(path + ": cannot append to the state stream: " + std::strerror(errno));
+  w.make_context();
+  return w;
+}
+
+StateStreamWriter::StateStreamWriter(StateStreamWriter&& o) noexcept
+    : path_(std::move(o.path_)), header_(std::move(o.header_)), options_(o.options_), file_(o.file_), cctx_(o.cctx_),
+      offset_(o.offset_), payload_(o.payload_), compressed_(o.compressed_), entries_(std::move(o.entries_)) {
+  o.file_ = nullptr;
+  o.cctx_ = nullptr;
 }
 
 StateStreamWriter::~StateStreamWriter() {

@@ -21,6 +21,12 @@ class StateStreamWriter {
   // Creates (or truncates) path and writes the header. Throws std::runtime_error
   // naming the path when the file cannot be written.
   StateStreamWriter(std::string path, StreamHeader header, StreamOptions options = {});
+  // Continues the stream at path after its first `keep` frames (a resumed run): the
+  // frames after them and the index are cut off, appended frames are numbered from
+  // `keep` on, and close() writes the index of them all. The header stays as it is.
+  // Throws StreamError (a bad stream) or std::runtime_error (keep > frames, I/O).
+  static StateStreamWriter append_to(const std::string& path, std::size_t keep, StreamOptions options = {});
+  StateStreamWriter(StateStreamWriter&& other) noexcept;
   ~StateStreamWriter();  // closes (index and footer) if close() was not called
   StateStreamWriter(const StateStreamWriter&) = delete;
   StateStreamWriter& operator=(const StateStreamWriter&) = delete;
@@ -38,7 +44,9 @@ class StateStreamWriter {
   std::uint64_t compressed_bytes() const { return compressed_; }  // snapshots only
 
  private:
+  StateStreamWriter() = default;
   std::vector<std::uint8_t> compress(const std::vector<std::uint8_t>& payload);
+  void make_context();
   void write(const void* p, std::size_t n);
 
   std::string path_;

@@ -466,3 +466,40 @@ TEST_F(Stream, TheZstdToolDecompressesTheStream) {
   const auto raw = slurp(out);
   EXPECT_EQ(std::string(raw.begin(), raw.begin() + 8), "MAGCHAIN");
 }
+
+TEST_F(Stream, AStreamContinuesAfterItsFirstFrames) {
+  // A resumed run keeps frames 0..2 of a stream (here: closed, or cut inside frame 4)
+  // and appends its own; the result reads as one stream with one index.
+  const std::string p = file("a.mcs");
+  const StreamHeader h = make_header(3, 300, FluidStorage::All);
+  const auto first = write_stream(p, h, 5);
+  std::vector<FrameEntry> e;
+  {
+    StateStreamReader r(p);
+    e = r.entries();
+  }
+  std::mt19937_64 rng(99);
+  std::vector<Snapshot> more;
+  for (int k = 0; k < 2; ++k) more.push_back(make_snapshot(10 + k, 3, 300, rng));
+  for (const bool cut : {false, true}) {
+    const std::string q = file(cut ? "cut.mcs" : "closed.mcs");
+    spit(q, slurp(p), cut ? e[4].offset + 7 : SIZE_MAX);
+    {
+      StateStreamWriter w = StateStreamWriter::append_to(q, 3);
+      for (const auto& s : more) w.append(s);
+    }
+    StateStreamReader r(q);
+    EXPECT_TRUE(r.indexed());
+    EXPECT_TRUE(r.warnings().empty());
+    ASSERT_EQ(r.frames(), 5u);
+    EXPECT_EQ(r.header().scenario, h.scenario);
+    for (std::size_t k = 0; k < 3; ++k) expect_same_beads(r.read(k).snapshot, first[k]);
+    for (std::size_t k = 3; k < 5; ++k) {
+      const StreamFrame f = r.read(k);
+      EXPECT_EQ(f.index, k);
+      expect_same_beads(f.snapshot, more[k - 3]);
+      EXPECT_EQ(f.snapshot.fluid->v, more[k - 3].fluid->v);
+    }
+  }
+  EXPECT_THROW(StateStreamWriter::append_to(p, 6), std::runtime_error);
+}
