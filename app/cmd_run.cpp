@@ -251,7 +251,9 @@ int cmd_run(const RunOptions& o) {
         if (o.checkpoint && oset.checkpoint_every > 0 && stream_frames % oset.checkpoint_every == 0)
           checkpoint = o.checkpoint(sm);
         ++stream_frames;
-        if (stream_out->submit(sm.snapshot(), std::move(checkpoint), o.drop_frames) == StreamPipeline::Result::Failed) {
+        // A frame with a checkpoint is never dropped.
+        const bool may_drop = o.drop_frames && checkpoint.empty();
+        if (stream_out->submit(sm.snapshot(), std::move(checkpoint), may_drop) == StreamPipeline::Result::Failed) {
           stream_failed = true;
           return false;
         }
