@@ -1,5 +1,5 @@
-# The physics library: Eigen and the standard library only. No pixels, no files
-# beyond its own state I/O.
+# The physics library: Eigen, OpenMP, and zstd + zlib for its state stream. No pixels,
+# no files beyond its own state I/O.
 file(GLOB MAGCHAIN_ENGINE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/models/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sph/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
