@@ -15,10 +15,13 @@
 #include "app/frame_pipeline.hpp"
 #include "app/progress.hpp"
 #include "app/run_output.hpp"
+#include "app/run_resume.hpp"
+#include "app/simulation_source.hpp"
 #include "app/stream_pipeline.hpp"
 #include "app/view_overrides.hpp"
 #include "app/scenario_loader.hpp"
 #include "engine/chain_run.hpp"
+#include "engine/checkpoint.hpp"
 #include "engine/io/run_stream_header.hpp"
 #include "engine/param_schema.hpp"
 
@@ -134,16 +137,43 @@ int cmd_run(const RunOptions& o) {
   std::string dir;
   std::string ffmpeg;
   stream::StreamHeader stream_header;
+  // run --resume: the restored chain bookkeeping, and where the outputs continue.
+  ChainProgress chain_progress;
+  std::unique_ptr<SavedState> saved;
+  bool in_place = false;  // continue the stream and series of the interrupted run in its folder
   try {
     std::vector<std::string> overrides = o.overrides;
     for (auto& r : render_overrides(o)) overrides.push_back(std::move(r));
-    sc = load_scenario(resolve_scenario_path(o.scenario), overrides);
+    if (!o.resume.empty()) {
+      if (!o.scenario.empty())
+        throw std::runtime_error("--resume " + o.resume + ": give the saved state or a scenario, not both");
+      SimulationStart start = start_simulation(o.resume, overrides);
+      if (!start.saved)
+        throw std::runtime_error("--resume " + o.resume + ": not a state stream nor a checkpoint file");
+      sc = std::move(start.scenario);
+      sim = std::move(start.sim);
+      chain_progress = std::move(start.progress);
+      saved = std::move(start.saved);
+    } else {
+      sc = load_scenario(resolve_scenario_path(o.scenario), overrides);
+      sim = make_simulation(sc.params);
+    }
     if (sc.render.movie) sc.render.frames = true;
-    sim = make_simulation(sc.params);
-    dir = o.out.empty() ? "out/" + sc.params.name : o.out;
+    namespace fs = std::filesystem;
+    const bool from_stream = saved && saved->kind == SavedState::Stream;
+    const std::string stream_dir = from_stream ? fs::path(saved->path).parent_path().string() : "";
+    if (!o.out.empty()) dir = o.out;
+    else if (from_stream) dir = stream_dir.empty() ? "." : stream_dir;
+    else dir = "out/" + sc.params.name;
     prepare_output(dir);
+    if (from_stream) {
+      std::error_code ec;
+      in_place = fs::equivalent(dir, stream_dir.empty() ? "." : stream_dir, ec) &&
+                 fs::path(saved->path).filename() == "run.mcs";
+    }
     if (sc.render.frames) prepare_frames(dir + "/frames");
-    if (sc.params.output.stream) stream_header = stream::run_stream_header(*sim, sc.effective);
+    if (sc.params.output.stream)
+      stream_header = in_place ? saved->header : stream::run_stream_header(*sim, sc.effective);
   } catch (const ScenarioError& e) {
     for (const auto& m : e.messages()) fmt::print(stderr, "error: {}\n", m);
     return kExitBadInput;
@@ -184,7 +214,7 @@ int cmd_run(const RunOptions& o) {
       fmt::print(stderr, "error: the renderer does not start: {}\n", e.what());
       return kExitFailure;
     }
-    remove_old_frames(dir + "/frames");
+    if (!in_place) remove_old_frames(dir + "/frames");  // resumed in place: the frames go on
     if (!o.quiet)
       fmt::print(stderr, "  frames: {} view, {} x {} px, every {} samples, into {}/frames ({})\n", rset.view,
                  rset.width, rset.height, rset.frame_every, dir, pipeline->context_description());
@@ -196,18 +226,19 @@ int cmd_run(const RunOptions& o) {
   const stream::FluidStorage stored_fluid = stream_header.fluid;
   if (oset.stream) {
     try {
-      stream_out = std::make_unique<StreamPipeline>(dir + "/run.mcs", std::move(stream_header),
-                                                    stream::StreamOptions{oset.stream_level});
+      if (in_place)  // cut after the checkpoint frame, and go on from there
+        stream_out = std::make_unique<StreamPipeline>(dir + "/run.mcs", saved->frames.size(),
+                                                      stream::StreamOptions{oset.stream_level});
+      else
+        stream_out = std::make_unique<StreamPipeline>(dir + "/run.mcs", std::move(stream_header),
+                                                      stream::StreamOptions{oset.stream_level});
     } catch (const std::exception& e) {
       fmt::print(stderr, "error: output.stream: {}\n", e.what());
       return kExitBadInput;
     }
-    if (oset.checkpoint_every > 0 && !o.checkpoint)
-      fmt::print(stderr, "warning: output.checkpoint_every: this build does not write checkpoints yet; "
-                         "the stream has none\n");
     if (!o.quiet)
-      fmt::print(stderr, "  stream: {}/run.mcs, a frame every {} samples, fluid: {}\n", dir, oset.stream_every,
-                 stream::fluid_storage_name(stored_fluid));
+      fmt::print(stderr, "  stream: {}/run.mcs, a frame every {} samples, fluid: {}, a checkpoint every {} frames\n", dir,
+                 oset.stream_every, stream::fluid_storage_name(stored_fluid), oset.checkpoint_every);
   }
 
   g_interrupted = false;
@@ -219,11 +250,18 @@ int cmd_run(const RunOptions& o) {
     std::unique_ptr<SeriesWriter> series;
     std::unique_ptr<BondWriter> bonds;
     std::unique_ptr<FluidSeriesWriter> fluid;
+    // A resumed run has taken this many samples (the checkpoint's own included).
+    const std::int64_t resumed_at_step = sim->state().step;
+    const std::int64_t samples_done = saved ? samples_through(s, resumed_at_step) : 0;
+    if (in_place) {
+      keep_csv_rows(dir + "/series.csv", samples_done);
+      if (!fluid_only) keep_csv_rows(dir + "/bonds.csv", samples_done);
+    }
     if (fluid_only) {
-      fluid = std::make_unique<FluidSeriesWriter>(dir + "/series.csv");
+      fluid = std::make_unique<FluidSeriesWriter>(dir + "/series.csv", in_place);
     } else {
-      series = std::make_unique<SeriesWriter>(dir + "/series.csv");
-      bonds = std::make_unique<BondWriter>(dir + "/bonds.csv", sc.params.beads.count);
+      series = std::make_unique<SeriesWriter>(dir + "/series.csv", in_place);
+      bonds = std::make_unique<BondWriter>(dir + "/bonds.csv", sc.params.beads.count, in_place);
     }
     auto flush = [&] {
       if (series) series->flush();
@@ -231,13 +269,17 @@ int cmd_run(const RunOptions& o) {
       if (fluid) fluid->flush();
     };
     Progress progress(sc.params.name, !o.quiet);
-    std::int64_t rows = 0;
+    std::int64_t rows = samples_done;
     // Frames: every render.frame_every-th sample; the theta(t) history goes with them.
-    std::int64_t sample_index = 0, frame_index = 0, last_frame_step = 0;
+    // A resumed run goes on with the numbering of the samples it had taken.
+    auto taken = [&](std::int64_t every) { return samples_done > 0 ? (samples_done - 1) / every + 1 : 0; };
+    // (PNG frames: numbered on in place; a new folder starts at frame_000000 for ffmpeg.)
+    std::int64_t sample_index = samples_done, frame_index = in_place ? taken(rset.frame_every) : 0,
+                 last_frame_step = sim->state().step;
     auto last_frame_time = std::chrono::steady_clock::now();
     std::vector<std::pair<double, double>> pending;
     bool render_failed = false, stream_failed = false;
-    std::int64_t stream_sample = 0, stream_frames = 0;
+    std::int64_t stream_sample = samples_done, stream_frames = taken(oset.stream_every);
     FrameInfo base_info;
     base_info.omega_c = s.omega_c_eq27;
     base_info.breakup_gap = breakup_threshold(*sim);
@@ -246,10 +288,22 @@ int cmd_run(const RunOptions& o) {
       base_info.box = Vec3(sc.params.box.lx, sc.params.box.ly, sc.params.box.lz);
     }
     const ChainRunResult r = run_chain(*sim, ChainRunOptions{}, [&](const Simulation& sm, const ChainSample& cs) {
+      // The series rows first: a checkpoint frame in the stream implies that the rows up
+      // to it are on disk (flushed before the frame is queued), so a resume can cut
+      // the series back to them.
+      if (fluid) {
+        fluid->write(cs.t, cs.step, *sm.fluid_summary());
+      } else {
+        series->write(cs, sm.stats().substeps);
+        bonds->write(cs);
+      }
+      if (++rows % 64 == 0) flush();
       if (stream_out && stream_sample++ % oset.stream_every == 0) {
         std::vector<std::uint8_t> checkpoint;
-        if (o.checkpoint && oset.checkpoint_every > 0 && stream_frames % oset.checkpoint_every == 0)
-          checkpoint = o.checkpoint(sm);
+        if (oset.checkpoint_every > 0 && stream_frames % oset.checkpoint_every == 0) {
+          checkpoint = o.checkpoint ? o.checkpoint(sm) : save_checkpoint(sm, chain_progress);
+          flush();
+        }
         ++stream_frames;
         // A frame with a checkpoint is never dropped.
         const bool may_drop = o.drop_frames && checkpoint.empty();
@@ -296,21 +350,16 @@ int cmd_run(const RunOptions& o) {
           }
         }
       }
-      if (fluid) {
-        fluid->write(cs.t, cs.step, *sm.fluid_summary());
-      } else {
-        series->write(cs, sm.stats().substeps);
-        bonds->write(cs);
-      }
-      if (++rows % 64 == 0) flush();
       progress.update(static_cast<double>(cs.step) / static_cast<double>(s.steps), cs.step);
       return !g_interrupted.load();
-    });
+    }, &chain_progress);
     flush();
     progress.finish();
     const double wall = progress.elapsed();
     const bool interrupted = g_interrupted.load() && !r.completed;
     auto summary = run_summary(*sim, r, wall, interrupted);
+    if (saved)
+      summary["resumed"] = {{"from", saved->path}, {"at_step", resumed_at_step}, {"in_place", in_place}};
     FramePipelineStats fstats;
     std::string render_error;
     if (pipeline) {
@@ -330,6 +379,10 @@ int cmd_run(const RunOptions& o) {
         sstats = stream_out->finish();
       } catch (const std::exception& e) {
         stream_error = e.what();
+      }
+      if (in_place) {  // the frames kept from before the interruption count too
+        sstats.frames += static_cast<std::int64_t>(saved->frames.size());
+        for (const auto& e : saved->frames) sstats.checkpoints += (e.flags & stream::kHasCheckpoint) ? 1 : 0;
       }
       summary["stream"] = {{"path", dir + "/run.mcs"}, {"frames", sstats.frames}, {"dropped", sstats.dropped},
                            {"checkpoints", sstats.checkpoints}, {"bytes", sstats.file_bytes},

@@ -1,4 +1,4 @@
-// `magchain step SCENARIO|CHECKPOINT [--set k=v]...`: an interactive, scriptable session.
+// `magchain step SCENARIO|CHECKPOINT|STREAM [--set k=v]...`: an interactive, scriptable session.
 // Commands come one per line on standard input; each gets exactly one JSON line on
 // standard output ({"ok":true,...} or {"ok":false,"error":"..."}; the session goes on
 // after an error). Blank lines and lines starting with # get no reply. EOF = quit.

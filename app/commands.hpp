@@ -28,8 +28,12 @@ struct RunOptions : ViewOptions {
   // Drop stream frames and PNG frames that find their queue full instead of waiting
   // (counted and reported); by default the engine waits and nothing is lost.
   bool drop_frames = false;
-  // The checkpoint stored every output.checkpoint_every stream frames (opaque bytes;
-  // unset: no checkpoints). Called on the engine thread between steps.
+  // Continue a run from a state stream (its last checkpoint frame) or a checkpoint file
+  // (magchain step's save); empty: a new run of `scenario`.
+  std::string resume;
+  // Replaces the engine checkpoint (engine/checkpoint.hpp) stored every
+  // output.checkpoint_every stream frames (tests); called on the engine thread between
+  // steps. Unset: the exact checkpoint that run --resume reads.
   std::function<std::vector<std::uint8_t>(const Simulation&)> checkpoint;
 };
 int cmd_run(const RunOptions& options);
@@ -75,7 +79,7 @@ int cmd_sweep(const SweepOptions& options);
 int cmd_keys();
 
 struct StepOptions {
-  std::string source;  // scenario file or name, or a checkpoint file
+  std::string source;  // scenario file or name, a checkpoint file or a state stream
   std::vector<std::string> overrides;
   bool quiet = false;
 };

@@ -25,7 +25,10 @@ int main(int argc, char** argv) {
 
   RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "simulate a scenario; writes DIR/series.csv and DIR/summary.json");
-  run_cmd->add_option("scenario", run.scenario, "scenario file or name in assets/scenarios")->required();
+  run_cmd->add_option("scenario", run.scenario, "scenario file or name in assets/scenarios");
+  run_cmd->add_option("--resume", run.resume,
+                      "continue from a state stream (DIR/run.mcs: its last checkpoint frame, in place) or a "
+                      "checkpoint file (magchain step's save)");
   run_cmd->add_option("--out", run.out, "output folder (default out/<scenario name>)");
   run_cmd->add_option("--set", run.overrides, "override a scenario key: --set key=value")->take_all()->allow_extra_args(false);
   run_cmd->add_flag("--quiet,-q", run.quiet, "no progress on stderr");
@@ -62,7 +65,7 @@ int main(int argc, char** argv) {
 
   StepOptions step;
   auto* step_cmd = app.add_subcommand("step", "interactive, scriptable session: commands on stdin, one JSON reply line each");
-  step_cmd->add_option("source", step.source, "scenario file or name, or a checkpoint file (save PATH)")->required();
+  step_cmd->add_option("source", step.source, "scenario file or name, a checkpoint file (save PATH) or a state stream (its last checkpoint)")->required();
   step_cmd->add_option("--set", step.overrides, "override a scenario key: --set key=value")->take_all()->allow_extra_args(false);
   step_cmd->add_flag("--quiet,-q", step.quiet, "no greeting on stderr");
 
@@ -93,7 +96,13 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitBadInput;
   }
-  if (*run_cmd) return cmd_run(run);
+  if (*run_cmd) {
+    if (run.scenario.empty() == run.resume.empty()) {
+      std::cerr << "error: run: give a SCENARIO, or --resume STREAM|CHECKPOINT\n";
+      return kExitBadInput;
+    }
+    return cmd_run(run);
+  }
   if (*theory_cmd) return cmd_theory(theory);
   if (*sweep_cmd) return cmd_sweep(sweep);
   if (*play_cmd) return cmd_play(play);

@@ -16,9 +16,10 @@ const char* series_header() {
          "breakups,reattachments,substeps";
 }
 
-SeriesWriter::SeriesWriter(const std::string& path) : out_(path, std::ios::trunc) {
+SeriesWriter::SeriesWriter(const std::string& path, bool append)
+    : out_(path, append ? std::ios::app : std::ios::trunc) {
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
-  out_ << series_header() << '\n';
+  if (!append) out_ << series_header() << '\n';
 }
 
 namespace {
@@ -43,9 +44,10 @@ const char* fluid_series_header() {
          "momentum_y,momentum_z";
 }
 
-FluidSeriesWriter::FluidSeriesWriter(const std::string& path) : out_(path, std::ios::trunc) {
+FluidSeriesWriter::FluidSeriesWriter(const std::string& path, bool append)
+    : out_(path, append ? std::ios::app : std::ios::trunc) {
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
-  out_ << fluid_series_header() << '\n';
+  if (!append) out_ << fluid_series_header() << '\n';
 }
 
 void FluidSeriesWriter::write(double t, std::int64_t step, const FluidSummary& f) {
@@ -55,9 +57,10 @@ void FluidSeriesWriter::write(double t, std::int64_t step, const FluidSummary& f
        << '\n';
 }
 
-BondWriter::BondWriter(const std::string& path, int beads)
-    : out_(path, std::ios::trunc), bonds_(std::max(0, beads - 1)) {
+BondWriter::BondWriter(const std::string& path, int beads, bool append)
+    : out_(path, append ? std::ios::app : std::ios::trunc), bonds_(std::max(0, beads - 1)) {
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
+  if (append) return;
   out_ << "t";
   for (int k = 1; k <= bonds_; ++k) out_ << ",lag_" << k;
   for (int k = 1; k <= bonds_; ++k) out_ << ",gap_" << k;

@@ -13,7 +13,8 @@ namespace magchain {
 // series.csv of a fluid-only run (no beads): the state of the fluid per sample.
 class FluidSeriesWriter {
  public:
-  explicit FluidSeriesWriter(const std::string& path);  // throws std::runtime_error
+  // append: continue an existing file (run --resume), without writing the header.
+  explicit FluidSeriesWriter(const std::string& path, bool append = false);  // throws std::runtime_error
   void write(double t, std::int64_t step, const FluidSummary& f);
   void flush() { out_.flush(); }
 
@@ -26,7 +27,7 @@ const char* fluid_series_header();
 // order (bond k joins the k-th and (k+1)-th bead along the chain); empty while broken.
 class BondWriter {
  public:
-  BondWriter(const std::string& path, int beads);  // throws std::runtime_error
+  BondWriter(const std::string& path, int beads, bool append = false);  // throws std::runtime_error
   void write(const ChainSample& s);
   void flush() { out_.flush(); }
 
@@ -37,7 +38,7 @@ class BondWriter {
 
 class SeriesWriter {
  public:
-  explicit SeriesWriter(const std::string& path);  // throws std::runtime_error
+  explicit SeriesWriter(const std::string& path, bool append = false);  // throws std::runtime_error
   void write(const ChainSample& s, std::int64_t substeps);
   void flush() { out_.flush(); }
 

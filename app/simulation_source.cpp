@@ -1,36 +1,92 @@
 #include "app/simulation_source.hpp"
 
+#include <cstring>
+#include <fstream>
+
 #include "app/checkpoint_file.hpp"
 #include "engine/checkpoint.hpp"
+#include "engine/io/state_stream_reader.hpp"
 
 namespace magchain {
 
+namespace {
+
+bool starts_as_stream(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::uint8_t head[4] = {};
+  in.read(reinterpret_cast<char*>(head), 4);
+  std::uint32_t magic = 0;
+  std::memcpy(&magic, head, 4);
+  return in.gcount() == 4 && magic == stream::kZstdMagic;
+}
+
+}  // namespace
+
 bool override_allowed_on_resume(const std::string& kv) {
-  const std::string key = kv.substr(0, kv.find('='));
-  auto trimmed = key;
-  while (!trimmed.empty() && trimmed.back() == ' ') trimmed.pop_back();
-  return trimmed.rfind("render.", 0) == 0 || trimmed == "time.rotations" || trimmed == "time.duration";
+  std::string key = kv.substr(0, kv.find('='));
+  while (!key.empty() && key.back() == ' ') key.pop_back();
+  return key.rfind("render.", 0) == 0 || key == "time.rotations" || key == "time.duration";
+}
+
+bool is_saved_state(const std::string& path) { return is_checkpoint_file(path) || starts_as_stream(path); }
+
+SavedState read_saved_state(const std::string& path) {
+  SavedState s;
+  s.path = path;
+  if (is_checkpoint_file(path)) {
+    CheckpointFile f = read_checkpoint_file(path);
+    s.kind = SavedState::CheckpointFile;
+    s.scenario = std::move(f.scenario);
+    s.blob = std::move(f.blob);
+    return s;
+  }
+  stream::StateStreamReader r(path);
+  s.kind = SavedState::Stream;
+  s.header = r.header();
+  s.scenario = r.header().scenario;
+  s.warnings = r.warnings();
+  const auto& e = r.entries();
+  std::size_t k = e.size();
+  while (k > 0 && !(e[k - 1].flags & stream::kHasCheckpoint)) --k;
+  if (k == 0)
+    throw std::runtime_error(path + ": none of its " + std::to_string(e.size()) +
+                             " frames holds a checkpoint (output.checkpoint_every was 0 when it was written)");
+  try {
+    s.blob = r.read(k - 1).checkpoint;
+  } catch (const stream::StreamError& err) {
+    throw std::runtime_error(path + ": " + err.what());
+  }
+  s.frames.assign(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(k));
+  return s;
 }
 
 SimulationStart start_simulation(const std::string& source, const std::vector<std::string>& overrides) {
   SimulationStart s;
-  if (is_checkpoint_file(source)) {
+  if (is_saved_state(source)) {
     for (const auto& kv : overrides)
       if (!override_allowed_on_resume(kv))
         throw std::runtime_error("--set " + kv.substr(0, kv.find('=')) +
                                  ": cannot be changed when starting from a saved state (" + source +
                                  "); only render.*, time.rotations and time.duration can");
-    CheckpointFile f = read_checkpoint_file(source);
-    s.scenario = parse_scenario(f.scenario, source + " (its scenario)", overrides);
+    SavedState saved;
+    try {
+      saved = read_saved_state(source);
+    } catch (const stream::StreamError& e) {
+      throw std::runtime_error(source + ": " + e.what());
+    }
+    s.scenario = parse_scenario(saved.scenario, source + " (its scenario)", overrides);
     s.sim = make_simulation(s.scenario.params);
     try {
-      restore_checkpoint(*s.sim, f.blob.data(), f.blob.size(), &s.progress);
+      restore_checkpoint(*s.sim, saved.blob.data(), saved.blob.size(), &s.progress);
     } catch (const CheckpointError& e) {
-      // Offsets inside the blob, which starts after the file's header and scenario.
-      throw std::runtime_error(source + ": the saved state (at byte " +
-                               std::to_string(32 + f.scenario.size()) + " of the file): " + e.what());
+      const std::string where = saved.kind == SavedState::Stream
+                                    ? "the checkpoint of stream frame " + std::to_string(saved.frames.size() - 1)
+                                    : "the saved state (from byte " + std::to_string(32 + saved.scenario.size()) +
+                                          " of the file)";
+      throw std::runtime_error(source + ": " + where + ": " + e.what());
     }
-    s.origin = "checkpoint";
+    s.origin = saved.kind == SavedState::Stream ? "stream" : "checkpoint";
+    s.saved = std::make_unique<SavedState>(std::move(saved));
     return s;
   }
   s.scenario = load_scenario(resolve_scenario_path(source), overrides);

@@ -16,6 +16,12 @@ StreamPipeline::StreamPipeline(std::string path, stream::StreamHeader header, st
   thread_ = std::thread([this] { write_loop(); });
 }
 
+StreamPipeline::StreamPipeline(std::string path, std::size_t keep, stream::StreamOptions options,
+                               std::size_t capacity)
+    : path_(path), writer_(stream::StateStreamWriter::append_to(path, keep, options)), jobs_(capacity) {
+  thread_ = std::thread([this] { write_loop(); });
+}
+
 StreamPipeline::~StreamPipeline() {
   try {
     finish();

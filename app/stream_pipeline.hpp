@@ -31,6 +31,9 @@ class StreamPipeline {
   // Creates the stream file and writes its header (throws naming the path).
   StreamPipeline(std::string path, stream::StreamHeader header, stream::StreamOptions options,
                  std::size_t capacity = 8);
+  // Continues the stream at path after its first `keep` frames (run --resume; see
+  // StateStreamWriter::append_to).
+  StreamPipeline(std::string path, std::size_t keep, stream::StreamOptions options, std::size_t capacity = 8);
   ~StreamPipeline();
   StreamPipeline(const StreamPipeline&) = delete;
   StreamPipeline& operator=(const StreamPipeline&) = delete;

@@ -112,7 +112,7 @@ struct OutputParams {
   double stream_quantum_x = 0.0;    // > 0: lossy fluid positions, rounded to this [a]
   double stream_quantum_v = 0.0;    // > 0: lossy fluid velocities, rounded to this
   int stream_level = 1;             // zstd level
-  int checkpoint_every = 0;         // stream frames between checkpoint blobs; 0 = none
+  int checkpoint_every = 10;        // stream frames between checkpoint blobs (run --resume); 0 = none
 };
 
 struct UnitsParams {  // optional physical inputs (paper Sec. V)

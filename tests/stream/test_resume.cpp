@@ -1,0 +1,238 @@
+// Exact resume of `magchain run` from its state stream, through real child processes:
+// a run killed with SIGKILL mid-run leaves a stream that plays back to its last whole
+// frame; `run --resume DIR/run.mcs` continues it in place from its last checkpoint
+// frame, and the finished folder holds the same stream, series and bonds, byte for
+// byte, as a run that was never interrupted (field phase, breakups and the summary
+// included). Also: resuming a stream that was stopped by Ctrl-C, from a checkpoint file
+// of `magchain step`, and refusals (no checkpoint in the stream, physics overrides).
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/io/state_stream_reader.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int run_shell(const std::string& cmd) {
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+class Resume : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("magchain_resume_" + std::to_string(::getpid()) + "_" +
+                                        testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // magchain ARGS in dir_, stderr to dir_/err.txt; the exit code.
+  int magchain(const std::string& args) {
+    return run_shell("cd '" + dir_.string() + "' && '" MAGCHAIN_BIN "' " + args + " >/dev/null 2>'" +
+                     (dir_ / "err.txt").string() + "'");
+  }
+  std::string err() const { return slurp(dir_ / "err.txt"); }
+
+  fs::path dir_;
+};
+
+// The run of these tests: the quick chain (breaks and re-attaches) for 40 rotations,
+// about 280 000 steps and 4 000 stream frames, a checkpoint every 25 frames.
+const char* const kRun = "quick --no-frames -q --set time.rotations=40 --set output.checkpoint_every=25";
+
+json summary_without_timing(const fs::path& p) {
+  json j = json::parse(slurp(p));
+  for (const char* k : {"wall_seconds", "steps_per_second", "resumed"}) j.erase(k);
+  if (j.contains("stream")) {
+    j["stream"].erase("engine_wait_seconds");
+    j["stream"].erase("path");  // another folder
+  }
+  return j;
+}
+
+}  // namespace
+
+TEST_F(Resume, AKilledRunResumesFromItsStreamToTheSameBits) {
+  ASSERT_EQ(magchain(std::string("run ") + kRun + " --out ref"), 0) << err();
+  const std::uintmax_t full = fs::file_size(dir_ / "ref" / "run.mcs");
+
+  // The same run in a child process, killed with SIGKILL once its stream is about a
+  // third written.
+  std::vector<std::string> args = {MAGCHAIN_BIN, "run", "quick", "--no-frames", "-q", "--set", "time.rotations=40",
+                                   "--set", "output.checkpoint_every=25", "--out", (dir_ / "victim").string()};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, MAGCHAIN_BIN, &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  const fs::path victim = dir_ / "victim" / "run.mcs";
+  const auto t0 = std::chrono::steady_clock::now();
+  std::error_code ec;
+  auto size_now = [&] {
+    const std::uintmax_t n = fs::file_size(victim, ec);
+    return ec ? std::uintmax_t{0} : n;
+  };
+  while (size_now() < full / 3 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the run ended before it was killed";
+  const std::uintmax_t cut = fs::file_size(victim);
+  ASSERT_LT(cut, full);
+
+  // The cut stream plays back to its last whole frame: no index, every frame intact.
+  std::size_t frames = 0;
+  {
+    magchain::stream::StateStreamReader r(victim.string());
+    EXPECT_FALSE(r.indexed());
+    frames = r.frames();
+    ASSERT_GT(frames, 25u) << "no checkpoint frame yet";
+    for (std::size_t k = 0; k < frames; ++k) EXPECT_NO_THROW(r.read(k)) << "frame " << k;
+    magchain::stream::StateStreamReader ref((dir_ / "ref" / "run.mcs").string());
+    ASSERT_GT(ref.frames(), frames);
+    EXPECT_EQ(r.read(frames - 1).snapshot.beads.x, ref.read(frames - 1).snapshot.beads.x);
+  }
+  EXPECT_EQ(magchain("play victim/run.mcs --info"), 0) << err();
+
+  // Resume in place: the folder ends as the uninterrupted run's, byte for byte.
+  ASSERT_EQ(magchain("run --resume victim/run.mcs -q --no-frames"), 0) << err();
+  EXPECT_TRUE(slurp(dir_ / "victim" / "run.mcs") == slurp(dir_ / "ref" / "run.mcs")) << "the streams differ";
+  EXPECT_EQ(slurp(dir_ / "victim" / "series.csv"), slurp(dir_ / "ref" / "series.csv"));
+  EXPECT_EQ(slurp(dir_ / "victim" / "bonds.csv"), slurp(dir_ / "ref" / "bonds.csv"));
+  const json a = summary_without_timing(dir_ / "ref" / "summary.json");
+  const json b = summary_without_timing(dir_ / "victim" / "summary.json");
+  EXPECT_TRUE(a == b) << json::diff(a, b).dump();
+  EXPECT_GT(a["breakups"].get<int>(), 10);
+  const json resumed = json::parse(slurp(dir_ / "victim" / "summary.json"))["resumed"];
+  EXPECT_TRUE(resumed["in_place"].get<bool>());
+  EXPECT_GT(resumed["at_step"].get<int>(), 0);
+}
+
+TEST_F(Resume, AnSphRunCutMidFrameResumesToTheSameBits) {
+  // Two beads in an SPH box (1 728 particles, dipole forces, repulsion, lubrication,
+  // neighbour-list rebuilds and reorderings along the way). The interrupted run is
+  // its finished folder with the stream cut in the middle of a frame, as a crash
+  // leaves it; resumed in place, stream, series and bonds come out the same bytes.
+  std::ofstream(dir_ / "pair.toml") << R"(name = "pair"
+[beads]
+count = 3
+layout = "positions"
+positions = [[-2.1, 0, 0], [0, 0.03, 0], [2.1, 0, -0.02]]
+[fluid]
+model = "sph"
+dx = 0.5
+threads = 2
+reorder_every = 2
+[box]
+lx = 8
+ly = 6
+lz = 6
+[field]
+omega = 0.05
+[time]
+duration = 12.5
+samples_per_rotation = 400
+[output]
+checkpoint_every = 3
+stream_fluid = "all"
+)";
+  ASSERT_EQ(magchain("run pair.toml --out ref -q"), 0) << err();
+  magchain::stream::StateStreamReader ref((dir_ / "ref" / "run.mcs").string());
+  ASSERT_GE(ref.frames(), 12u);
+  fs::create_directories(dir_ / "cut");
+  for (const char* f : {"series.csv", "bonds.csv", "scenario.toml"}) fs::copy_file(dir_ / "ref" / f, dir_ / "cut" / f);
+  const auto& e = ref.entries()[10];
+  const std::string bytes = slurp(dir_ / "ref" / "run.mcs");
+  std::ofstream(dir_ / "cut" / "run.mcs", std::ios::binary) << bytes.substr(0, e.offset + e.size / 2);
+  ASSERT_EQ(magchain("run --resume cut/run.mcs -q"), 0) << err();
+  EXPECT_TRUE(slurp(dir_ / "cut" / "run.mcs") == bytes) << "the streams differ";
+  EXPECT_EQ(slurp(dir_ / "cut" / "series.csv"), slurp(dir_ / "ref" / "series.csv"));
+  EXPECT_EQ(slurp(dir_ / "cut" / "bonds.csv"), slurp(dir_ / "ref" / "bonds.csv"));
+  const json resumed = json::parse(slurp(dir_ / "cut" / "summary.json"))["resumed"];
+  EXPECT_EQ(resumed["at_step"], ref.entries()[9].step) << "the last checkpoint frame before the cut (every 3rd)";
+}
+
+TEST_F(Resume, FromACheckpointFileOfAStepSessionIntoANewFolder) {
+  // A step session saves at step 5007 (after a frequency change at 5000), then steps on
+  // to the end of the run. run --resume of the saved file into a new folder carries the
+  // run to its end at the new frequency: its last stream frame is the session's state.
+  auto session = [&](const std::string& script) {
+    std::ofstream(dir_ / "script.txt") << script;
+    EXPECT_EQ(run_shell("cd '" + dir_.string() + "' && '" MAGCHAIN_BIN "' step quick -q <script.txt >replies.txt"), 0);
+    std::vector<json> replies;
+    std::istringstream in(slurp(dir_ / "replies.txt"));
+    std::string line;
+    while (std::getline(in, line)) replies.push_back(json::parse(line));
+    return replies;
+  };
+  const std::int64_t total = session("status\n").at(0)["run_steps"];
+  const auto replies = session("step 5000\nset omega_ratio 1.9\nstep 7\nsave s.ckpt\nstep " +
+                               std::to_string(total - 5007) + "\nframe\n");
+  ASSERT_EQ(replies.size(), 6u);
+  ASSERT_TRUE(replies[3]["ok"].get<bool>()) << replies[3];
+  const json& end = replies[5];
+  ASSERT_EQ(end["step"], total);
+
+  ASSERT_EQ(magchain("run --resume s.ckpt --out r -q --no-frames"), 0) << err();
+  magchain::stream::StateStreamReader r((dir_ / "r" / "run.mcs").string());
+  ASSERT_TRUE(r.indexed());
+  ASSERT_GT(r.frames(), 0u);
+  EXPECT_GT(r.entries().front().step, 5007) << "the new stream starts after the checkpoint";
+  const auto last = r.read(r.frames() - 1).snapshot;
+  EXPECT_EQ(last.step, total);
+  EXPECT_EQ(last.t, end["t"].get<double>());
+  EXPECT_EQ(last.field_phase, end["field_phase"].get<double>());
+  EXPECT_EQ(last.omega, end["omega"].get<double>());
+  ASSERT_EQ(last.beads.size(), end["beads"]["x"].size());
+  for (std::size_t i = 0; i < last.beads.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(last.beads.x[i][k], end["beads"]["x"][i][k].get<double>()) << "bead " << i;
+      EXPECT_EQ(last.beads.v[i][k], end["beads"]["v"][i][k].get<double>()) << "bead " << i;
+    }
+  const json sum = json::parse(slurp(dir_ / "r" / "summary.json"));
+  EXPECT_EQ(sum["resumed"]["at_step"], 5007);
+  EXPECT_FALSE(sum["resumed"]["in_place"].get<bool>());
+}
+
+TEST_F(Resume, AStreamWithoutCheckpointsOrWithPhysicsOverridesIsRefused) {
+  ASSERT_EQ(magchain("run quick --no-frames -q --set output.checkpoint_every=0 --out a"), 0) << err();
+  EXPECT_EQ(magchain("run --resume a/run.mcs -q"), 2);
+  EXPECT_NE(err().find("holds a checkpoint"), std::string::npos) << err();
+  ASSERT_EQ(magchain("run quick --no-frames -q --out b"), 0) << err();
+  EXPECT_EQ(magchain("run --resume b/run.mcs -q --set magnetic.F0=2"), 2);
+  EXPECT_NE(err().find("magnetic.F0: cannot be changed"), std::string::npos) << err();
+  EXPECT_EQ(magchain("run quick --resume b/run.mcs -q"), 2);
+  EXPECT_EQ(magchain("run --resume no-such-file -q"), 2);
+}
