@@ -1,5 +1,5 @@
-// `run`'s stream in process (cmd_run with RunOptions): the checkpoint hook is called
-// every output.checkpoint_every stream frames and its bytes are stored in those frames;
+// `run`'s stream in process (cmd_run with RunOptions): the checkpoint (the engine's, or
+// a test hook's) is stored every output.checkpoint_every stream frames;
 // output.stream_every thins the frames; --drop-frames counts what it drops and keeps
 // the frame files consecutive; the output.* keys are checked strictly.
 #include <gtest/gtest.h>
@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/scenario_loader.hpp"
+#include "engine/checkpoint.hpp"
 #include "engine/io/state_stream_reader.hpp"
 #include "engine/simulation.hpp"
 
@@ -81,8 +83,28 @@ TEST_F(RunStream, TheCheckpointHookIsStoredEveryCheckpointEveryFrames) {
   EXPECT_EQ(summary()["stream"]["checkpoints"].get<std::size_t>(), (r.frames() + 2) / 3);
 }
 
-TEST_F(RunStream, WithoutAHookThereAreNoCheckpoints) {
-  ASSERT_EQ(cmd_run(options({"output.checkpoint_every=1"})), kExitOk);
+TEST_F(RunStream, WithoutAHookTheFramesCarryTheEngineCheckpoint) {
+  // Every second frame holds an exact checkpoint (engine/checkpoint.hpp) of the state it
+  // shows: restored into a fresh simulation, it has that frame's step, time and beads.
+  ASSERT_EQ(cmd_run(options({"output.checkpoint_every=2"})), kExitOk);
+  stream::StateStreamReader r((dir_ / "run/run.mcs").string());
+  ASSERT_GT(r.frames(), 4u);
+  for (std::size_t k = 0; k < r.frames(); ++k) {
+    EXPECT_EQ(r.entries()[k].flags != 0, k % 2 == 0) << k;
+    if (k % 2 != 0) continue;
+    const stream::StreamFrame f = r.read(k);
+    const Scenario sc = parse_scenario(r.header().scenario, "stream");
+    auto sim = make_simulation(sc.params);
+    ASSERT_NO_THROW(restore_checkpoint(*sim, f.checkpoint.data(), f.checkpoint.size())) << k;
+    EXPECT_EQ(sim->state().step, f.snapshot.step);
+    EXPECT_EQ(sim->state().t, f.snapshot.t);
+    EXPECT_EQ(sim->state().field_phase, f.snapshot.field_phase);
+    EXPECT_EQ(sim->state().beads.x, f.snapshot.beads.x);
+  }
+}
+
+TEST_F(RunStream, OutputCheckpointEveryZeroStoresNone) {
+  ASSERT_EQ(cmd_run(options({"output.checkpoint_every=0"})), kExitOk);
   stream::StateStreamReader r((dir_ / "run/run.mcs").string());
   for (const auto& e : r.entries()) EXPECT_EQ(e.flags, 0u);
 }
