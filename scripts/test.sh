@@ -25,10 +25,10 @@ if [ "${MAGCHAIN_SKIP_TSAN:-0}" != 1 ]; then
   echo "== the pipeline tests with ThreadSanitizer =="
   cmake -S . -B build-tsan -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGCHAIN_TSAN=ON \
     -DMAGCHAIN_BENCH=OFF >/dev/null
-  # Only what the pipeline tests need: the program (the CLI and render-run tests start
-  # it) and three test programs.
+  # Only what the pipeline tests need: the program (the CLI, render-run and resume tests
+  # start it) and four test programs.
   cmake --build build-tsan -j "$(nproc)" --target magchain magchain_pipeline_tests magchain_render_tests \
-    magchain_cli_tests
+    magchain_cli_tests magchain_stream_tests
   # LP_NUM_THREADS=0: llvmpipe rasterizes on the calling (render) thread. Its own worker
   # threads synchronise through futexes inside libOSMesa, which ThreadSanitizer cannot
   # see (false reports of races on Mesa's mutexes); images are the same bits either way.
@@ -36,5 +36,5 @@ if [ "${MAGCHAIN_SKIP_TSAN:-0}" != 1 ]; then
   # instrumented either.
   LP_NUM_THREADS=0 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
     ctest --test-dir build-tsan --output-on-failure -j "$(nproc)" \
-    -R "^(EngineSession|RenderWorker|FramePipeline|RenderRun|MovingChain|Overlay|StepCli)\."
+    -R "^(EngineSession|RenderWorker|FramePipeline|RenderRun|MovingChain|Overlay|StepCli|RunStream|Resume)\.|^Stream\.AStreamIsReadWhileItIsWritten$"
 fi

@@ -153,7 +153,7 @@ positions = [[-2.1, 0, 0], [0, 0.03, 0], [2.1, 0, -0.02]]
 [fluid]
 model = "sph"
 dx = 0.5
-threads = 2
+threads = 1  # (ThreadSanitizer: OpenMP's runtime is not instrumented)
 reorder_every = 2
 [box]
 lx = 8
