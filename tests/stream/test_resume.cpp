@@ -3,8 +3,10 @@
 // frame; `run --resume DIR/run.mcs` continues it in place from its last checkpoint
 // frame, and the finished folder holds the same stream, series and bonds, byte for
 // byte, as a run that was never interrupted (field phase, breakups and the summary
-// included). Also: resuming a stream that was stopped by Ctrl-C, from a checkpoint file
-// of `magchain step`, and refusals (no checkpoint in the stream, physics overrides).
+// included); the same for an SPH run whose stream was cut in the middle of a frame.
+// Also: resuming from a checkpoint file of `magchain step` into a new folder, a step
+// session started from a stream, and refusals (no checkpoint in the stream, physics
+// overrides, a scenario and --resume together, a missing file).
 #include <gtest/gtest.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -224,6 +226,29 @@ TEST_F(Resume, FromACheckpointFileOfAStepSessionIntoANewFolder) {
   const json sum = json::parse(slurp(dir_ / "r" / "summary.json"));
   EXPECT_EQ(sum["resumed"]["at_step"], 5007);
   EXPECT_FALSE(sum["resumed"]["in_place"].get<bool>());
+}
+
+TEST_F(Resume, AStepSessionStartsFromTheStreamsLastCheckpoint) {
+  ASSERT_EQ(magchain("run quick --no-frames -q --set output.checkpoint_every=7 --out a"), 0) << err();
+  magchain::stream::StateStreamReader r((dir_ / "a" / "run.mcs").string());
+  std::size_t last = 0;
+  for (std::size_t k = 0; k < r.frames(); ++k)
+    if (r.entries()[k].flags & magchain::stream::kHasCheckpoint) last = k;
+  ASSERT_GT(last, 0u);
+  const auto frame = r.read(last).snapshot;
+  std::ofstream(dir_ / "script.txt") << "status\nframe\n";
+  ASSERT_EQ(run_shell("cd '" + dir_.string() + "' && '" MAGCHAIN_BIN "' step a/run.mcs -q <script.txt >replies.txt"), 0);
+  std::istringstream in(slurp(dir_ / "replies.txt"));
+  std::string status_line, frame_line;
+  std::getline(in, status_line);
+  std::getline(in, frame_line);
+  const json st = json::parse(status_line), f = json::parse(frame_line);
+  EXPECT_EQ(st["started_from"], "stream");
+  EXPECT_EQ(st["step"], frame.step);
+  EXPECT_EQ(f["t"].get<double>(), frame.t);
+  EXPECT_EQ(f["field_phase"].get<double>(), frame.field_phase);
+  for (std::size_t i = 0; i < frame.beads.size(); ++i)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(f["beads"]["x"][i][k].get<double>(), frame.beads.x[i][k]);
 }
 
 TEST_F(Resume, AStreamWithoutCheckpointsOrWithPhysicsOverridesIsRefused) {
