@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "app/commands.hpp"
+#include "app/engine_session.hpp"
 #include "app/frame_pipeline.hpp"
 #include "app/progress.hpp"
 #include "app/run_output.hpp"
@@ -287,7 +288,9 @@ int cmd_run(const RunOptions& o) {
       base_info.particle_spacing = sc.params.fluid.dx;
       base_info.box = Vec3(sc.params.box.lx, sc.params.box.ly, sc.params.box.lz);
     }
-    const ChainRunResult r = run_chain(*sim, ChainRunOptions{}, [&](const Simulation& sm, const ChainSample& cs) {
+    // At every sample, on the engine thread: series rows, stream frames (with the exact
+    // checkpoint every output.checkpoint_every frames), PNG frames, progress.
+    auto on_sample = [&](const Simulation& sm, const ChainSample& cs, const ChainProgress& chain_now) {
       // The series rows first: a checkpoint frame in the stream implies that the rows up
       // to it are on disk (flushed before the frame is queued), so a resume can cut
       // the series back to them.
@@ -301,7 +304,7 @@ int cmd_run(const RunOptions& o) {
       if (stream_out && stream_sample++ % oset.stream_every == 0) {
         std::vector<std::uint8_t> checkpoint;
         if (oset.checkpoint_every > 0 && stream_frames % oset.checkpoint_every == 0) {
-          checkpoint = o.checkpoint ? o.checkpoint(sm) : save_checkpoint(sm, chain_progress);
+          checkpoint = o.checkpoint ? o.checkpoint(sm) : save_checkpoint(sm, chain_now);
           flush();
         }
         ++stream_frames;
@@ -352,7 +355,21 @@ int cmd_run(const RunOptions& o) {
       }
       progress.update(static_cast<double>(cs.step) / static_cast<double>(s.steps), cs.step);
       return !g_interrupted.load();
-    }, &chain_progress);
+    };
+    // The engine thread (app/engine_session) owns the simulation until the run ends;
+    // this thread waits for it.
+    const std::int64_t total_steps = s.steps;
+    SessionReply reply;
+    {
+      EngineSession engine(std::move(sim), std::move(chain_progress), on_sample);
+      reply = engine.call(session::Step{std::max<std::int64_t>(0, total_steps - resumed_at_step)});
+      EngineSession::End end = engine.finish();
+      sim = std::move(end.sim);
+      chain_progress = std::move(end.progress);
+    }
+    if (!reply.ok && reply.failure.empty()) throw std::runtime_error(reply.error);  // e.g. a write failed
+    const ChainRunResult r = chain_run_result(*sim, ChainRunOptions{}, chain_progress,
+                                              sim->state().step >= total_steps, reply.failure);
     flush();
     progress.finish();
     const double wall = progress.elapsed();

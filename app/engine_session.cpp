@@ -33,6 +33,20 @@ EngineSession::EngineSession(std::unique_ptr<Simulation> sim, ChainProgress prog
   thread_ = std::thread([this] { loop(); });
 }
 
+EngineSession::End EngineSession::finish() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (!quitting_) {
+      Item item{session::Quit{}, {}};
+      queue_.push_back(std::move(item));
+      quitting_ = true;
+    }
+  }
+  cv_.notify_one();
+  if (thread_.joinable()) thread_.join();
+  return End{std::move(sim_), std::move(progress_)};
+}
+
 EngineSession::~EngineSession() {
   {
     std::lock_guard<std::mutex> lock(m_);
@@ -72,8 +86,10 @@ void EngineSession::loop() {
     observe_current(true);
     if (on_sample_) {
       const SimState& s = sim_->state();
-      on_sample_(*sim_, ChainSample{s.t, s.step, s.field_phase, geometry_, progress_.tracker.breakups(),
-                                    progress_.tracker.reattachments()});
+      on_sample_(*sim_,
+                 ChainSample{s.t, s.step, s.field_phase, geometry_, progress_.tracker.breakups(),
+                             progress_.tracker.reattachments()},
+                 progress_);
     }
   } else {
     geometry_ = analyze_chain(sim_->state().beads.x, sim_->state().beads.radius, sim_->state().field_phase,
@@ -143,6 +159,7 @@ void EngineSession::advance(SessionReply& r, Done done) {
     } catch (const SimulationError& e) {
       failed_ = true;
       failure_ = e.what();
+      r.failure = failure_;
       r.ok = false;
       r.error = std::string("the run failed: ") + e.what();
       return;
@@ -154,7 +171,7 @@ void EngineSession::advance(SessionReply& r, Done done) {
       const SimState& s = sim_->state();
       const ChainSample cs{s.t, s.step, s.field_phase, geometry_, progress_.tracker.breakups(),
                            progress_.tracker.reattachments()};
-      if (!on_sample_(*sim_, cs)) {
+      if (!on_sample_(*sim_, cs, progress_)) {
         r.interrupted = true;
         return;
       }

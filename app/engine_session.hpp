@@ -69,6 +69,7 @@ struct SessionStatus {
 struct SessionReply {
   bool ok = true;
   std::string error;
+  std::string failure;             // a blow-up: the SimulationError's own text
   bool interrupted = false;        // stop() or the sample hook ended a step/run-to early
   std::int64_t steps_taken = 0;
   SessionStatus status;            // after the command
@@ -82,7 +83,8 @@ struct SessionReply {
 
 class EngineSession {
  public:
-  using SampleHook = std::function<bool(const Simulation&, const ChainSample&)>;
+  // At every sample step, on the engine thread, with the chain bookkeeping so far.
+  using SampleHook = std::function<bool(const Simulation&, const ChainSample&, const ChainProgress&)>;
 
   // progress: the chain bookkeeping of a restored checkpoint (default: a fresh start,
   // whose initial state is observed as the first sample).
@@ -95,6 +97,14 @@ class EngineSession {
   // Queues a command; the future gets its reply. After Quit, commands are refused.
   std::future<SessionReply> submit(SessionCommand command);
   SessionReply call(SessionCommand command) { return submit(std::move(command)).get(); }
+  // Quits after the queued commands, joins the engine thread and hands back the
+  // simulation and its chain bookkeeping (for a run's summary). The session is over.
+  struct End {
+    std::unique_ptr<Simulation> sim;
+    ChainProgress progress;
+  };
+  End finish();
+
   // Interrupts the command being run at the next step boundary (safe from any thread;
   // async-signal-safe: one atomic store). Cleared when the next command starts.
   void stop() { stop_.store(true); }

@@ -35,8 +35,8 @@ ChainGeometry observe_chain(const Simulation& sim, const ChainRunOptions& opt,
 
 ChainRunResult run_chain(Simulation& sim, const ChainRunOptions& opt,
                          const SampleCallback& on_sample, ChainProgress* resumed) {
-  ChainRunResult r;
-  r.threshold = breakup_threshold(sim);
+  bool completed = false;
+  std::string error;
   ChainProgress fresh;
   ChainProgress& progress = resumed ? *resumed : fresh;
   const BreakupTracker& tracker = progress.tracker;
@@ -59,10 +59,20 @@ ChainRunResult run_chain(Simulation& sim, const ChainRunOptions& opt,
       go = observe(is_sample_step(sim));
       if (opt.stop_at_breakup && tracker.broke()) break;
     }
-    r.completed = sim.state().step >= total || (opt.stop_at_breakup && tracker.broke());
+    completed = sim.state().step >= total || (opt.stop_at_breakup && tracker.broke());
   } catch (const SimulationError& e) {
-    r.error = e.what();
+    error = e.what();
   }
+  return chain_run_result(sim, opt, progress, completed, std::move(error));
+}
+
+ChainRunResult chain_run_result(const Simulation& sim, const ChainRunOptions& opt, const ChainProgress& progress,
+                                bool completed, std::string error) {
+  ChainRunResult r;
+  r.threshold = breakup_threshold(sim);
+  r.completed = completed;
+  r.error = std::move(error);
+  const BreakupTracker& tracker = progress.tracker;
   r.steps = sim.state().step;
   r.t = sim.state().t;
   r.broke = tracker.broke();

@@ -74,6 +74,11 @@ ChainRunResult run_chain(Simulation& sim, const ChainRunOptions& options,
                          const SampleCallback& on_sample = nullptr,
                          ChainProgress* progress = nullptr);
 
+// The result of a chain run that has reached the simulation's current state with this
+// bookkeeping (what run_chain returns; also for runs stepped by an engine session).
+ChainRunResult chain_run_result(const Simulation& sim, const ChainRunOptions& options,
+                                const ChainProgress& progress, bool completed, std::string error);
+
 // Surface gap at which a bond counts as broken for this run.
 double breakup_threshold(const Simulation& sim);
 

@@ -169,7 +169,8 @@ TEST(EngineSession, TheSampleHookRunsOnTheEngineThreadAtEverySample) {
   const Params p = scenes::paper_chain(5, 1.6, 0.2);
   std::vector<std::int64_t> steps;
   std::thread::id hook_thread;
-  EngineSession s(make_simulation(p), {}, [&](const Simulation& sim, const ChainSample& cs) {
+  EngineSession s(make_simulation(p), {}, [&](const Simulation& sim, const ChainSample& cs, const ChainProgress& progress) {
+    EXPECT_TRUE(progress.started);
     hook_thread = std::this_thread::get_id();
     EXPECT_EQ(cs.step, sim.state().step);
     steps.push_back(cs.step);
