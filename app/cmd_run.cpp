@@ -148,9 +148,11 @@ int cmd_run(const RunOptions& o) {
     if (!o.resume.empty()) {
       if (!o.scenario.empty())
         throw std::runtime_error("--resume " + o.resume + ": give the saved state or a scenario, not both");
-      SimulationStart start = start_simulation(o.resume, overrides);
-      if (!start.saved)
+      if (!std::filesystem::is_regular_file(o.resume))
+        throw std::runtime_error("--resume " + o.resume + ": no such file (or not a regular file)");
+      if (!is_saved_state(o.resume))
         throw std::runtime_error("--resume " + o.resume + ": not a state stream nor a checkpoint file");
+      SimulationStart start = start_simulation(o.resume, overrides);
       sc = std::move(start.scenario);
       sim = std::move(start.sim);
       chain_progress = std::move(start.progress);

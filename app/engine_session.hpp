@@ -7,8 +7,9 @@
 // step/run-to between two steps (Ctrl-C).
 //
 // A sample hook (optional) runs on the engine thread at every sample step, as
-// run_chain's callback does, so `run` can drive its series, frames and stream writer
-// through the same thread; returning false stops the current command.
+// run_chain's callback does: `run` drives its series, frames and stream writer (and
+// takes its checkpoints) from it; returning false stops the current command. finish()
+// hands the simulation back when the session is over.
 //
 // Stepping through a session gives the same bits as stepping the Simulation directly:
 // the session only adds observation, which reads the state.
