@@ -22,6 +22,7 @@
 #include "app/engine_session.hpp"
 #include "app/render_worker.hpp"
 #include "app/simulation_source.hpp"
+#include "app/view_overrides.hpp"
 #include "engine/param_schema.hpp"
 
 namespace magchain {
@@ -98,15 +99,6 @@ bool parse_real(const std::string& s, double& v) {
 }
 
 json vec3(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-std::string toml_string(const std::string& s) {
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') q += '\\';
-    q += c;
-  }
-  return q + "\"";
-}
 
 class StepSession {
  public:

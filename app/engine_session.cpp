@@ -47,18 +47,8 @@ EngineSession::End EngineSession::finish() {
   return End{std::move(sim_), std::move(progress_)};
 }
 
-EngineSession::~EngineSession() {
-  {
-    std::lock_guard<std::mutex> lock(m_);
-    if (!quitting_) {
-      Item item{session::Quit{}, {}};
-      queue_.push_back(std::move(item));
-      quitting_ = true;
-    }
-  }
-  cv_.notify_one();
-  if (thread_.joinable()) thread_.join();
-}
+// Quits the engine thread if finish() has not (the simulation goes with the session).
+EngineSession::~EngineSession() { (void)finish(); }
 
 std::future<SessionReply> EngineSession::submit(SessionCommand command) {
   Item item{std::move(command), {}};
