@@ -30,7 +30,7 @@ struct FluidParams {
   double sound_speed = 2.0;      // cs = sqrt(gamma p0 / rho0)
   double gamma = 7.0;            // exponent of the equation of state
   double background_pressure = 0.0;  // pb
-  double skin = 0.3;             // neighbour-list skin, in units of dx
+  double skin = 0.1;             // neighbour-list skin, in units of dx (README: bench_sph_chain)
   int reorder_every = 10;        // reorder particles every this many list rebuilds
   int threads = 0;               // OpenMP threads; 0 = all cores
   double dt_acoustic = 0.25;     // dt <= dt_acoustic h / cs
