@@ -130,6 +130,11 @@ std::vector<ParamSpec> make_schema() {
   t.push_back(real("fluid.no_slip_beta_max", "",
                    "SPH no-slip: cap of the extrapolation factor 1 + d_c/d_f (Bian et al. 2012)",
                    1, false, 10, [](Params& p) -> double& { return p.fluid.no_slip_beta_max; }));
+  t.push_back(text("fluid.bead_particles",
+                   "SPH bead particles: the lattice sites inside the sphere, or concentric "
+                   "shells at radii a - (k - 1/2) dx",
+                   {"lattice", "shells"},
+                   [](Params& p) -> std::string& { return p.fluid.bead_particles; }));
   t.push_back(text("fluid.dynamics", "bead dynamics of the stokes model",
                    {"overdamped", "inertial"},
                    [](Params& p) -> std::string& { return p.fluid.dynamics; }));

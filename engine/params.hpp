@@ -37,6 +37,9 @@ struct FluidParams {
   double dt_viscous = 0.125;     // dt <= dt_viscous rho0 h^2 / eta0 (the authors' rule)
   double dt_force = 0.25;        // dt <= dt_force sqrt(h / |g|max), g the body force
   double no_slip_beta_max = 1.5; // cap of the no-slip extrapolation factor (Bian et al. 2012)
+  // Particles of a bead: "lattice" (the lattice sites inside the sphere) or "shells"
+  // (concentric shells at radii a - (k - 1/2) dx, as the authors' code, SPEC 1.6).
+  std::string bead_particles = "lattice";
 };
 
 struct BoxParams {  // periodic box [0, Lx) x [0, Ly) x [0, Lz) (sph)

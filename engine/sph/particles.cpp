@@ -13,7 +13,7 @@ void Particles::resize(std::size_t n) {
 namespace {
 template <class T>
 void apply(std::vector<T>& v, const std::vector<std::int32_t>& order, std::vector<T>& tmp) {
-  tmp.resize(v.size());
+  tmp.resize(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = v[order[k]];
   v.swap(tmp);
 }

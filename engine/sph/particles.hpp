@@ -21,7 +21,8 @@ struct Particles {
 
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n);
-  // Reorders every array: new particle k is old particle order[k].
+  // Reorders every array: new particle k is old particle order[k] (order may be shorter:
+  // the particles it leaves out are removed).
   void permute(const std::vector<std::int32_t>& order);
 };
 

@@ -1,6 +1,7 @@
 #include "engine/sph/rigid_beads.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -17,17 +18,61 @@ Quat rotate(const Quat& q, const Vec3& omega, double dt) {
   return (Quat(Eigen::AngleAxisd(angle, omega / omega.norm())) * q).normalized();
 }
 
+namespace {
+
+// Points spread evenly over a sphere of radius r about the origin (a Fibonacci spiral):
+// count = round(4 pi r^2 / dx^2), one particle per dx^2 of shell surface, at least one.
+std::vector<Vec3> shell_points(double r, double dx) {
+  const int count = std::max(1, static_cast<int>(std::lround(4 * M_PI * r * r / (dx * dx))));
+  std::vector<Vec3> pts;
+  pts.reserve(static_cast<std::size_t>(count));
+  const double golden = M_PI * (3 - std::sqrt(5.0));
+  for (int m = 0; m < count; ++m) {
+    const double z = count == 1 ? 0.0 : 1 - (2.0 * m + 1) / count;
+    const double rho = std::sqrt(std::max(0.0, 1 - z * z));
+    const double phi = golden * m;
+    pts.emplace_back(r * rho * std::cos(phi), r * rho * std::sin(phi), r * z);
+  }
+  return pts;
+}
+
+// Replaces the lattice particles inside each sphere by shells of particles at radii
+// a - (k - 1/2) dx, k = 1, 2, ... (SPEC 1.6: the authors' construction, 119 per bead at
+// dx = a/3 there, 110 here with one particle per dx^2 of shell). The fluid particles keep
+// their order; the shells follow, bead by bead, and the ids are renumbered (creation
+// order).
+void replace_by_shells(Particles& p, const PeriodicBox& box, const Vec3s& centres, double radius,
+                       double dx) {
+  std::vector<std::int32_t> keep;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.bead[i] < 0) keep.push_back(static_cast<std::int32_t>(i));
+  p.permute(keep);
+  for (std::size_t b = 0; b < centres.size(); ++b)
+    for (double r = radius - 0.5 * dx; r > 0; r -= dx)
+      for (const Vec3& s : shell_points(r, dx)) {
+        const Vec3 x = centres[b] + s;
+        p.x.push_back(box.wrap(x.x(), 0));
+        p.y.push_back(box.wrap(x.y(), 1));
+        p.z.push_back(box.wrap(x.z(), 2));
+        for (auto* v : {&p.vx, &p.vy, &p.vz, &p.ax, &p.ay, &p.az, &p.d, &p.p, &p.bx, &p.by, &p.bz})
+          v->push_back(0.0);
+        p.bead.push_back(static_cast<std::int32_t>(b));
+        p.id.push_back(0);
+      }
+  for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = static_cast<std::int32_t>(i);
+}
+
+}  // namespace
+
 std::vector<RigidBead> make_rigid_beads(Particles& p, const PeriodicBox& box, const Vec3s& centres,
-                                        double radius, double particle_mass) {
+                                        double radius, double particle_mass, BeadParticles kind,
+                                        double dx) {
   std::vector<RigidBead> beads(centres.size());
-  const std::size_t n = p.size();
+  // The lattice particles strictly inside each sphere, in particle (creation) order.
   for (std::size_t b = 0; b < centres.size(); ++b) {
-    RigidBead& B = beads[b];
-    B.radius = radius;
     const Vec3 X = centres[b];
-    // The particles strictly inside the sphere, in particle (creation) order.
-    Vec3 sum = Vec3::Zero();
-    for (std::size_t i = 0; i < n; ++i) {
+    bool any = false;
+    for (std::size_t i = 0; i < p.size(); ++i) {
       const Vec3 r(PeriodicBox::image(p.x[i] - X.x(), box.L[0], box.inv[0]),
                    PeriodicBox::image(p.y[i] - X.y(), box.L[1], box.inv[1]),
                    PeriodicBox::image(p.z[i] - X.z(), box.L[2], box.inv[2]));
@@ -36,11 +81,26 @@ std::vector<RigidBead> make_rigid_beads(Particles& p, const PeriodicBox& box, co
         throw std::invalid_argument("beads " + std::to_string(p.bead[i]) + " and " +
                                     std::to_string(b) + " overlap");
       p.bead[i] = static_cast<std::int32_t>(b);
-      B.members.push_back(static_cast<std::int32_t>(i));
-      sum += r;
+      any = true;
     }
-    if (B.members.empty())
+    if (!any)
       throw std::invalid_argument("bead " + std::to_string(b) + " holds no lattice particle");
+  }
+  if (kind == BeadParticles::Shells) replace_by_shells(p, box, centres, radius, dx);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.bead[i] >= 0) beads[p.bead[i]].members.push_back(static_cast<std::int32_t>(i));
+
+  for (std::size_t b = 0; b < centres.size(); ++b) {
+    RigidBead& B = beads[b];
+    B.radius = radius;
+    const Vec3 X = centres[b];
+    auto offset = [&](std::int32_t i) {
+      return Vec3(PeriodicBox::image(p.x[i] - X.x(), box.L[0], box.inv[0]),
+                  PeriodicBox::image(p.y[i] - X.y(), box.L[1], box.inv[1]),
+                  PeriodicBox::image(p.z[i] - X.z(), box.L[2], box.inv[2]));
+    };
+    Vec3 sum = Vec3::Zero();
+    for (std::int32_t i : B.members) sum += offset(i);
     const double count = static_cast<double>(B.members.size());
     const Vec3 com_offset = sum / count;  // com - X
     B.com = X + com_offset;
@@ -48,10 +108,7 @@ std::vector<RigidBead> make_rigid_beads(Particles& p, const PeriodicBox& box, co
     B.mass = count * particle_mass;
     Mat3 I = Mat3::Zero();
     for (std::int32_t i : B.members) {
-      const Vec3 r(PeriodicBox::image(p.x[i] - X.x(), box.L[0], box.inv[0]),
-                   PeriodicBox::image(p.y[i] - X.y(), box.L[1], box.inv[1]),
-                   PeriodicBox::image(p.z[i] - X.z(), box.L[2], box.inv[2]));
-      const Vec3 rb = r - com_offset;  // body frame = world frame at t = 0
+      const Vec3 rb = offset(i) - com_offset;  // body frame = world frame at t = 0
       p.bx[i] = rb.x();
       p.by[i] = rb.y();
       p.bz[i] = rb.z();

@@ -1,7 +1,9 @@
 // Rigid beads made of frozen SPH particles (paper Sec. III A, SPEC 1.2).
 //
 // Construction: the lattice particles inside each bead's sphere (|x - X| < a) become
-// that bead's particles (about 120 at dx = a/3). Mass and inertia come from those
+// that bead's particles (about 120 at dx = a/3), or (fluid.bead_particles = "shells")
+// they are replaced by concentric shells at radii a - (k - 1/2) dx, the authors'
+// construction (SPEC 1.6). Mass and inertia come from those
 // particles (each of mass rho0 dx^3), as the issue asks: M = n m, the inertia tensor
 // about their centre of mass. The authors' code (SPEC 1.6) instead snaps bead centres
 // to lattice sites and uses M = rho0 4/3 pi a^3, I = 0.4 M a^2; we keep the sphere
@@ -51,11 +53,17 @@ struct RigidBead {
   void update_omega();  // Omega from L and the current orientation
 };
 
+enum class BeadParticles { Lattice, Shells };
+
 // Turns the particles inside each sphere (centres `centres`, radius a) into bead
-// particles and builds the rigid beads. Throws std::invalid_argument when a sphere
-// holds no particle or two spheres claim the same particle.
+// particles (Lattice), or replaces them by concentric shells of particles at radii
+// a - (k - 1/2) dx (Shells: the particle count changes), and builds the rigid beads.
+// Throws std::invalid_argument when a sphere holds no lattice particle or two spheres
+// claim the same particle.
 std::vector<RigidBead> make_rigid_beads(Particles& p, const PeriodicBox& box, const Vec3s& centres,
-                                        double radius, double particle_mass);
+                                        double radius, double particle_mass,
+                                        BeadParticles kind = BeadParticles::Lattice,
+                                        double dx = 0);
 
 // Refreshes each bead's member indices after a reordering of the particles.
 void index_bead_members(const Particles& p, std::vector<RigidBead>& beads);

@@ -6,6 +6,7 @@
 // sanitizer pass.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -77,6 +78,52 @@ TEST(SphBeads, TheLatticeParticlesInsideEachSphereBecomeTheBead) {
   EXPECT_EQ(sim->snapshot().fluid->x.size(), q.size() - inside);
 }
 
+
+// fluid.bead_particles = "shells" (the authors' construction, SPEC 1.6): the lattice sites
+// inside the sphere leave, shells at radii a - (k - 1/2) dx with one particle per dx^2
+// take their place (79 + 28 + 3 = 110 at dx = a/3), and the fluid outside is untouched.
+TEST(SphBeads, ShellBeadsReplaceTheLatticeSitesInsideTheSphere) {
+  const Vec3 c(0.1, -0.05, 0.02), L(6, 6, 6);
+  const double dx = 1.0 / 3.0;
+  Params p = scenes::sph_beads(6, 6, 6, dx, 1.0, {c});
+  p.fluid.bead_particles = "shells";
+  auto sim = make_simulation(p);
+  const SphModel& m = as_sph(*sim);
+  const auto& q = m.particles();
+  const Vec3 X = c + Vec3(3, 3, 3);
+  std::size_t fluid = 0, shell[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const double r = image(pos(q, i) - X, L).norm();
+    if (q.bead[i] < 0) {
+      EXPECT_GE(r, 1.0) << i;  // no fluid particle left inside the sphere
+      ++fluid;
+      continue;
+    }
+    const double k = (1.0 - r) / dx + 0.5;  // shell number 1, 2, 3
+    const long ki = std::lround(k);
+    ASSERT_NEAR(k, static_cast<double>(ki), 1e-9) << "particle " << i << " at r = " << r;
+    ASSERT_TRUE(ki >= 1 && ki <= 3) << ki;
+    ++shell[ki - 1];
+  }
+  EXPECT_EQ(shell[0], 79u);  // round(4 pi (5/6)^2 * 9)
+  EXPECT_EQ(shell[1], 28u);  // round(4 pi (1/2)^2 * 9)
+  EXPECT_EQ(shell[2], 3u);   // round(4 pi (1/6)^2 * 9)
+  const auto& B = m.beads().at(0);
+  EXPECT_EQ(B.members.size(), 110u);
+  EXPECT_DOUBLE_EQ(B.mass, 110 * m.particle_mass());
+  EXPECT_LT((B.centre() - X).norm(), 1e-12);
+  // The lattice sites inside the sphere are gone: 18^3 sites minus those inside.
+  std::size_t inside = 0;
+  for (int i = 0; i < 18; ++i)
+    for (int j = 0; j < 18; ++j)
+      for (int k = 0; k < 18; ++k)
+        if (image(Vec3((i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx) - X, L).norm() < 1.0) ++inside;
+  EXPECT_EQ(fluid, 18u * 18 * 18 - inside);
+  // The ids are renumbered 0 .. n-1 (creation order; the model has since reordered them).
+  std::vector<std::int32_t> ids(q.id);
+  std::sort(ids.begin(), ids.end());
+  for (std::size_t i = 0; i < ids.size(); ++i) ASSERT_EQ(ids[i], static_cast<std::int32_t>(i));
+}
 TEST(SphBeads, OverlappingOrEmptyBeadsAreRefused) {
   Params p = scenes::sph_beads(8, 6, 6, 1.0 / 3.0, 1.0, {Vec3(-0.5, 0, 0), Vec3(0.5, 0, 0)});
   try {
