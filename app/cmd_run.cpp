@@ -142,6 +142,7 @@ int cmd_run(const RunOptions& o) {
   ChainProgress chain_progress;
   std::unique_ptr<SavedState> saved;
   bool in_place = false;  // continue the stream and series of the interrupted run in its folder
+  std::string history_csv;  // resumed from a stream: the series beside it (the theta(t) plot)
   try {
     std::vector<std::string> overrides = o.overrides;
     for (auto& r : render_overrides(o)) overrides.push_back(std::move(r));
@@ -165,6 +166,7 @@ int cmd_run(const RunOptions& o) {
     namespace fs = std::filesystem;
     const bool from_stream = saved && saved->kind == SavedState::Stream;
     const std::string stream_dir = from_stream ? fs::path(saved->path).parent_path().string() : "";
+    if (from_stream) history_csv = (stream_dir.empty() ? std::string(".") : stream_dir) + "/series.csv";
     if (!o.out.empty()) dir = o.out;
     else if (from_stream) dir = stream_dir.empty() ? "." : stream_dir;
     else dir = "out/" + sc.params.name;
@@ -281,6 +283,15 @@ int cmd_run(const RunOptions& o) {
                  last_frame_step = sim->state().step;
     auto last_frame_time = std::chrono::steady_clock::now();
     std::vector<std::pair<double, double>> pending;
+    // A resumed run's first frame plots the samples before the checkpoint too, read back
+    // from the interrupted run's series (cut to them above when in place).
+    if (pipeline && !fluid_only && samples_done > 0) {
+      if (!history_csv.empty()) pending = read_theta_history(history_csv, samples_done);
+      if (pending.empty() && !o.quiet)
+        fmt::print(stderr, "  note: no series.csv with the {} samples before the checkpoint{}{}: the "
+                   "theta(t) plot starts at the resume point\n",
+                   samples_done, history_csv.empty() ? "" : " at ", history_csv);
+    }
     bool render_failed = false, stream_failed = false;
     std::int64_t stream_sample = samples_done, stream_frames = taken(oset.stream_every);
     FrameInfo base_info;

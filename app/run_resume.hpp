@@ -1,9 +1,12 @@
 // What `run --resume` needs besides the restored simulation (app/simulation_source):
 // how many samples a run had taken at a step, and cutting the CSV outputs of the
-// interrupted run back to the rows up to the checkpoint, so they continue in place.
+// interrupted run back to the rows up to the checkpoint, so they continue in place;
+// the theta(t) samples of the overlay's plot from the series before the checkpoint.
 #pragma once
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "engine/simulation.hpp"
 
@@ -17,5 +20,12 @@ std::int64_t samples_through(const RunSetup& setup, std::int64_t step);
 // last line after a crash goes). Throws std::runtime_error naming the file when it
 // has fewer rows.
 void keep_csv_rows(const std::string& path, std::int64_t rows);
+
+// The (t, central_angle) columns of the first `rows` rows of a series.csv (an empty field
+// is NaN): the samples a resumed run's overlay plots before its own, so that its theta(t)
+// plot shows the whole run as the uninterrupted run's does. Empty when the file is
+// missing, lacks those columns, has fewer rows or a field that is not a number.
+std::vector<std::pair<double, double>> read_theta_history(const std::string& path,
+                                                          std::int64_t rows);
 
 }  // namespace magchain

@@ -4,17 +4,17 @@ target_link_libraries(bench_stokes PRIVATE magchain_engine benchmark::benchmark 
 
 add_executable(bench_sph_throughput bench_sph_throughput.cpp)
 target_compile_definitions(bench_sph_throughput PRIVATE MAGCHAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(bench_sph_throughput PRIVATE magchain_engine fmt::fmt nlohmann_json::nlohmann_json magchain_warnings)
+target_link_libraries(bench_sph_throughput PRIVATE magchain_engine fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11 magchain_warnings)
 
 add_executable(sph_validation sph_validation.cpp)
-target_link_libraries(sph_validation PRIVATE magchain_engine fmt::fmt magchain_warnings)
+target_link_libraries(sph_validation PRIVATE magchain_engine fmt::fmt CLI11::CLI11 magchain_warnings)
 
 add_executable(bench_render bench_render.cpp)
 target_compile_definitions(bench_render PRIVATE MAGCHAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(bench_render PRIVATE magchain_app magchain_render fmt::fmt magchain_warnings)
+target_link_libraries(bench_render PRIVATE magchain_app magchain_render fmt::fmt CLI11::CLI11 magchain_warnings)
 
 add_executable(bench_sph_chain bench_sph_chain.cpp)
-target_link_libraries(bench_sph_chain PRIVATE magchain_engine fmt::fmt magchain_warnings)
+target_link_libraries(bench_sph_chain PRIVATE magchain_engine fmt::fmt CLI11::CLI11 magchain_warnings)
 
 add_executable(bench_stream bench_stream.cpp)
-target_link_libraries(bench_stream PRIVATE magchain_engine fmt::fmt magchain_warnings)
+target_link_libraries(bench_stream PRIVATE magchain_engine fmt::fmt CLI11::CLI11 magchain_warnings)

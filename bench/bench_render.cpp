@@ -10,6 +10,7 @@
 #include <fmt/core.h>
 #include <string>
 
+#include "bench/bench_cli.hpp"
 #include "app/frame_pipeline.hpp"
 #include "app/scenario_loader.hpp"
 #include "engine/chain_run.hpp"
@@ -83,8 +84,9 @@ EngineRun run_engine(Simulation& sim, std::int64_t steps, std::int64_t every, co
 
 int main(int argc, char** argv) {
   int reps = 10;
-  for (int i = 1; i + 1 < argc; ++i)
-    if (!std::strcmp(argv[i], "--reps")) reps = std::max(1, std::atoi(argv[i + 1]));
+  CLI::App app{"Render benchmark: frame times of the Fig. 2 and Fig. 4 views"};
+  app.add_option("--reps", reps, "frames timed per case")->check(bench::kCount);
+  if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
 
   RenderSettings hd;  // 1280 x 720, fig2, overlay on
   {

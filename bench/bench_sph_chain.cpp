@@ -1,32 +1,27 @@
 // SPH chain benchmark (issue 4): the N = 7 chain at 1.6 w_c (Eq. 27) with the paper's
 // Sec. IV parameters in a 32 x 16 x 32 box at dx = a/2 (131 k particles), dt from the
-// paper's rule (0.25 h/cs). Times --steps steps after 10 warm-up steps and prints
-// particle-steps per second, the wall time of one field rotation extrapolated from the
-// measured step rate, what the authors' code would need at its measured 130 k
-// particle-steps/s (SPEC 1.6), and where the time goes (phases of SphModel::timings()).
-//   ./build/bench/bench_sph_chain [--steps 300] [--threads 1,2] [--box 32,16,32] [--dx 0.5]
-//                                 [--skin S (in dx; default: the model's)]
+// paper's rule (0.25 h/cs). Times --steps steps after 10 warm-up steps (or, with
+// --rotation, one whole field rotation) and prints particle-steps per second, the wall
+// time of one field rotation (measured, or extrapolated from the measured step rate),
+// what the authors' code would need at its measured 130 k particle-steps/s (SPEC 1.6),
+// and where the time goes (phases of SphModel::timings()).
+//   ./build/bench/bench_sph_chain [--steps 1500 | --rotation] [--threads 1,2]
+//                                 [--box 32,16,32] [--dx 0.5] [--skin S (in dx)]
 #include <fmt/core.h>
 
 #include <chrono>
 #include <cmath>
-#include <sstream>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "bench/bench_cli.hpp"
 #include "engine/models/sph_model.hpp"
 #include "tests/support/sph_scenes.hpp"
 
 using namespace magchain;
 
 namespace {
-
-std::vector<double> parse_list(const std::string& s) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');) v.push_back(std::stod(item));
-  return v;
-}
 
 Params chain_case(const std::vector<double>& box, double dx, int threads) {
   return scenes::sph_chain(box[0], box[1], box[2], dx, threads);
@@ -35,27 +30,38 @@ Params chain_case(const std::vector<double>& box, double dx, int threads) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int steps = 300;
-  std::vector<double> threads = {1, 2}, box = {32, 16, 32};
+  int steps = 1500;
+  bool rotation_only = false;
+  std::vector<int> threads = {1, 2};
+  std::vector<double> box = {32, 16, 32};
   double dx = 0.5, skin = -1;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--steps") steps = std::stoi(v);
-    else if (a == "--threads") threads = parse_list(v);
-    else if (a == "--box") box = parse_list(v);
-    else if (a == "--dx") dx = std::stod(v);
-    else if (a == "--skin") skin = std::stod(v);
-    else {
-      fmt::print(stderr, "unknown option {}\n", a);
+  CLI::App app{"SPH chain benchmark: the N = 7 chain at 1.6 w_c (issue 4)"};
+  app.add_option("--steps", steps, "timed steps after 10 warm-up steps")->check(bench::kCount);
+  app.add_flag("--rotation", rotation_only, "time one whole field rotation instead of --steps");
+  app.add_option("--threads", threads, "thread counts, comma-separated")
+      ->delimiter(',')
+      ->check(bench::kCount);
+  app.add_option("--box", box, "box Lx,Ly,Lz in bead radii")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(bench::kLength);
+  app.add_option("--dx", dx, "lattice spacing in bead radii")->check(bench::kLength);
+  app.add_option("--skin", skin, "neighbour-list skin in dx (default: the model's)")
+      ->check(bench::kNonNegative);
+  if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
+  for (int th : threads) {
+    Params p = chain_case(box, dx, th);
+    if (skin >= 0) p.fluid.skin = skin;
+    std::unique_ptr<Simulation> sim;
+    try {
+      sim = make_simulation(p);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "bench_sph_chain: {}\n", e.what());
       return 2;
     }
-  }
-  for (double th : threads) {
-    Params p = chain_case(box, dx, static_cast<int>(th));
-    if (skin >= 0) p.fluid.skin = skin;
-    auto sim = make_simulation(p);
     auto& m = dynamic_cast<SphModel&>(*sim);
     const std::int64_t per_rotation = sim->setup().steps;
+    if (rotation_only) steps = static_cast<int>(per_rotation);
     const auto n = static_cast<double>(m.particles().size());
     for (int k = 0; k < 10; ++k) sim->step();
     const SphModel::Timings t0 = m.timings();
@@ -71,8 +77,9 @@ int main(int argc, char** argv) {
                box[0], box[1], box[2], dx, n, m.beads().size(), m.beads()[0].members.size(),
                m.no_slip_row_count(), sim->setup().dt, per_rotation, p.fluid.skin,
                m.list_builds() - builds0);
-    fmt::print("  {} threads: {:.1f} steps/s, {:.3f} M particle-steps/s; one rotation: {:.0f} s ({:.1f} min, extrapolated from {} steps)\n",
-               th, rate, rate * n / 1e6, rotation, rotation / 60, steps);
+    fmt::print("  {} threads: {:.1f} steps/s, {:.3f} M particle-steps/s; one rotation: {:.0f} s ({:.1f} min, {} {} steps)\n",
+               th, rate, rate * n / 1e6, rotation, rotation / 60,
+               rotation_only ? "measured over its" : "extrapolated from", steps);
     const double authors = static_cast<double>(per_rotation) * n / 130e3;
     fmt::print("  the authors' code at 130 k particle-steps/s: {:.0f} s ({:.1f} h); ratio {:.1f}\n",
                authors, authors / 3600, authors / rotation);

@@ -8,7 +8,8 @@
 // correctness guard: max|u| against exp(-3 nu k^2 t) (must agree within 1 %). Then runs the
 // same case in PySPH (bench/pysph_tgv.py, TVF scheme, QuinticSpline h = dx, --openmp) and
 // prints the ratio.
-//   ./build/bench/bench_sph_throughput [--nx 31,46,64,100] [--threads 1,2] [--no-pysph]
+//   ./build/bench/bench_sph_throughput [--nx 31,46,64,100] [--threads 1,2] [--steps 20]
+//                                      [--skin S] [--no-pysph]
 #include <fmt/core.h>
 #include <sys/resource.h>
 
@@ -18,23 +19,16 @@
 #include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench/bench_cli.hpp"
 #include "engine/models/sph_model.hpp"
 #include "tests/support/sph_scenes.hpp"
 
 using namespace magchain;
 
 namespace {
-
-std::vector<int> parse_list(const std::string& s) {
-  std::vector<int> v;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');) v.push_back(std::stoi(item));
-  return v;
-}
 
 double peak_rss_bytes() {
   std::ifstream in("/proc/self/status");
@@ -122,20 +116,21 @@ double pysph_seconds(int nx, int threads, int steps, double* umax) {
 
 int main(int argc, char** argv) {
   std::vector<int> nxs = {31, 46, 64, 100}, threads = {1, 2};
-  bool pysph = true;
+  bool no_pysph = false;
   int timed = 20;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--nx" && i + 1 < argc) nxs = parse_list(argv[++i]);
-    else if (a == "--threads" && i + 1 < argc) threads = parse_list(argv[++i]);
-    else if (a == "--steps" && i + 1 < argc) timed = std::stoi(argv[++i]);
-    else if (a == "--no-pysph") pysph = false;
-    else if (a == "--skin" && i + 1 < argc) g_skin = std::stod(argv[++i]);
-    else {
-      fmt::print(stderr, "usage: {} [--nx 31,46,64,100] [--threads 1,2] [--steps 20] [--skin S] [--no-pysph]\n", argv[0]);
-      return 2;
-    }
-  }
+  CLI::App app{"SPH throughput on the peers' case: 3D Taylor-Green in a periodic unit cube"};
+  app.add_option("--nx", nxs, "lattice particles across the cube, comma-separated")
+      ->delimiter(',')
+      ->check(CLI::Range(9, 1000));
+  app.add_option("--threads", threads, "thread counts, comma-separated")
+      ->delimiter(',')
+      ->check(bench::kCount);
+  app.add_option("--steps", timed, "timed steps (after 5 warm-up steps)")->check(bench::kCount);
+  app.add_option("--skin", g_skin, "neighbour-list skin in dx (default: the model's)")
+      ->check(bench::kNonNegative);
+  app.add_flag("--no-pysph", no_pysph, "skip the PySPH comparison");
+  if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
+  const bool pysph = !no_pysph;
   fmt::print("magchain SPH, 3D Taylor-Green in a periodic unit cube, c0 = 10, nu = 0.01, h = dx, "
              "cut-off 3 dx, dt = 0.25 dx/(c0+U), 5 warm-up + {} timed steps\n", timed);
   fmt::print("{:>4} {:>9} {:>3} {:>10} {:>12} {:>12} {:>8} {:>6} {:>10}\n", "nx", "particles",

@@ -13,10 +13,10 @@
 
 #include <chrono>
 #include <filesystem>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench/bench_cli.hpp"
 #include "engine/io/run_stream_header.hpp"
 #include "engine/io/state_stream_reader.hpp"
 #include "engine/io/state_stream_writer.hpp"
@@ -28,13 +28,6 @@ using namespace magchain::stream;
 
 namespace {
 
-std::vector<double> parse_list(const std::string& s) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');) v.push_back(std::stod(item));
-  return v;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -43,22 +36,25 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 int main(int argc, char** argv) {
   int warmup = 20, frames = 8, every = 5, reps = 3;
-  std::vector<double> levels = {1, 3}, box = {32, 16, 32};
+  std::vector<int> levels = {1, 3};
+  std::vector<double> box = {32, 16, 32};
   std::string dir = std::filesystem::temp_directory_path().string();
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--warmup") warmup = std::stoi(v);
-    else if (a == "--frames") frames = std::stoi(v);
-    else if (a == "--every") every = std::stoi(v);
-    else if (a == "--reps") reps = std::stoi(v);
-    else if (a == "--levels") levels = parse_list(v);
-    else if (a == "--box") box = parse_list(v);
-    else if (a == "--dir") dir = v;
-    else {
-      fmt::print(stderr, "unknown option {}\n", a);
-      return 2;
-    }
-  }
+  CLI::App app{"State-stream benchmark: frame size, compression ratio, write and decode rates"};
+  app.add_option("--warmup", warmup, "steps before the first snapshot")
+      ->check(bench::kNonNegative);
+  app.add_option("--frames", frames, "snapshots")->check(bench::kCount);
+  app.add_option("--every", every, "steps between snapshots")->check(bench::kCount);
+  app.add_option("--reps", reps, "repetitions of each timing")->check(bench::kCount);
+  app.add_option("--levels", levels, "zstd levels, comma-separated")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 19));
+  app.add_option("--box", box, "box Lx,Ly,Lz in bead radii")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(bench::kLength);
+  app.add_option("--dir", dir, "folder for the temporary stream files")
+      ->check(CLI::ExistingDirectory);
+  if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   Params p = scenes::sph_chain(box[0], box[1], box[2], 0.5, 0);
   auto sim = make_simulation(p);
   const auto t0 = std::chrono::steady_clock::now();
@@ -86,7 +82,7 @@ int main(int argc, char** argv) {
              "ratio", "write MB/s", "frames/s", "decode fr/s");
   const std::string path = dir + "/bench_stream_" + std::to_string(::getpid()) + ".mcs";
   for (const Mode& m : modes) {
-    for (double level : levels) {
+    for (int level : levels) {
       // The header of this storage choice (the model's static data are the same).
       StreamHeader h = run_stream_header(*sim, "(bench)");
       h.fluid = std::string(m.fluid) == "all" ? FluidStorage::All : FluidStorage::Slice;
@@ -97,7 +93,7 @@ int main(int argc, char** argv) {
       double write_s = 0, payload = 0, compressed = 0;
       std::uint64_t stored = 0;
       for (int r = 0; r < reps; ++r) {
-        StateStreamWriter w(path, h, StreamOptions{static_cast<int>(level)});
+        StateStreamWriter w(path, h, StreamOptions{level});
         const auto c0 = std::chrono::steady_clock::now();
         for (const auto& s : snaps) w.append(s);
         w.close();

@@ -8,10 +8,10 @@
 
 #include <chrono>
 #include <cmath>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench/bench_cli.hpp"
 #include "engine/models/sph_model.hpp"
 #include "tests/support/sph_scenes.hpp"
 
@@ -47,23 +47,14 @@ double error(double dx, double ratio, bool tg, std::size_t* particles) {
 
 int main(int argc, char** argv) {
   std::vector<double> dxs = {0.5, 1.0 / 3.0, 0.25}, ratios = {1.0, 1.5};
-  auto list = [](const char* text) {
-    std::vector<double> v;
-    std::stringstream ss(text);
-    for (std::string s; std::getline(ss, s, ',');) v.push_back(std::stod(s));
-    return v;
-  };
-  for (int a = 1; a < argc; ++a) {
-    const std::string opt = argv[a];
-    if (a + 1 < argc && opt == "--dx") {
-      dxs = list(argv[++a]);
-    } else if (a + 1 < argc && opt == "--h-over-dx") {
-      ratios = list(argv[++a]);
-    } else {
-      fmt::print(stderr, "usage: {} [--dx 0.5,0.3333333333333333,0.25] [--h-over-dx 1,1.5]\n", argv[0]);
-      return opt == "--help" ? 0 : 2;
-    }
-  }
+  CLI::App app{"Viscous SPH flows against their analytic solutions: errors against dx"};
+  app.add_option("--dx", dxs, "lattice spacings, comma-separated")
+      ->delimiter(',')
+      ->check(CLI::Range(0.05, 2.0));
+  app.add_option("--h-over-dx", ratios, "kernel h / dx, comma-separated")
+      ->delimiter(',')
+      ->check(CLI::Range(0.5, 4.0));
+  if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   fmt::print("{:>8} {:>5} {:>16} {:>16} {:>9}\n", "dx", "h/dx", "Kolmogorov err", "TaylorGreen err",
              "seconds");
   for (double ratio : ratios)

@@ -4,6 +4,7 @@
 // frame, and the finished folder holds the same stream, series and bonds, byte for
 // byte, as a run that was never interrupted (field phase, breakups and the summary
 // included); the same for an SPH run whose stream was cut in the middle of a frame.
+// A resumed run's PNG frames are the uninterrupted run's (the theta(t) plot included).
 // Also: resuming from a checkpoint file of `magchain step` into a new folder, a step
 // session started from a stream, and refusals (no checkpoint in the stream, physics
 // overrides, a scenario and --resume together, a missing file).
@@ -15,6 +16,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -184,6 +186,41 @@ stream_fluid = "all"
   EXPECT_EQ(slurp(dir_ / "cut" / "bonds.csv"), slurp(dir_ / "ref" / "bonds.csv"));
   const json resumed = json::parse(slurp(dir_ / "cut" / "summary.json"))["resumed"];
   EXPECT_EQ(resumed["at_step"], ref.entries()[9].step) << "the last checkpoint frame before the cut (every 3rd)";
+}
+
+TEST_F(Resume, AResumedRunsFramesPlotTheWholeThetaHistory) {
+  // A short quick run with a PNG per sample (without the measured steps/s, the one thing
+  // that differs between runs); its stream cut in the middle of frame 12, as a crash
+  // leaves it, with the frames gone. Resumed in place from checkpoint frame 10, every
+  // frame it renders (11 on) is the uninterrupted run's, byte for byte: the overlay's
+  // theta(t) plot holds the samples before the checkpoint too.
+  const std::string view =
+      " -q --frames --frame-every 1 --size 160x120 --set render.overlay.speed=false "
+      "--set render.movie=false";
+  ASSERT_EQ(magchain("run quick --out ref --set time.rotations=0.12 --set output.checkpoint_every=5" + view), 0)
+      << err();
+  magchain::stream::StateStreamReader ref((dir_ / "ref" / "run.mcs").string());
+  const std::size_t rows = ref.frames();
+  ASSERT_GE(rows, 20u);
+  fs::create_directories(dir_ / "cut");
+  for (const char* f : {"series.csv", "bonds.csv", "scenario.toml"}) fs::copy_file(dir_ / "ref" / f, dir_ / "cut" / f);
+  const auto& e = ref.entries()[12];
+  const std::string bytes = slurp(dir_ / "ref" / "run.mcs");
+  std::ofstream(dir_ / "cut" / "run.mcs", std::ios::binary) << bytes.substr(0, e.offset + e.size / 2);
+  ASSERT_EQ(magchain("run --resume cut/run.mcs" + view), 0) << err();
+  EXPECT_EQ(err().find("theta(t) plot starts at the resume point"), std::string::npos) << err();
+  EXPECT_EQ(slurp(dir_ / "cut" / "series.csv"), slurp(dir_ / "ref" / "series.csv"));
+  std::size_t compared = 0;
+  for (std::size_t k = 0; k < rows; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06zu.png", k);
+    const fs::path mine = dir_ / "cut" / "frames" / name;
+    EXPECT_EQ(fs::exists(mine), k > 10) << name;
+    if (!fs::exists(mine)) continue;
+    EXPECT_TRUE(slurp(mine) == slurp(dir_ / "ref" / "frames" / name)) << name << " differs from the uninterrupted run's";
+    ++compared;
+  }
+  EXPECT_EQ(compared, rows - 11);
 }
 
 TEST_F(Resume, FromACheckpointFileOfAStepSessionIntoANewFolder) {

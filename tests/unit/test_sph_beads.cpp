@@ -304,10 +304,10 @@ double torque_over_exact(double dx, double L, double duration) {
 }  // namespace
 
 // Issue 4 asks for 3 % at dx = a/3; measured: 0.810 (dx = a/2), 0.918 (a/3), 0.929 (a/4),
-// 0.925 (a/5). The shortfall that remains at fine dx is Eq. 28's viscous term on a near-
-// lattice at h = dx (the shear response of README's SPH section, about 0.88-0.93 of eta);
-// this test holds what the model achieves: within 10 % at dx = a/3, and closer at a/4
-// than at a/2.
+// 0.925 (a/5). The bead surface limits it (README, "Hydrodynamics against exact
+// results": the capped no-slip extrapolation; the lattice anisotropy of Eq. 28 averages
+// out around a sphere); this test holds what the model achieves: within 10 % at
+// dx = a/3, and closer at a/4 than at a/2.
 TEST(SphFlow, DragOnAHeldSphereApproachesHasimotoWithResolution) {
   const double r2 = drag_over_hasimoto(0.5, 8, 30);
   const double r3 = drag_over_hasimoto(1.0 / 3.0, 8, 30);
