@@ -4,6 +4,9 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <string>
+#include <vector>
+
 namespace magchain::bench {
 
 // Parses argv; returns -1 to go on, else the exit code (0 after --help, 2 on bad input).
@@ -14,6 +17,13 @@ inline int parse_or_exit(CLI::App& app, int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   return -1;
+}
+
+// A comma-separated list option, each value checked.
+template <class T>
+CLI::Option* add_list(CLI::App& app, const std::string& name, std::vector<T>& values,
+                      const std::string& doc, const CLI::Validator& check) {
+  return app.add_option(name, values, doc + ", comma-separated")->delimiter(',')->check(check);
 }
 
 inline const CLI::Range kCount(1, 100000000);         // steps, frames, repetitions, threads

@@ -38,13 +38,8 @@ int main(int argc, char** argv) {
   CLI::App app{"SPH chain benchmark: the N = 7 chain at 1.6 w_c (issue 4)"};
   app.add_option("--steps", steps, "timed steps after 10 warm-up steps")->check(bench::kCount);
   app.add_flag("--rotation", rotation_only, "time one whole field rotation instead of --steps");
-  app.add_option("--threads", threads, "thread counts, comma-separated")
-      ->delimiter(',')
-      ->check(bench::kCount);
-  app.add_option("--box", box, "box Lx,Ly,Lz in bead radii")
-      ->delimiter(',')
-      ->expected(3)
-      ->check(bench::kLength);
+  bench::add_list(app, "--threads", threads, "thread counts", bench::kCount);
+  bench::add_list(app, "--box", box, "box Lx,Ly,Lz in bead radii", bench::kLength)->expected(3);
   app.add_option("--dx", dx, "lattice spacing in bead radii")->check(bench::kLength);
   app.add_option("--skin", skin, "neighbour-list skin in dx (default: the model's)")
       ->check(bench::kNonNegative);

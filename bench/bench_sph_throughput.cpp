@@ -119,12 +119,8 @@ int main(int argc, char** argv) {
   bool no_pysph = false;
   int timed = 20;
   CLI::App app{"SPH throughput on the peers' case: 3D Taylor-Green in a periodic unit cube"};
-  app.add_option("--nx", nxs, "lattice particles across the cube, comma-separated")
-      ->delimiter(',')
-      ->check(CLI::Range(9, 1000));
-  app.add_option("--threads", threads, "thread counts, comma-separated")
-      ->delimiter(',')
-      ->check(bench::kCount);
+  bench::add_list(app, "--nx", nxs, "lattice particles across the cube", CLI::Range(9, 1000));
+  bench::add_list(app, "--threads", threads, "thread counts", bench::kCount);
   app.add_option("--steps", timed, "timed steps (after 5 warm-up steps)")->check(bench::kCount);
   app.add_option("--skin", g_skin, "neighbour-list skin in dx (default: the model's)")
       ->check(bench::kNonNegative);

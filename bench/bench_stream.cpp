@@ -45,13 +45,8 @@ int main(int argc, char** argv) {
   app.add_option("--frames", frames, "snapshots")->check(bench::kCount);
   app.add_option("--every", every, "steps between snapshots")->check(bench::kCount);
   app.add_option("--reps", reps, "repetitions of each timing")->check(bench::kCount);
-  app.add_option("--levels", levels, "zstd levels, comma-separated")
-      ->delimiter(',')
-      ->check(CLI::Range(1, 19));
-  app.add_option("--box", box, "box Lx,Ly,Lz in bead radii")
-      ->delimiter(',')
-      ->expected(3)
-      ->check(bench::kLength);
+  bench::add_list(app, "--levels", levels, "zstd levels", CLI::Range(1, 19));
+  bench::add_list(app, "--box", box, "box Lx,Ly,Lz in bead radii", bench::kLength)->expected(3);
   app.add_option("--dir", dir, "folder for the temporary stream files")
       ->check(CLI::ExistingDirectory);
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;

@@ -48,12 +48,8 @@ double error(double dx, double ratio, bool tg, std::size_t* particles) {
 int main(int argc, char** argv) {
   std::vector<double> dxs = {0.5, 1.0 / 3.0, 0.25}, ratios = {1.0, 1.5};
   CLI::App app{"Viscous SPH flows against their analytic solutions: errors against dx"};
-  app.add_option("--dx", dxs, "lattice spacings, comma-separated")
-      ->delimiter(',')
-      ->check(CLI::Range(0.05, 2.0));
-  app.add_option("--h-over-dx", ratios, "kernel h / dx, comma-separated")
-      ->delimiter(',')
-      ->check(CLI::Range(0.5, 4.0));
+  bench::add_list(app, "--dx", dxs, "lattice spacings", CLI::Range(0.05, 2.0));
+  bench::add_list(app, "--h-over-dx", ratios, "kernel h / dx", CLI::Range(0.5, 4.0));
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   fmt::print("{:>8} {:>5} {:>16} {:>16} {:>9}\n", "dx", "h/dx", "Kolmogorov err", "TaylorGreen err",
              "seconds");
