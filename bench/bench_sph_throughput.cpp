@@ -5,7 +5,7 @@
 // 20 timed steps, no output while timing. Prints, per nx and thread count: particle-steps
 // per second, neighbour evaluations per second (list entries visited by the density and
 // force passes), CPU core-seconds per particle-step, peak memory per particle, and the
-// correctness guard: max|u| against exp(-3 nu k^2 t) (must agree within 1 %). Then runs the
+// correctness guard: max|u| against exp(-3 nu k^2 t) (must agree within 1 %; else exit 1). Then runs the
 // same case in PySPH (bench/pysph_tgv.py, TVF scheme, QuinticSpline h = dx, --openmp) and
 // prints the ratio.
 //   ./build/bench/bench_sph_throughput [--nx 31,46,64,100] [--threads 1,2] [--steps 20]
@@ -62,7 +62,8 @@ Params case_params(int nx, int threads) {
 }
 
 struct Result {
-  double pps = 0;  // particle-steps per second
+  double pps = 0;    // particle-steps per second
+  bool guard = true; // max|u| within 1 % of the analytic decay
 };
 
 Result measure(int nx, int threads, int timed) {
@@ -86,10 +87,11 @@ Result measure(int nx, int threads, int timed) {
   const double guard = umax / expected - 1;
   Result r;
   r.pps = n * timed / wall;
+  r.guard = std::abs(guard) < 0.01;
   fmt::print("{:>4} {:>9.0f} {:>3} {:>10.3f} {:>12.1f} {:>12.3e} {:>8.0f} {:>6.1f} {:>+9.4f}% {}\n",
              nx, n, threads, r.pps / 1e6, entries / wall / 1e6, cpu / (n * timed),
              peak_rss_bytes() / n, entries / (2 * timed * n), 100 * guard,
-             std::abs(guard) < 0.01 ? "ok" : "GUARD FAILED");
+             r.guard ? "ok" : "GUARD FAILED");
   std::fflush(stdout);
   return r;
 }
@@ -132,9 +134,15 @@ int main(int argc, char** argv) {
   fmt::print("{:>4} {:>9} {:>3} {:>10} {:>12} {:>12} {:>8} {:>6} {:>10}\n", "nx", "particles",
              "thr", "Mpart-st/s", "Mneigh-ev/s", "core-s/p-st", "B/part", "neigh", "guard");
   std::vector<std::vector<double>> ours(nxs.size());
+  bool guards = true;  // a failed guard makes the exit code 1: the figures are not of a valid run
   for (std::size_t a = 0; a < nxs.size(); ++a)
-    for (int t : threads) ours[a].push_back(measure(nxs[a], t, timed).pps);
-  if (!pysph) return 0;
+    for (int t : threads) {
+      const Result r = measure(nxs[a], t, timed);
+      ours[a].push_back(r.pps);
+      guards = guards && r.guard;
+    }
+  const int code = guards ? 0 : 1;
+  if (!pysph) return code;
   fmt::print("\nPySPH (TVF scheme, QuinticSpline h = dx, --openmp; solve() only, after a "
              "compile run)\n");
   fmt::print("{:>4} {:>3} {:>12} {:>10} {:>14}\n", "nx", "thr", "Mpart-st/s", "max|u|", "magchain/PySPH");
@@ -147,7 +155,7 @@ int main(int argc, char** argv) {
       const double s25 = pysph_seconds(nxs[a], threads[b], 25, &umax);
       if (std::isnan(s25)) {
         fmt::print("PySPH not available (install python3-pysph: scripts/setup.sh --bench)\n");
-        return 0;
+        return code;
       }
       // Per-step time without the first 5 steps: (25 s25 - 5 s5) / 20.
       const double per_step = (25 * s25 - 5 * s5) / 20;
@@ -157,5 +165,5 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
   }
-  return 0;
+  return code;
 }
