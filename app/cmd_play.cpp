@@ -320,8 +320,15 @@ int cmd_play(const PlayOptions& o) {
         interrupted = true;
         break;
       }
+      // Whether the writer is gone, asked before looking for new frames: frames it wrote
+      // before it went are then still read by this refresh.
+      const bool writer_gone = !r.writer_alive();
       if (r.refresh() > 0 || r.indexed()) {
         idle_since = std::chrono::steady_clock::now();
+      } else if (writer_gone) {
+        fmt::print(stderr, "warning: {}: its writer is gone and left no index (killed or crashed?); stopping with its "
+                   "{} whole frames\n", o.stream, r.frames());
+        break;
       } else if (std::chrono::duration<double>(std::chrono::steady_clock::now() - idle_since).count() > o.timeout) {
         fmt::print(stderr, "warning: {}: no new frame for {:g} s and no index yet; stopping (--timeout)\n", o.stream, o.timeout);
         break;

@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
   play_cmd->add_option("--from-time", play.from_time, "range: frames with t >= T");
   play_cmd->add_option("--to-time", play.to_time, "range: frames with t <= T");
   play_cmd->add_flag("--follow", play.follow, "keep reading a stream still being written, until its index appears");
-  play_cmd->add_option("--timeout", play.timeout, "--follow: stop after this many seconds without a new frame")->check(CLI::PositiveNumber);
+  play_cmd->add_option("--timeout", play.timeout, "--follow: stop after this many seconds without a new frame (at once when the writer is gone)")->check(CLI::PositiveNumber);
   play_cmd->add_flag("--quiet,-q", play.quiet, "--follow: no line per frame");
 
   auto* keys_cmd = app.add_subcommand("keys", "list every scenario key with its default, unit and range");

@@ -1,6 +1,8 @@
 #define ZSTD_STATIC_LINKING_ONLY  // ZSTD_getFrameHeader
 #include "engine/io/state_stream_reader.hpp"
 
+#include <sys/file.h>
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -83,6 +85,14 @@ StateStreamReader::StateStreamReader(std::string path) : path_(std::move(path)) 
 StateStreamReader::~StateStreamReader() {
   if (fd_ >= 0) ::close(fd_);
   if (dctx_) ZSTD_freeDCtx(dctx_);
+}
+
+bool StateStreamReader::writer_alive() const {
+  if (::flock(fd_, LOCK_SH | LOCK_NB) == 0) {
+    ::flock(fd_, LOCK_UN);
+    return false;
+  }
+  return errno == EWOULDBLOCK;
 }
 
 void StateStreamReader::stat_size() {

@@ -33,6 +33,9 @@ class StateStreamReader {
   const std::vector<FrameEntry>& entries() const { return entries_; }
   // True when the frame table came from the file's index (the writer closed it).
   bool indexed() const { return indexed_; }
+  // Whether a StateStreamWriter (of any process) has the file open: it holds an
+  // advisory lock until it closes or its process ends.
+  bool writer_alive() const;
   // Why the frame table ends where it does, when not at a clean end (cut-off tail,
   // corrupt frame, damaged index), each naming a byte offset.
   const std::vector<std::string>& warnings() const { return warnings_; }

@@ -1,5 +1,7 @@
 #include "engine/io/state_stream_writer.hpp"
 
+#include <sys/file.h>
+
 #include <zlib.h>
 #include <zstd.h>
 
@@ -60,13 +62,20 @@ std::vector<std::uint8_t> encode_footer(std::uint64_t index_offset, std::uint64_
 StateStreamWriter::StateStreamWriter(std::string path, StreamHeader header, StreamOptions options)
     : path_(std::move(path)), header_(std::move(header)), options_(options) {
   header_.version = kFormatVersion;
-  file_ = std::fopen(path_.c_str(), "wb");
+  file_ = std::fopen(path_.c_str(), "wbe");  // e: close on exec (no child holds the lock)
   if (!file_) throw std::runtime_error(path_ + ": cannot create the state stream: " + std::strerror(errno));
+  hold_writer_lock();
   make_context();
   const auto frame = compress(encode_header(header_));
   write(frame.data(), frame.size());
   std::fflush(file_);
 }
+
+// An advisory lock held while the file is open (released by the kernel however the
+// process ends, SIGKILL included): a follower sees whether a writer is still there
+// (StateStreamReader::writer_alive). Best effort: a file system without flock just
+// leaves followers to their timeout.
+void StateStreamWriter::hold_writer_lock() { (void)::flock(::fileno(file_), LOCK_EX | LOCK_NB); }
 
 void StateStreamWriter::make_context() {
   cctx_ = ZSTD_createCCtx();
@@ -91,8 +100,9 @@ StateStreamWriter StateStreamWriter::append_to(const std::string& path, std::siz
   }
   if (::truncate(path.c_str(), static_cast<off_t>(w.offset_)) != 0)
     throw std::runtime_error(path + ": cannot cut the state stream: " + std::strerror(errno));
-  w.file_ = std::fopen(path.c_str(), "ab");
+  w.file_ = std::fopen(path.c_str(), "abe");
   if (!w.file_) throw std::runtime_error(path + ": cannot append to the state stream: " + std::strerror(errno));
+  w.hold_writer_lock();
   w.make_context();
   return w;
 }

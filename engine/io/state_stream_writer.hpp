@@ -53,6 +53,7 @@ class StateStreamWriter {
   StreamHeader header_;
   StreamOptions options_;
   std::FILE* file_ = nullptr;
+  void hold_writer_lock();
   ZSTD_CCtx_s* cctx_ = nullptr;
   std::uint64_t offset_ = 0, payload_ = 0, compressed_ = 0;
   std::vector<FrameEntry> entries_;

@@ -24,6 +24,7 @@
 
 #include "app/vtk_export.hpp"
 #include "engine/io/state_stream_reader.hpp"
+#include "engine/io/state_stream_writer.hpp"
 
 namespace fs = std::filesystem;
 using namespace magchain;
@@ -217,6 +218,41 @@ TEST_F(Play, FollowReadsAStreamThatAnotherProcessIsWriting) {
             std::string::npos)
       << p.out;
   EXPECT_NE(p.out.find("frame " + std::to_string(r.frames() - 1) + " t = "), std::string::npos);
+}
+
+TEST_F(Play, FollowStopsAtOnceWhenTheWriterIsKilled) {
+  // The same live run, killed with SIGKILL while play follows it: play reads every whole
+  // frame it left and stops because the writer is gone (its lock on the stream went with
+  // it), not after the --timeout of 600 s without a new frame.
+  const pid_t run = spawn({"run", "quick", "--out", (dir_ / "live").string(), "-q", "--frames", "--frame-every", "1", "--size", "320x240",
+                           "--set", "time.rotations=0.4", "--set", "render.movie=false"});
+  const fs::path stream = dir_ / "live/run.mcs";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!(fs::exists(stream) && fs::file_size(stream) > 2000) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  int status = 0;
+  ASSERT_EQ(waitpid(run, &status, WNOHANG), 0) << "the run ended before it was killed";
+  ASSERT_EQ(::kill(run, SIGKILL), 0);
+  ASSERT_EQ(waitpid(run, &status, 0), run);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const Result p = magchain("play live/run.mcs --follow --timeout 600");
+  ASSERT_EQ(p.code, 0) << p.err;
+  StateStreamReader r(stream.string());
+  EXPECT_FALSE(r.indexed());
+  ASSERT_GT(r.frames(), 0u);
+  EXPECT_NE(p.err.find("its writer is gone and left no index"), std::string::npos) << p.err;
+  EXPECT_EQ(p.err.find("--timeout"), std::string::npos) << p.err;
+  EXPECT_NE(p.out.find("frame " + std::to_string(r.frames() - 1) + " t = "), std::string::npos) << p.out;
+  // While a writer has it open, the stream says so.
+  {
+    magchain::stream::StreamHeader h = r.header();
+    magchain::stream::StateStreamWriter w((dir_ / "mine.mcs").string(), h, magchain::stream::StreamOptions{1});
+    StateStreamReader mine((dir_ / "mine.mcs").string());
+    EXPECT_TRUE(mine.writer_alive());
+    w.close();
+    EXPECT_FALSE(mine.writer_alive());
+  }
+  EXPECT_FALSE(r.writer_alive());
 }
 
 TEST_F(Play, SigintClosesTheStreamWithItsIndex) {
