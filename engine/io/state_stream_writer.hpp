@@ -47,13 +47,13 @@ class StateStreamWriter {
   StateStreamWriter() = default;
   std::vector<std::uint8_t> compress(const std::vector<std::uint8_t>& payload);
   void make_context();
+  void hold_writer_lock();  // an advisory flock for followers (StateStreamReader::writer_alive)
   void write(const void* p, std::size_t n);
 
   std::string path_;
   StreamHeader header_;
   StreamOptions options_;
   std::FILE* file_ = nullptr;
-  void hold_writer_lock();
   ZSTD_CCtx_s* cctx_ = nullptr;
   std::uint64_t offset_ = 0, payload_ = 0, compressed_ = 0;
   std::vector<FrameEntry> entries_;

@@ -221,9 +221,9 @@ TEST_F(Play, FollowReadsAStreamThatAnotherProcessIsWriting) {
 }
 
 TEST_F(Play, FollowStopsAtOnceWhenTheWriterIsKilled) {
-  // The same live run, killed with SIGKILL while play follows it: play reads every whole
-  // frame it left and stops because the writer is gone (its lock on the stream went with
-  // it), not after the --timeout of 600 s without a new frame.
+  // The same live run, killed with SIGKILL a few frames in; play --follow then reads
+  // every whole frame it left and stops because the writer is gone (its lock on the
+  // stream went with it), not after the --timeout of 600 s without a new frame.
   const pid_t run = spawn({"run", "quick", "--out", (dir_ / "live").string(), "-q", "--frames", "--frame-every", "1", "--size", "320x240",
                            "--set", "time.rotations=0.4", "--set", "render.movie=false"});
   const fs::path stream = dir_ / "live/run.mcs";
