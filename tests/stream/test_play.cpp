@@ -85,6 +85,17 @@ class Play : public ::testing::Test {
     EXPECT_EQ(rc, 0);
     return pid;
   }
+  // A run held back by its renderer (a PNG per sample) that writes live/run.mcs for a few
+  // seconds; returns once the stream holds its header and a frame or more.
+  pid_t spawn_live_run() {
+    const pid_t pid = spawn({"run", "quick", "--out", (dir_ / "live").string(), "-q", "--frames", "--frame-every", "1",
+                             "--size", "320x240", "--set", "time.rotations=0.4", "--set", "render.movie=false"});
+    const fs::path stream = dir_ / "live/run.mcs";
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!(fs::exists(stream) && fs::file_size(stream) > 2000) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return pid;
+  }
   fs::path dir_;
 };
 
@@ -199,13 +210,8 @@ TEST_F(Play, SeekByTimeAndRangesPickTheRightFrames) {
 }
 
 TEST_F(Play, FollowReadsAStreamThatAnotherProcessIsWriting) {
-  // A run held back by its renderer (a PNG per sample) writes for a few seconds.
-  const pid_t run = spawn({"run", "quick", "--out", (dir_ / "live").string(), "-q", "--frames", "--frame-every", "1", "--size", "320x240",
-                           "--set", "time.rotations=0.4", "--set", "render.movie=false"});
+  const pid_t run = spawn_live_run();
   const fs::path stream = dir_ / "live/run.mcs";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!(fs::exists(stream) && fs::file_size(stream) > 2000) && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   int status = 0;
   EXPECT_EQ(waitpid(run, &status, WNOHANG), 0) << "the run ended before play could follow it";
   const Result p = magchain("play live/run.mcs --follow --timeout 60");
@@ -224,12 +230,8 @@ TEST_F(Play, FollowStopsAtOnceWhenTheWriterIsKilled) {
   // The same live run, killed with SIGKILL a few frames in; play --follow then reads
   // every whole frame it left and stops because the writer is gone (its lock on the
   // stream went with it), not after the --timeout of 600 s without a new frame.
-  const pid_t run = spawn({"run", "quick", "--out", (dir_ / "live").string(), "-q", "--frames", "--frame-every", "1", "--size", "320x240",
-                           "--set", "time.rotations=0.4", "--set", "render.movie=false"});
+  const pid_t run = spawn_live_run();
   const fs::path stream = dir_ / "live/run.mcs";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!(fs::exists(stream) && fs::file_size(stream) > 2000) && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   int status = 0;
   ASSERT_EQ(waitpid(run, &status, WNOHANG), 0) << "the run ended before it was killed";
   ASSERT_EQ(::kill(run, SIGKILL), 0);
