@@ -1,7 +1,8 @@
 #include "app/engine_session.hpp"
 
+#include <fmt/core.h>
+
 #include <cmath>
-#include <sstream>
 
 #include "engine/checkpoint.hpp"
 
@@ -15,12 +16,8 @@ struct Overload : F... {
 template <class... F>
 Overload(F...) -> Overload<F...>;
 
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(6);
-  os << x;
-  return os.str();
-}
+// A number in a message, 6 significant digits (as the engine's own messages).
+std::string num(double x) { return fmt::format("{:.6g}", x); }
 }  // namespace
 
 EngineSession::EngineSession(std::unique_ptr<Simulation> sim, ChainProgress progress, SampleHook on_sample)
