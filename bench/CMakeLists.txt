@@ -18,3 +18,6 @@ target_link_libraries(bench_sph_chain PRIVATE magchain_engine fmt::fmt CLI11::CL
 
 add_executable(bench_stream bench_stream.cpp)
 target_link_libraries(bench_stream PRIVATE magchain_engine fmt::fmt CLI11::CLI11 magchain_warnings)
+
+add_executable(bead_hydrodynamics bead_hydrodynamics.cpp)
+target_link_libraries(bead_hydrodynamics PRIVATE magchain_engine fmt::fmt CLI11::CLI11 magchain_warnings)

@@ -130,6 +130,15 @@ std::vector<ParamSpec> make_schema() {
   t.push_back(real("fluid.no_slip_beta_max", "",
                    "SPH no-slip: cap of the extrapolation factor 1 + d_c/d_f (Bian et al. 2012)",
                    1, false, 10, [](Params& p) -> double& { return p.fluid.no_slip_beta_max; }));
+  t.push_back(real("fluid.no_slip_min_distance", "dx",
+                   "SPH no-slip: lower bound of d_f in the factor 1 + d_c/d_f; 0 = none",
+                   0, false, 1, [](Params& p) -> double& { return p.fluid.no_slip_min_distance; }));
+  t.push_back(text("fluid.no_slip_reference",
+                   "SPH no-slip: extrapolate the fluid velocity relative to the bead's rigid "
+                   "motion at each point, or relative to the surface point's velocity "
+                   "(the authors' rule)",
+                   {"rigid", "surface"},
+                   [](Params& p) -> std::string& { return p.fluid.no_slip_reference; }));
   t.push_back(text("fluid.bead_particles",
                    "SPH bead particles: the lattice sites inside the sphere, or concentric "
                    "shells at radii a - (k - 1/2) dx",

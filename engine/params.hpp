@@ -36,7 +36,11 @@ struct FluidParams {
   double dt_acoustic = 0.25;     // dt <= dt_acoustic h / cs
   double dt_viscous = 0.125;     // dt <= dt_viscous rho0 h^2 / eta0 (the authors' rule)
   double dt_force = 0.25;        // dt <= dt_force sqrt(h / |g|max), g the body force
-  double no_slip_beta_max = 1.5; // cap of the no-slip extrapolation factor (Bian et al. 2012)
+  // No-slip extrapolation (engine/sph/no_slip_forces.hpp; README "No-slip"). The authors'
+  // rule (SPEC 1.6) is reference "surface", min_distance 0, beta_max 1.5.
+  std::string no_slip_reference = "rigid";  // "rigid" or "surface" (the authors')
+  double no_slip_min_distance = 0.25;  // d_f >= this * dx in the factor 1 + d_c/d_f; 0 = none
+  double no_slip_beta_max = 10;  // cap of the extrapolation factor (Bian et al. 2012: 1.5)
   // Particles of a bead: "lattice" (the lattice sites inside the sphere) or "shells"
   // (concentric shells at radii a - (k - 1/2) dx, as the authors' code, SPEC 1.6).
   std::string bead_particles = "lattice";
@@ -87,7 +91,7 @@ struct LubricationParams {
   bool shifted = false;    // subtract f, g at the cut-off so they vanish there (stokes)
   // sph: the correction for what the fluid particles do not resolve acts below this
   // gap, always shifted to vanish there (see the README for how it was chosen).
-  double sph_cutoff = 0.5;
+  double sph_cutoff = 0.125;
   // Inertial dynamics: how the backward-Euler dissipative step is solved.
   std::string solver = "sweep";  // "sweep" (Bian-Ellero pairwise) or "direct" (reference)
   int max_sweeps = 1024;         // sweep: most Gauss-Seidel sweeps per step

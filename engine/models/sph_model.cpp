@@ -42,6 +42,11 @@ SphModel::SphModel(const Params& p, const RunSetup& setup, SimState initial)
       rep_{p.repulsion.F, p.repulsion.range, p.repulsion.cutoff_ranges, p.repulsion.shifted},
       lub_{p.fluid.viscosity, p.lubrication.sph_cutoff, p.lubrication.min_gap, true} {
   const double dx = p.fluid.dx;
+  no_slip_settings_.eta = p.fluid.viscosity;
+  no_slip_settings_.mass = mass_;
+  no_slip_settings_.beta_max = p.fluid.no_slip_beta_max;
+  no_slip_settings_.min_distance = p.fluid.no_slip_min_distance * dx;
+  no_slip_settings_.rigid_reference = p.fluid.no_slip_reference == "rigid";
   const int nx = static_cast<int>(std::lround(p.box.lx / dx));
   const int ny = static_cast<int>(std::lround(p.box.ly / dx));
   const int nz = static_cast<int>(std::lround(p.box.lz / dx));
@@ -279,7 +284,7 @@ void SphModel::compute_forces() {
     PhaseTimer timer(timings_.no_slip);
     sph::compute_no_slip_accelerations(
         q, rows_, beads_, *list_, box_, kernel_,
-        {params_.fluid.viscosity, mass_, params_.fluid.no_slip_beta_max}, threads_);
+        no_slip_settings_, threads_);
   }
   // The body force drives the fluid only (a bead's particles carry its SPH load).
   const std::string& bf = params_.flow.body_force;

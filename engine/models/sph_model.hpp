@@ -28,6 +28,7 @@
 #include "engine/simulation.hpp"
 #include "engine/sph/density_eos.hpp"
 #include "engine/sph/neighbour_list.hpp"
+#include "engine/sph/no_slip_forces.hpp"
 #include "engine/sph/particles.hpp"
 #include "engine/sph/rigid_beads.hpp"
 #include "engine/lubrication.hpp"
@@ -106,6 +107,7 @@ class SphModel final : public Simulation {
   std::vector<sph::RigidBead> beads_;
   std::vector<std::uint8_t> row_mask_;  // 1: a no-slip row
   std::vector<std::int32_t> rows_;
+  sph::NoSlipSettings no_slip_settings_;
   int threads_;
   RepulsionLaw rep_;
   LubricationLaw lub_;

@@ -32,7 +32,7 @@ struct Kinematics {  // what the no-slip rule needs of a bead, world frame
 
 // The artificial velocity of bead particle c (at xc) in its pair with fluid particle f.
 Vec3 artificial_velocity(const Vec3& xf, const Vec3& vf, const Vec3& xc, const Kinematics& B,
-                         const PeriodicBox& box, double beta_max) {
+                         const PeriodicBox& box, const NoSlipSettings& s) {
   const Vec3 rf(PeriodicBox::image(xf.x() - B.X.x(), box.L[0], box.inv[0]),
                 PeriodicBox::image(xf.y() - B.X.y(), box.L[1], box.inv[1]),
                 PeriodicBox::image(xf.z() - B.X.z(), box.L[2], box.inv[2]));
@@ -43,9 +43,18 @@ Vec3 artificial_velocity(const Vec3& xf, const Vec3& vf, const Vec3& xc, const K
   const Vec3 n = rf / std::max(R, 1e-300);
   const double d_f = R - B.a;
   const double d_c = B.a - rc.dot(n);
-  const double cap = beta_max - 1;
-  const double ratio = d_f > 0 ? std::min(d_c / d_f, cap) : cap;
-  const Vec3 vs = B.v + B.omega.cross(B.arm + B.a * n);
+  const double cap = s.beta_max - 1;
+  double ratio;
+  if (s.min_distance > 0)
+    ratio = std::min(d_c / std::max(d_f, s.min_distance), cap);
+  else
+    ratio = d_f > 0 ? std::min(d_c / d_f, cap) : cap;
+  if (s.rigid_reference) {  // relative to the bead's rigid motion at f and at c
+    const Vec3 uf = B.v + B.omega.cross(B.arm + rf);
+    const Vec3 uc = B.v + B.omega.cross(B.arm + rc);
+    return uc - ratio * (vf - uf);
+  }
+  const Vec3 vs = B.v + B.omega.cross(B.arm + B.a * n);  // relative to the surface point
   return vs - ratio * (vf - vs);
 }
 
@@ -89,10 +98,10 @@ void compute_no_slip_accelerations(Particles& p, const std::vector<std::int32_t>
       Vec3 vi = vi0, vj(p.vx[j], p.vy[j], p.vz[j]);
       double Pi = p.p[i], Pj = p.p[j];
       if (bi < 0 && bj >= 0) {  // fluid i, bead particle j
-        vj = artificial_velocity(xi, vi0, xj, kin[bj], box, s.beta_max);
+        vj = artificial_velocity(xi, vi0, xj, kin[bj], box, s);
         Pj = Pi;
       } else if (bi >= 0 && bj < 0) {  // bead particle i, fluid j
-        vi = artificial_velocity(xj, vj, xi, kin[bi], box, s.beta_max);
+        vi = artificial_velocity(xj, vj, xi, kin[bi], box, s);
         Pi = Pj;
       }
       const double Ij = 1.0 / (p.d[j] * p.d[j]);

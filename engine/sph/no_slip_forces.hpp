@@ -2,16 +2,23 @@
 // force and torque on each bead (Eq. 29).
 //
 // No-slip (Morris, Fox & Zhu 1997; Bian, Litvinov, Qian, Ellero & Adams 2012, paper
-// ref. 27; as the authors' code does it, SPEC 1.6): in a pair of a fluid particle f and
-// a particle c of bead B, c carries the artificial velocity
-//   v_c = V_s - min(d_c/d_f, beta_max - 1) (v_f - V_s),
+// ref. 27): in a pair of a fluid particle f and a particle c of bead B, c carries an
+// artificial velocity, f's velocity relative to the bead extrapolated linearly through
+// the surface to c:
 //   n = (x_f - X)/|x_f - X|,  d_f = |x_f - X| - a,  d_c = a - (x_c - X).n,
-//   V_s = V + Omega x (X + a n - X_com)    (the rigid velocity at the surface point),
-// i.e. the velocity of f relative to the surface, extrapolated linearly through the
-// surface to c, with the extrapolation factor beta = 1 + d_c/d_f capped at beta_max
-// (1.5 in ref. 27 and the authors' code; a fluid particle at or inside the surface
-// gets the cap). In that pair c also takes f's pressure (so a bead exerts no spurious
-// pressure of its own frozen density) and keeps its own number density.
+//   r = min(d_c / max(d_f, d_min), beta_max - 1)       (the factor is beta = 1 + r),
+//   rigid reference (default):  v_c = u(x_c) - r (v_f - u(x_f)),
+//   surface reference:          v_c = V_s - r (v_f - V_s),  V_s = u(X + a n),
+// with u(x) = V + Omega x (x - X_com) the bead's rigid-body velocity field.
+// The authors' code (SPEC 1.6) is the surface reference with d_min = 0 (a fluid particle
+// at or inside the surface gets the cap) and beta_max = 1.5. magchain differs on
+// purpose (README, "No-slip"): relative to V_s, a turning bead's fluid sees 2/3 of its
+// shear (the rigid velocity grows along n, V_s does not), and the cap of 1.5 leaves
+// every bead particle deeper than d_f/2 at the capped velocity, so the surface slips;
+// bounding d_f from below (d_min = dx/4) keeps beta finite at the surface instead. The
+// two references agree for a bead that only translates.
+// In that pair c also takes f's pressure (so a bead exerts no spurious pressure of its
+// own frozen density) and keeps its own number density.
 // Pairs of two particles of the same bead are skipped (their forces cancel within the
 // rigid body); pairs of particles of two different beads use their rigid velocities and
 // own pressures.
@@ -38,6 +45,8 @@ struct NoSlipSettings {
   double eta = 0;
   double mass = 0;
   double beta_max = 1.5;
+  double min_distance = 0;      // d_f >= this in the ratio d_c/d_f (absolute); 0 = no bound
+  bool rigid_reference = false;  // velocities relative to the rigid motion, not to V_s
   bool bead_bead_pairs = false;  // pairs of particles of two different beads
 };
 

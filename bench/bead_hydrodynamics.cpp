@@ -1,0 +1,88 @@
+// The drag and torque of one SPH bead against the exact values, over resolutions and
+// placements of the sphere on the lattice: the table of the README's "Hydrodynamics
+// against exact results" (tests/support/bead_hydrodynamics.hpp does the measuring; the
+// tests assert on a subset of it).
+//
+//   bead_hydrodynamics [--dx-over-a 2,3,4] [--placements generic,cell,site]
+//                      [--rule default|authors] [--drag-window 100,300]
+//                      [--torque-window 30,150] [--box 8] [--threads 0]
+#include "tests/support/bead_hydrodynamics.hpp"
+
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "bench/bench_cli.hpp"
+
+using namespace magchain;
+
+int main(int argc, char** argv) {
+  CLI::App app{"Drag and torque of one SPH bead against Hasimoto and 8 pi eta a^3 Omega"};
+  std::vector<int> resolutions{2, 3, 4};
+  std::vector<std::string> placements{"generic", "cell", "site"};
+  std::string rule = "default";
+  std::vector<double> drag_window{100, 300}, torque_window{30, 150};
+  double box = 8;
+  int threads = 0;
+  bench::add_list(app, "--dx-over-a", resolutions, "a/dx of each run", bench::kCount);
+  bench::add_list(app, "--placements", placements,
+                  "sphere centre: generic (the tests'), cell (the centre of a lattice cell), "
+                  "site (on a lattice site), face (the centre of a cell's face)",
+                  CLI::IsMember({"generic", "cell", "site", "face"}));
+  app.add_option("--rule", rule, "no-slip rule: default (this program's) or authors (SPEC 1.6)")
+      ->check(CLI::IsMember({"default", "authors"}));
+  bench::add_list(app, "--drag-window", drag_window, "drag averaged over t in [from, to]",
+                  bench::kNonNegative)
+      ->expected(2);
+  bench::add_list(app, "--torque-window", torque_window, "torque averaged over t in [from, to]",
+                  bench::kNonNegative)
+      ->expected(2);
+  app.add_option("--box", box, "side of the periodic cube, in radii")->check(CLI::Range(4.0, 40.0));
+  app.add_option("--threads", threads, "OpenMP threads; 0 = all cores")->check(CLI::Range(0, 1024));
+  if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
+  if (drag_window[0] >= drag_window[1] || torque_window[0] >= torque_window[1]) {
+    fmt::print(stderr, "--drag-window, --torque-window: from must be below to\n");
+    return 2;
+  }
+  scenes::ParamsEdit edit;
+  if (rule == "authors") {
+    edit = [](Params& p) {
+      p.fluid.no_slip_reference = "surface";
+      p.fluid.no_slip_min_distance = 0;
+      p.fluid.no_slip_beta_max = 1.5;
+    };
+  }
+  fmt::print("box {}^3, phi = {:.5f}, rule {}; drag averaged over t = {}-{}, torque over {}-{}\n",
+             box, 4.0 / 3.0 * M_PI / (box * box * box), rule, drag_window[0], drag_window[1],
+             torque_window[0], torque_window[1]);
+  fmt::print("{:>6} {:>9} {:>10} {:>10} {:>9}\n", "a/dx", "placement", "drag/K", "torque",
+             "wall s");
+  try {
+    for (int n : resolutions) {
+      const double dx = 1.0 / n;
+      for (const auto& name : placements) {
+        Vec3 c = scenes::kGenericPlacement;
+        if (name == "cell") c = Vec3(0, 0, 0);
+        if (name == "site") c = Vec3(dx, dx, dx) / 2;
+        if (name == "face") c = Vec3(dx / 2, 0, 0);
+        const auto t0 = std::chrono::steady_clock::now();
+        const double drag =
+            scenes::drag_over_hasimoto(dx, box, {drag_window[0], drag_window[1]}, c, threads, edit);
+        const double torque = scenes::torque_over_exact(
+            dx, box, {torque_window[0], torque_window[1]}, c, threads, edit);
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        fmt::print("{:>6} {:>9} {:>10.4f} {:>10.4f} {:>9.1f}\n", n, name, drag, torque, wall);
+        std::fflush(stdout);
+      }
+    }
+  } catch (const std::exception& e) {  // a set-up the engine refuses, or an unstable run
+    fmt::print(stderr, "bead_hydrodynamics: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}
