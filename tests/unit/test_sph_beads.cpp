@@ -299,7 +299,7 @@ TEST(SphBeads, TheAuthorsNoSlipRuleMatchesABruteForceReference) {
 // tests (README, "Hydrodynamics against exact results"): the issue asks for 3 % at
 // dx = a/3. Measured here: drag 0.984, 1.014 and 0.971 at the three placements (the
 // bead has 124, 136 and 99 particles), 0.927 at dx = a/2; `bead_hydrodynamics` adds
-// a/4 (0.993). With the authors' rule: 0.918, 0.952, 0.877 and 0.810.
+// a/4 (0.993). With the authors' rule: 0.934 (generic, a/3) and 0.825 (a/2).
 TEST(SphFlow, DragOnAHeldSphereMatchesHasimotoWithinThreePercentAtAThirdOfTheRadius) {
   const scenes::LoadWindow w{100, 300};
   const double generic = scenes::drag_over_hasimoto(1.0 / 3.0, 8, w);
@@ -317,7 +317,7 @@ TEST(SphFlow, DragOnAHeldSphereMatchesHasimotoWithinThreePercentAtAThirdOfTheRad
 
 // Measured: 0.795 (dx = a/2), 0.963 (a/3), 0.970 (a/4, `bead_hydrodynamics`); at a/3
 // 0.931-0.998 over five placements. The issue asks for 3 % at dx = a/3: not met (-3.7 %
-// here). With the authors' rule: 0.536 and 0.750.
+// here). With the authors' rule: 0.503 (a/2) and 0.741 (a/3).
 TEST(SphFlow, TorqueOnARotatingSphereApproachesTheExactValueWithResolution) {
   const scenes::LoadWindow w{30, 150};
   const double r2 = scenes::torque_over_exact(0.5, 8, w);
