@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
@@ -130,6 +131,26 @@ std::string convert(const toml::node& node, ParamKind kind, ParamValue& out) {
   return "unsupported kind";
 }
 
+// A value in the form the document holds it (the inverse of convert).
+std::unique_ptr<toml::node> to_toml(const ParamValue& value) {
+  struct Visit {
+    std::unique_ptr<toml::node> operator()(bool v) const { return std::make_unique<toml::value<bool>>(v); }
+    std::unique_ptr<toml::node> operator()(std::int64_t v) const {
+      return std::make_unique<toml::value<std::int64_t>>(v);
+    }
+    std::unique_ptr<toml::node> operator()(double v) const { return std::make_unique<toml::value<double>>(v); }
+    std::unique_ptr<toml::node> operator()(const std::string& v) const {
+      return std::make_unique<toml::value<std::string>>(v);
+    }
+    std::unique_ptr<toml::node> operator()(const Vec3s& list) const {
+      auto arr = std::make_unique<toml::array>();
+      for (const Vec3& p : list) arr->push_back(toml::array{p.x(), p.y(), p.z()});
+      return arr;
+    }
+  };
+  return std::visit(Visit{}, value);
+}
+
 class Loader {
  public:
   explicit Loader(std::string source) : source_(std::move(source)) {}
@@ -173,7 +194,18 @@ class Loader {
     } catch (const toml::parse_error&) {
       snippet = toml::table{{"v", value}};  // bare words are strings: --set fluid.model=stokes
     }
-    // Set the leaf, creating the tables on its path.
+    if (!set_leaf(key, *snippet["v"].node())) return;
+    overridden_.insert(key);
+    // An override of one key of an exclusive group replaces the others.
+    for (const auto& g : exclusive_groups())
+      if (std::find(g.keys.begin(), g.keys.end(), key) != g.keys.end())
+        for (const auto& other : g.keys)
+          if (other != key && !overridden_.count(other)) erase(other);
+  }
+
+  // Sets the leaf `key` of the document, creating the tables on its path; false (and
+  // an error) when a part of the path is a value, not a table.
+  bool set_leaf(const std::string& key, const toml::node& value) {
     toml::table* t = &root_;
     std::string rest = key;
     for (auto dot = rest.find('.'); dot != std::string::npos; dot = rest.find('.')) {
@@ -183,7 +215,7 @@ class Loader {
       if (!sub && (*t)[part].node()) {
         const std::string path = key.substr(0, key.size() - rest.size() - 1);
         errors_.push_back(where(*(*t)[part].node(), path) + ": expected a table of keys");
-        return;
+        return false;
       }
       if (!sub) {
         t->insert_or_assign(part, toml::table{});
@@ -191,13 +223,31 @@ class Loader {
       }
       t = sub;
     }
-    t->insert_or_assign(rest, *snippet["v"].node());
-    overridden_.insert(key);
-    // An override of one key of an exclusive group replaces the others.
-    for (const auto& g : exclusive_groups())
-      if (std::find(g.keys.begin(), g.keys.end(), key) != g.keys.end())
-        for (const auto& other : g.keys)
-          if (other != key && !overridden_.count(other)) erase(other);
+    t->insert_or_assign(rest, value);
+    return true;
+  }
+
+  // Writes every key the scenario did not give into the document, with the value it
+  // took (the default of this build), so that the effective text pins the whole
+  // parameter set: a stream or checkpoint resumed by a later build whose defaults
+  // differ runs on as it started. The keys of the exclusive groups are left as given
+  // (each group is required, so one of its keys is always there), and so are the
+  // units.* keys of a scenario without them: giving any of them asks for the outputs in
+  // SI units.
+  void complete(Scenario& sc) {
+    std::set<std::string> skip;
+    for (const auto& g : exclusive_groups()) skip.insert(g.keys.begin(), g.keys.end());
+    for (const auto& s : param_schema()) {
+      if (given_.count(s.key) || skip.count(s.key)) continue;
+      if (s.key.rfind("units.", 0) == 0 && !sc.params.units.given) continue;
+      set_leaf(s.key, *to_toml(s.get(sc.params)));
+      sc.defaulted.push_back(s.key + " = " + format_value(s.get(sc.params)));
+    }
+    for (const auto& k : render_schema())
+      if (!given_.count(k.spec.key)) {
+        set_leaf(k.spec.key, *to_toml(k.get(sc.render)));
+        sc.defaulted.push_back(k.spec.key + " = " + format_value(k.get(sc.render)));
+      }
   }
 
   void erase(const std::string& key) {
@@ -271,6 +321,7 @@ class Loader {
       for (const auto& e : validate(sc.render)) errors_.push_back(where(e.key) + ": " + e.message);
     }
     if (!errors_.empty()) throw ScenarioError(errors_);
+    complete(sc);
     std::ostringstream os;
     os << root_;
     sc.effective = os.str();

@@ -27,7 +27,9 @@ struct Scenario {
   Params params;
   RenderSettings render;  // the [render] table (keys in render/render_settings.cpp)
   std::string source;     // file path, or the name given for text
-  std::string effective;  // the scenario with overrides applied, as TOML text
+  std::string effective;  // the scenario with overrides applied, as TOML text, naming
+                          // every key (those not given at the value they took)
+  std::vector<std::string> defaulted;  // "key = value" of the keys not given
 };
 
 // A scenario name without a path (e.g. "quick") is looked up in the installed

@@ -1,5 +1,7 @@
 #include "app/simulation_source.hpp"
 
+#include <fmt/core.h>
+
 #include <cstring>
 #include <fstream>
 
@@ -75,6 +77,18 @@ SimulationStart start_simulation(const std::string& source, const std::vector<st
       throw std::runtime_error(source + ": " + e.what());
     }
     s.scenario = parse_scenario(saved.scenario, source + " (its scenario)", overrides);
+    // Since the effective text names every key, only a state saved by an earlier
+    // magchain lacks some; it goes on with this build's defaults for them, which may
+    // not be what it started with.
+    if (!s.scenario.defaulted.empty()) {
+      std::string keys;
+      for (const auto& kv : s.scenario.defaulted) keys += (keys.empty() ? "" : ", ") + kv;
+      fmt::print(stderr,
+                 "note: {}: saved by an earlier magchain, its scenario does not name {} key(s); "
+                 "they take this build's defaults, which may differ from the ones it started "
+                 "with: {}\n",
+                 source, s.scenario.defaulted.size(), keys);
+    }
     s.sim = make_simulation(s.scenario.params);
     try {
       restore_checkpoint(*s.sim, saved.blob.data(), saved.blob.size(), &s.progress);

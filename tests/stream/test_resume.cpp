@@ -26,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/checkpoint_file.hpp"
 #include "engine/io/state_stream_reader.hpp"
 
 extern char** environ;
@@ -263,6 +264,30 @@ TEST_F(Resume, FromACheckpointFileOfAStepSessionIntoANewFolder) {
   const json sum = json::parse(slurp(dir_ / "r" / "summary.json"));
   EXPECT_EQ(sum["resumed"]["at_step"], 5007);
   EXPECT_FALSE(sum["resumed"]["in_place"].get<bool>());
+  EXPECT_EQ(err().find("earlier magchain"), std::string::npos) << err();  // it names every key
+}
+
+TEST_F(Resume, AStateSavedWithoutSomeKeysSaysWhichDefaultsItTakes) {
+  // A checkpoint file as an earlier magchain wrote it: its scenario names only the keys
+  // it was given, so a key whose default has changed since would silently take the new
+  // one. The resume says which keys take this build's defaults, and at what values.
+  std::ofstream(dir_ / "script.txt") << "step 100\nsave s.ckpt\n";
+  ASSERT_EQ(run_shell("cd '" + dir_.string() + "' && '" MAGCHAIN_BIN "' step quick -q <script.txt >replies.txt"), 0);
+  magchain::CheckpointFile f = magchain::read_checkpoint_file((dir_ / "s.ckpt").string());
+  std::istringstream in(f.scenario);
+  std::string line, kept;
+  while (std::getline(in, line))
+    if (line.rfind("no_slip_", 0) != 0 && line.rfind("sph_cutoff", 0) != 0) kept += line + "\n";
+  ASSERT_LT(kept.size(), f.scenario.size());
+  f.scenario = kept;
+  magchain::write_checkpoint_file((dir_ / "old.ckpt").string(), f);
+  ASSERT_EQ(magchain("run --resume old.ckpt --out r -q --no-frames"), 0) << err();
+  const std::string e = err();
+  EXPECT_NE(e.find("old.ckpt: saved by an earlier magchain, its scenario does not name 4 key(s)"),
+            std::string::npos) << e;
+  for (const char* kv : {"fluid.no_slip_beta_max = 10", "fluid.no_slip_min_distance = 0.25",
+                         "fluid.no_slip_reference = \"rigid\"", "lubrication.sph_cutoff = 0.125"})
+    EXPECT_NE(e.find(kv), std::string::npos) << kv << "\n" << e;
 }
 
 TEST_F(Resume, AStepSessionStartsFromTheStreamsLastCheckpoint) {

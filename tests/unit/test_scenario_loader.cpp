@@ -3,9 +3,11 @@
 // `--set key=value` overrides, and the effective scenario text. Messages are compared
 // exactly where practical: `source:line:column: key: reason`, or `--set key: reason`.
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <string>
 #include <variant>
@@ -617,6 +619,53 @@ TEST(ScenarioEffective, RoundTripWithPositions) {
   EXPECT_EQ(second.effective, first.effective);
   ASSERT_EQ(second.params.beads.positions.size(), 3u);
   EXPECT_TRUE(second.params.beads.positions == first.params.beads.positions);
+}
+
+// The effective text names every key, the ones the scenario left out at the value they
+// took, so that a stream, checkpoint or scenario.toml written now runs the same under a
+// later build whose defaults differ. Left out: the other key of each exclusive group,
+// and the units.* keys when none was given (giving one asks for SI outputs).
+TEST(ScenarioEffective, TheTextPinsEveryKeyAtTheValueItTook) {
+  for (const bool units : {false, true}) {
+    const mc::Scenario first = load(kMinimal, units ? Strings{"units.B0=0.02"} : Strings{});
+    const toml::table doc = toml::parse(first.effective);
+    const mc::Scenario second = load(first.effective);
+    for (const auto& spec : mc::param_schema()) {
+      const bool left_out = spec.key == "field.omega" || spec.key == "time.duration" ||
+                            (!units && spec.key.rfind("units.", 0) == 0);
+      EXPECT_EQ(doc.at_path(spec.key).node() != nullptr, !left_out) << spec.key;
+      EXPECT_TRUE(spec.get(first.params) == spec.get(second.params)) << spec.key;
+    }
+    for (const auto& key : mc::render_schema()) {
+      EXPECT_NE(doc.at_path(key.spec.key).node(), nullptr) << key.spec.key;
+      EXPECT_TRUE(key.get(first.render) == key.get(second.render)) << key.spec.key;
+    }
+    EXPECT_EQ(second.params.units.given, units);
+    EXPECT_EQ(second.effective, first.effective);
+  }
+  // The no-slip keys whose defaults changed (README, "No-slip"): now in every stream.
+  EXPECT_TRUE(contains(load(kMinimal).effective, "no_slip_reference = 'rigid'"));
+}
+
+// Every shipped scenario reads back from its effective text to the same values.
+TEST(ScenarioEffective, EveryAssetScenarioRoundTrips) {
+  const std::filesystem::path dir =
+      std::filesystem::path(mc::resolve_scenario_path("quick")).parent_path();
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".toml") continue;
+    ++n;
+    const mc::Scenario first = mc::load_scenario(entry.path().string());
+    const mc::Scenario second = mc::parse_scenario(first.effective, "effective");
+    EXPECT_EQ(second.effective, first.effective) << entry.path();
+    for (const auto& spec : mc::param_schema())
+      EXPECT_TRUE(spec.get(first.params) == spec.get(second.params))
+          << entry.path() << ": " << spec.key;
+    for (const auto& key : mc::render_schema())
+      EXPECT_TRUE(key.get(first.render) == key.get(second.render))
+          << entry.path() << ": " << key.spec.key;
+  }
+  EXPECT_GE(n, 10);
 }
 
 TEST(ScenarioEffective, DefaultScenarioIsComplete) {
