@@ -300,19 +300,27 @@ TEST(SphBeads, TheAuthorsNoSlipRuleMatchesABruteForceReference) {
 // dx = a/3. Measured here: drag 0.984, 1.014 and 0.971 at the three placements (the
 // bead has 124, 136 and 99 particles), 0.927 at dx = a/2; `bead_hydrodynamics` adds
 // a/4 (0.993). With the authors' rule: 0.934 (generic, a/3) and 0.825 (a/2).
+// The three placements are three tests, so that ctest runs them side by side.
 TEST(SphFlow, DragOnAHeldSphereMatchesHasimotoWithinThreePercentAtAThirdOfTheRadius) {
   const scenes::LoadWindow w{100, 300};
   const double generic = scenes::drag_over_hasimoto(1.0 / 3.0, 8, w);
-  const double cell = scenes::drag_over_hasimoto(1.0 / 3.0, 8, w, Vec3(0, 0, 0));
-  const double site = scenes::drag_over_hasimoto(1.0 / 3.0, 8, w, Vec3(1, 1, 1) / 6.0);
   const double coarse = scenes::drag_over_hasimoto(0.5, 8, w);
-  std::printf("drag / Hasimoto, mean over t = 100-300 (phi = %.5f): dx = a/3: %.4f (generic), "
-              "%.4f (centre of a lattice cell), %.4f (on a site); dx = a/2: %.4f\n",
-              4.0 / 3.0 * M_PI / 512, generic, cell, site, coarse);
+  std::printf("drag / Hasimoto, mean over t = 100-300 (phi = %.5f): dx = a/3: %.4f, dx = a/2: "
+              "%.4f\n", 4.0 / 3.0 * M_PI / 512, generic, coarse);
   EXPECT_NEAR(generic, 1.0, 0.03);
-  EXPECT_NEAR(cell, 1.0, 0.03);
-  EXPECT_NEAR(site, 1.0, 0.03);
   EXPECT_LT(std::abs(generic - 1), std::abs(coarse - 1));  // closer at the finer lattice
+}
+
+TEST(SphFlow, DragIsWithinThreePercentWithTheSphereCentredInALatticeCell) {
+  const double cell = scenes::drag_over_hasimoto(1.0 / 3.0, 8, {100, 300}, Vec3(0, 0, 0));
+  std::printf("drag / Hasimoto, mean over t = 100-300, dx = a/3, centre of a cell: %.4f\n", cell);
+  EXPECT_NEAR(cell, 1.0, 0.03);
+}
+
+TEST(SphFlow, DragIsWithinThreePercentWithTheSphereCentredOnALatticeSite) {
+  const double site = scenes::drag_over_hasimoto(1.0 / 3.0, 8, {100, 300}, Vec3(1, 1, 1) / 6.0);
+  std::printf("drag / Hasimoto, mean over t = 100-300, dx = a/3, on a site: %.4f\n", site);
+  EXPECT_NEAR(site, 1.0, 0.03);
 }
 
 // Measured: 0.795 (dx = a/2), 0.963 (a/3), 0.970 (a/4, `bead_hydrodynamics`); at a/3
