@@ -57,8 +57,8 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
                            const std::uint8_t* skip) {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
   // Everything a neighbour contributes, packed in one 64-byte record per particle (one
-  // cache line per neighbour). Record n is the one of the padding entries of the list rows: NaN, so that the
-  // r < rcut test drops them.
+  // cache line per neighbour). Record n is the one of the padding entries of the list
+  // rows: NaN, so that the r < rcut test drops them.
   std::vector<Rec> rec(static_cast<std::size_t>(n) + 1);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t i = 0; i < n; ++i) {

@@ -1,5 +1,7 @@
 // AVX-512 pieces shared by the hand-vectorised pair passes (density_eos.cpp,
-// forces_eq28.cpp): eight pairs at a time, the same arithmetic as their scalar forms.
+// forces_eq28.cpp): eight pairs at a time, the formulas of their portable loops (not
+// their bits: fused multiply-adds, and 1/sqrt by Newton steps). Within one binary the
+// sums are still in a fixed order, so the thread count does not change the bits.
 #pragma once
 #if defined(__AVX512F__)
 #include <immintrin.h>

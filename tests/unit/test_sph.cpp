@@ -369,6 +369,18 @@ TEST(SphFluid, ThreadedForcePassMatchesABruteForceSerialReference) {
   EXPECT_LT(worst, 1e-9);
 }
 
+TEST(SphFluid, TheEquationOfStateMatchesTheTaitFormula) {
+  // Whole exponents go by repeated squaring, others by std::pow: both against
+  // p0 ((rho/rho0)^gamma - 1) + pb computed here with std::pow.
+  for (const double gamma : {1.0, 2.0, 7.0, 7.5}) {
+    const EquationOfState eos{1.3, 2.0, gamma, 0.25};
+    for (const double rho : {0.9, 1.3, 1.31, 1.7}) {
+      const double exact = 1.3 * 4.0 / gamma * (std::pow(rho / 1.3, gamma) - 1) + 0.25;
+      EXPECT_NEAR(eos.pressure(rho), exact, 1e-14 * (std::abs(exact) + 1)) << gamma << " " << rho;
+    }
+  }
+}
+
 TEST(SphFluid, BadSetUpsAreRefusedNamingTheKey) {
   auto key_of = [](const Params& p) {
     for (const auto& e : validate(p)) return e.key + ": " + e.message;
