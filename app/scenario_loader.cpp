@@ -227,6 +227,12 @@ class Loader {
     return true;
   }
 
+  // Writes `key = value` into the document and records it among the defaulted keys.
+  void pin(Scenario& sc, const std::string& key, const ParamValue& value) {
+    set_leaf(key, *to_toml(value));
+    sc.defaulted.push_back(key + " = " + format_value(value));
+  }
+
   // Writes every key the scenario did not give into the document, with the value it
   // took (the default of this build), so that the effective text pins the whole
   // parameter set: a stream or checkpoint resumed by a later build whose defaults
@@ -240,14 +246,10 @@ class Loader {
     for (const auto& s : param_schema()) {
       if (given_.count(s.key) || skip.count(s.key)) continue;
       if (s.key.rfind("units.", 0) == 0 && !sc.params.units.given) continue;
-      set_leaf(s.key, *to_toml(s.get(sc.params)));
-      sc.defaulted.push_back(s.key + " = " + format_value(s.get(sc.params)));
+      pin(sc, s.key, s.get(sc.params));
     }
     for (const auto& k : render_schema())
-      if (!given_.count(k.spec.key)) {
-        set_leaf(k.spec.key, *to_toml(k.get(sc.render)));
-        sc.defaulted.push_back(k.spec.key + " = " + format_value(k.get(sc.render)));
-      }
+      if (!given_.count(k.spec.key)) pin(sc, k.spec.key, k.get(sc.render));
   }
 
   void erase(const std::string& key) {
