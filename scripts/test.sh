@@ -2,7 +2,7 @@
 # The whole test suite: installs what is missing, builds, runs every test; then
 # rebuilds with AddressSanitizer + UndefinedBehaviorSanitizer and runs it again.
 # MAGCHAIN_SKIP_SANITIZE=1 skips the sanitizer pass. The long SPH flow validations
-# (SphFlow.*, about 4 min in the release build, most of it the drag test) run in the
+# (SphFlow.*, about 4 min of test time in the release build, most of it the three drag tests) run in the
 # release pass only.
 # Last, the threaded pipeline (engine session, render threads, frame pipeline, the
 # program's run and step sessions) under ThreadSanitizer, built alone (a few minutes);
