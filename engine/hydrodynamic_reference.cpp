@@ -1,5 +1,7 @@
 #include "engine/hydrodynamic_reference.hpp"
 
+#include "engine/periodic_mobility.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -32,6 +34,14 @@ double approach_lambda(double gap, double radius) {
 
 double approach_force(double gap, double radius, double eta, double relative_speed) {
   return 6 * M_PI * eta * radius * 0.5 * relative_speed * approach_lambda(gap, radius);
+}
+
+double approach_lambda_periodic(double gap, double radius, const Vec3& box, const Vec3& axis) {
+  const Vec3 e = axis.normalized(), r = (2 * radius + gap) * e;
+  const double m_box =
+      e.dot((periodic_self_mobility(radius, box) - periodic_pair_mobility(r, radius, box)) * e);
+  const double m_free = 1 - e.dot(free_pair_mobility(r, radius) * e);
+  return approach_lambda(gap, radius) + 1 / m_box - 1 / m_free;
 }
 
 }  // namespace magchain::reference

@@ -18,7 +18,17 @@
 //     cosh(alpha) = 1 + s/(2a),
 //   which tends to a/(2s) + (9/20) ln(a/s) + O(1) at contact (the f of Eq. 31, Kim &
 //   Karrila) and to 1 + 3a/(2R) far apart.
+// - The same two spheres in a periodic box (the SPH tests' geometry): the periodic
+//   images are added as in Stokesian dynamics (Brady, Phillips, Lester & Bossis 1988),
+//   where the resistance is the inverse of the far-field mobility plus the exact
+//   two-sphere resistance minus its far-field part:
+//     lambda_box = lambda + 1/m_box - 1/m_free,
+//   m = e.(M_11 - M_12).e 6 pi eta a, the Rotne-Prager mobility of the pair's relative
+//   motion along the line of centres e, Ewald-summed in the box (periodic_mobility.hpp)
+//   or in unbounded fluid (m_free = 1 - 3a/(2R) + a^3/R^3). In the 10 x 7 x 7 box of
+//   the approach test this adds 14 % at a gap of 1 a and 0.5 % at 0.01 a.
 #pragma once
+#include "engine/vec.hpp"
 
 namespace magchain::reference {
 
@@ -27,5 +37,7 @@ double rotating_sphere_periodic_factor(double phi);  // T / (8 pi eta a^3 Omega)
 double approach_lambda(double gap, double radius);   // lambda(s) above
 // Force on each of two approaching spheres (relative speed V along the line of centres).
 double approach_force(double gap, double radius, double eta, double relative_speed);
+// lambda_box above: the spheres' line of centres along `axis` (any length) in a box.
+double approach_lambda_periodic(double gap, double radius, const Vec3& box, const Vec3& axis);
 
 }  // namespace magchain::reference
