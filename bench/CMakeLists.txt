@@ -21,3 +21,6 @@ target_link_libraries(bench_stream PRIVATE magchain_engine fmt::fmt CLI11::CLI11
 
 add_executable(bead_hydrodynamics bead_hydrodynamics.cpp)
 target_link_libraries(bead_hydrodynamics PRIVATE magchain_engine fmt::fmt CLI11::CLI11 magchain_warnings)
+
+add_executable(squeeze_force squeeze_force.cpp)
+target_link_libraries(squeeze_force PRIVATE magchain_engine fmt::fmt CLI11::CLI11 magchain_warnings)

@@ -130,6 +130,10 @@ std::vector<ParamSpec> make_schema() {
   t.push_back(real("fluid.no_slip_beta_max", "",
                    "SPH no-slip: cap of the extrapolation factor 1 + d_c/d_f (Bian et al. 2012)",
                    1, false, 10, [](Params& p) -> double& { return p.fluid.no_slip_beta_max; }));
+  t.push_back(real("fluid.no_slip_stiffness_max", "",
+                   "SPH no-slip: a fluid particle's extrapolation is scaled down where its "
+                   "drag rate times dt would pass this (stable below 2); 0 = no limit",
+                   0, false, 2, [](Params& p) -> double& { return p.fluid.no_slip_stiffness_max; }));
   t.push_back(real("fluid.no_slip_min_distance", "dx",
                    "SPH no-slip: lower bound of d_f in the factor 1 + d_c/d_f; 0 = none",
                    0, false, 1, [](Params& p) -> double& { return p.fluid.no_slip_min_distance; }));

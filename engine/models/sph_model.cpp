@@ -47,6 +47,7 @@ SphModel::SphModel(const Params& p, const RunSetup& setup, SimState initial)
   no_slip_settings_.beta_max = p.fluid.no_slip_beta_max;
   no_slip_settings_.min_distance = p.fluid.no_slip_min_distance * dx;
   no_slip_settings_.rigid_reference = p.fluid.no_slip_reference == "rigid";
+  no_slip_settings_.stiffness_max = p.fluid.no_slip_stiffness_max;
   const int nx = static_cast<int>(std::lround(p.box.lx / dx));
   const int ny = static_cast<int>(std::lround(p.box.ly / dx));
   const int nz = static_cast<int>(std::lround(p.box.lz / dx));
@@ -86,6 +87,8 @@ SphModel::SphModel(const Params& p, const RunSetup& setup, SimState initial)
   const double g = p.flow.body_force == "none" ? 0.0 : std::abs(p.flow.force);
   dt_force_ = g > 0 ? p.fluid.dt_force * std::sqrt(h / g) : std::numeric_limits<double>::infinity();
   dt_limit_ = std::min({dt_acoustic_, dt_viscous_, dt_force_});
+  // The dt of the first step when the scenario gives it; else at most the limit.
+  no_slip_settings_.dt = setup.dt_auto ? dt_limit_ : setup.dt;
 
   try {
     list_ = std::make_unique<sph::NeighbourList>(box_, kernel_.rcut, p.fluid.skin * dx, threads_);
@@ -313,6 +316,7 @@ int SphModel::advance(double dt) {
   const std::int64_t n = static_cast<std::int64_t>(q.size());
   const double half = 0.5 * dt;
   const std::int32_t* bead = q.bead.data();
+  no_slip_settings_.dt = dt;
   // Beads: half kick, then the rigid drift; their particles follow.
   kick_beads(half);
   for (auto& B : beads_) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 namespace magchain::sph {
 
 std::vector<std::int32_t> no_slip_rows(const Particles& p, const NeighbourList& nl,
@@ -30,9 +32,18 @@ struct Kinematics {  // what the no-slip rule needs of a bead, world frame
   double a;
 };
 
-// The artificial velocity of bead particle c (at xc) in its pair with fluid particle f.
-Vec3 artificial_velocity(const Vec3& xf, const Vec3& vf, const Vec3& xc, const Kinematics& B,
-                         const PeriodicBox& box, const NoSlipSettings& s) {
+// The artificial velocity of bead particle c (at xc) in its pair with fluid particle f,
+// v = base - extrapolated: base is the bead's velocity at c (rigid reference) or at f's
+// surface point, extrapolated = ratio (v_f - that reference velocity at f's side).
+// gamma (0 <= gamma <= 1) scales the ratio: the stability limiter's factor for f.
+struct Artificial {
+  Vec3 v, extrapolated;
+  double ratio;
+};
+
+Artificial artificial_velocity(const Vec3& xf, const Vec3& vf, const Vec3& xc,
+                               const Kinematics& B, const PeriodicBox& box,
+                               const NoSlipSettings& s, double gamma) {
   const Vec3 rf(PeriodicBox::image(xf.x() - B.X.x(), box.L[0], box.inv[0]),
                 PeriodicBox::image(xf.y() - B.X.y(), box.L[1], box.inv[1]),
                 PeriodicBox::image(xf.z() - B.X.z(), box.L[2], box.inv[2]));
@@ -49,13 +60,32 @@ Vec3 artificial_velocity(const Vec3& xf, const Vec3& vf, const Vec3& xc, const K
     ratio = std::min(d_c / std::max(d_f, s.min_distance), cap);
   else
     ratio = d_f > 0 ? std::min(d_c / d_f, cap) : cap;
+  ratio *= gamma;
   if (s.rigid_reference) {  // relative to the bead's rigid motion at f and at c
     const Vec3 uf = B.v + B.omega.cross(B.arm + rf);
     const Vec3 uc = B.v + B.omega.cross(B.arm + rc);
-    return uc - ratio * (vf - uf);
+    const Vec3 ext = ratio * (vf - uf);
+    return {uc - ext, ext, ratio};
   }
   const Vec3 vs = B.v + B.omega.cross(B.arm + B.a * n);  // relative to the surface point
-  return vs - ratio * (vf - vs);
+  const Vec3 ext = ratio * (vf - vs);
+  return {vs - ext, ext, ratio};
+}
+
+// The largest gamma in [0, 1] with dt lambda_max(A_base + gamma A_ext)/m <= c_max, from
+// lambda_max(A + g B) <= lambda_max(A) + g lambda_max(B) (a bound, so the limited
+// particle ends up at or below c_max); 1 if the unscaled sum is within it.
+double stiffness_factor(const Mat3& A_base, const Mat3& A_ext, double rate_max) {
+  const Mat3 sum = A_base + A_ext;
+  if (sum.trace() <= rate_max) return 1.0;  // the trace bounds the largest eigenvalue
+  Eigen::SelfAdjointEigenSolver<Mat3> eig;
+  eig.computeDirect(sum, Eigen::EigenvaluesOnly);
+  if (eig.eigenvalues()(2) <= rate_max) return 1.0;
+  eig.computeDirect(A_base, Eigen::EigenvaluesOnly);
+  const double base = eig.eigenvalues()(2);
+  eig.computeDirect(A_ext, Eigen::EigenvaluesOnly);
+  const double ext = eig.eigenvalues()(2);
+  return std::clamp((rate_max - base) / ext, 0.0, 1.0);
 }
 
 }  // namespace
@@ -77,48 +107,79 @@ void compute_no_slip_accelerations(Particles& p, const std::vector<std::int32_t>
   const double inv_m = 1.0 / s.mass;
   const std::int64_t nrows = static_cast<std::int64_t>(rows.size());
   const bool bead_bead = s.bead_bead_pairs;
+  const bool limit = s.stiffness_max > 0 && s.dt > 0;
+  const double rate_max = limit ? s.stiffness_max / s.dt * s.mass : 0;  // on A (force/velocity)
+  // The limiter's factor of each fluid particle, set by its own row (first loop) and read
+  // by the bead particles' rows (second loop), so both sides of a pair use the same.
+  std::vector<double> gamma(p.size(), 1.0);
+  for (int pass = 0; pass < 2; ++pass) {
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::int64_t r = 0; r < nrows; ++r) {
-    const std::int32_t i = rows[r];
-    const int bi = p.bead[i];
-    const Vec3 xi(p.x[i], p.y[i], p.z[i]);
-    const Vec3 vi0(p.vx[i], p.vy[i], p.vz[i]);
-    const double Ii = 1.0 / (p.d[i] * p.d[i]);
-    Vec3 f = Vec3::Zero();
-    for (std::int64_t k = nl.begin(i), e = nl.end(i); k < e; ++k) {
-      const std::int32_t j = nb[k];
-      const int bj = p.bead[j];
-      if (bi >= 0 && bj >= 0 && (bi == bj || !bead_bead)) continue;
-      const double dx = PeriodicBox::image(p.x[i] - p.x[j], box.L[0], box.inv[0]);
-      const double dy = PeriodicBox::image(p.y[i] - p.y[j], box.L[1], box.inv[1]);
-      const double dz = PeriodicBox::image(p.z[i] - p.z[j], box.L[2], box.inv[2]);
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      if (r2 >= rc2) continue;
-      const Vec3 xj(p.x[j], p.y[j], p.z[j]);
-      Vec3 vi = vi0, vj(p.vx[j], p.vy[j], p.vz[j]);
-      double Pi = p.p[i], Pj = p.p[j];
-      if (bi < 0 && bj >= 0) {  // fluid i, bead particle j
-        vj = artificial_velocity(xi, vi0, xj, kin[bj], box, s);
-        Pj = Pi;
-      } else if (bi >= 0 && bj < 0) {  // bead particle i, fluid j
-        vi = artificial_velocity(xj, vj, xi, kin[bi], box, s);
-        Pi = Pj;
+    for (std::int64_t r = 0; r < nrows; ++r) {
+      const std::int32_t i = rows[r];
+      const int bi = p.bead[i];
+      if ((bi < 0) != (pass == 0)) continue;  // fluid rows first, then bead rows
+      const Vec3 xi(p.x[i], p.y[i], p.z[i]);
+      const Vec3 vi0(p.vx[i], p.vy[i], p.vz[i]);
+      const double Ii = 1.0 / (p.d[i] * p.d[i]);
+      Vec3 f = Vec3::Zero(), f_ext = Vec3::Zero();
+      Mat3 A_base = Mat3::Zero(), A_ext = Mat3::Zero();
+      for (std::int64_t k = nl.begin(i), e = nl.end(i); k < e; ++k) {
+        const std::int32_t j = nb[k];
+        const int bj = p.bead[j];
+        if (bi >= 0 && bj >= 0 && (bi == bj || !bead_bead)) continue;
+        const double dx = PeriodicBox::image(p.x[i] - p.x[j], box.L[0], box.inv[0]);
+        const double dy = PeriodicBox::image(p.y[i] - p.y[j], box.L[1], box.inv[1]);
+        const double dz = PeriodicBox::image(p.z[i] - p.z[j], box.L[2], box.inv[2]);
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        if (r2 >= rc2) continue;
+        const Vec3 xj(p.x[j], p.y[j], p.z[j]);
+        Vec3 vi = vi0, vj(p.vx[j], p.vy[j], p.vz[j]), ext = Vec3::Zero();
+        double Pi = p.p[i], Pj = p.p[j], ratio = 0;
+        if (bi < 0 && bj >= 0) {  // fluid i, bead particle j
+          const Artificial art = artificial_velocity(xi, vi0, xj, kin[bj], box, s, 1.0);
+          vj = art.v;
+          ext = art.extrapolated;
+          ratio = art.ratio;
+          Pj = Pi;
+        } else if (bi >= 0 && bj < 0) {  // bead particle i, fluid j
+          vi = artificial_velocity(xj, vj, xi, kin[bi], box, s, gamma[j]).v;
+          Pi = Pj;
+        }
+        const double Ij = 1.0 / (p.d[j] * p.d[j]);
+        const double inv_r = inv_sqrt(r2);
+        const double q = r2 * inv_r * inv_h;
+        const double a = std::max(3 - q, 0.0), b = std::max(2 - q, 0.0), c = std::max(1 - q, 0.0);
+        const double a2 = a * a, b2 = b * b, c2 = c * c;
+        const double dw = dw_scale * (-5 * (a2 * a2) + 30 * (b2 * b2) - 75 * (c2 * c2));
+        const double dvx = vi.x() - vj.x(), dvy = vi.y() - vj.y(), dvz = vi.z() - vj.z();
+        const double ev_over_r = (dx * dvx + dy * dvy + dz * dvz) * (inv_r * inv_r);
+        const double coef =
+            (-(Pi * Ii + Pj * Ij) + visc * (Ii + Ij) * ev_over_r) * (dw * inv_r);
+        f += coef * Vec3(dx, dy, dz);
+        if (limit && bi < 0) {
+          // The viscous pair term as a drag on v_i: kappa r r^T (1 + ratio) (kappa carries
+          // the 1/|r|^2 of e e^T).
+          const Vec3 rv(dx, dy, dz);
+          const double kappa = -visc * (Ii + Ij) * dw * inv_r * (inv_r * inv_r);
+          const Mat3 ee = rv * rv.transpose();
+          A_base += kappa * ee;
+          if (bj >= 0) {
+            A_ext += (kappa * ratio) * ee;
+            f_ext -= (kappa * rv.dot(ext)) * rv;
+          }
+        }
       }
-      const double Ij = 1.0 / (p.d[j] * p.d[j]);
-      const double inv_r = inv_sqrt(r2);
-      const double q = r2 * inv_r * inv_h;
-      const double a = std::max(3 - q, 0.0), b = std::max(2 - q, 0.0), c = std::max(1 - q, 0.0);
-      const double a2 = a * a, b2 = b * b, c2 = c * c;
-      const double dw = dw_scale * (-5 * (a2 * a2) + 30 * (b2 * b2) - 75 * (c2 * c2));
-      const double dvx = vi.x() - vj.x(), dvy = vi.y() - vj.y(), dvz = vi.z() - vj.z();
-      const double ev_over_r = (dx * dvx + dy * dvy + dz * dvz) * (inv_r * inv_r);
-      const double coef =
-          (-(Pi * Ii + Pj * Ij) + visc * (Ii + Ij) * ev_over_r) * (dw * inv_r);
-      f += coef * Vec3(dx, dy, dz);
+      if (limit && bi < 0 && A_ext.trace() > 0) {
+        const double g = stiffness_factor(A_base, A_ext, rate_max);
+        if (g < 1) {
+          gamma[i] = g;
+          f -= (1 - g) * f_ext;
+        }
+      }
+      p.ax[i] = f.x() * inv_m;
+      p.ay[i] = f.y() * inv_m;
+      p.az[i] = f.z() * inv_m;
     }
-    p.ax[i] = f.x() * inv_m;
-    p.ay[i] = f.y() * inv_m;
-    p.az[i] = f.z() * inv_m;
   }
 }
 

@@ -23,8 +23,18 @@
 // rigid body); pairs of particles of two different beads use their rigid velocities and
 // own pressures.
 //
+// Stability: the velocity-Verlet step with the viscous force at the half-kicked velocity
+// takes a drag dv/dt = -k v as v <- (1 - k dt) v, stable for k dt < 2. A fluid particle's
+// pair with a bead particle is such a drag, amplified by the extrapolation factor 1 + r
+// (up to beta_max = 10); summed over the two beads of a closing gap it passes 2 (measured
+// at dx = a/3: up to 1.36 next to a turning sphere, between 1.75 and 1.9 in the flow past a
+// sphere centred on a lattice site, 1.96 in a 0.09 a gap some steps before a blow-up).
+// The limiter scales that particle's ratios r by one factor gamma < 1 so that dt
+// lambda_max/m stays at stiffness_max; the bead particles' rows use the same gamma.
+//
 // The pair force is computed by the same arithmetic from both sides, so it is exactly
-// antisymmetric: what the fluid gains the bead loses.
+// antisymmetric: what the fluid gains the bead loses (to round-off where the limiter
+// binds: the fluid side subtracts the scaled part from its sum).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -48,6 +58,11 @@ struct NoSlipSettings {
   double min_distance = 0;      // d_f >= this in the ratio d_c/d_f (absolute); 0 = no bound
   bool rigid_reference = false;  // velocities relative to the rigid motion, not to V_s
   bool bead_bead_pairs = false;  // pairs of particles of two different beads
+  // Stability limiter (0 = off): a fluid particle whose pairs with bead particles make
+  // dt lambda_max(A)/m exceed stiffness_max has its extrapolation ratios scaled down
+  // until it does not (A: the viscous terms' drag tensor on its velocity). dt: the step.
+  double stiffness_max = 0;
+  double dt = 0;
 };
 
 // Accelerations (Eq. 28, /m) of the given rows into p.ax/ay/az, with the no-slip pairs.

@@ -1,6 +1,7 @@
-// One sphere in the SPH fluid against exact Stokes-flow results, shared by the tests
-// (tests/unit/test_sph_beads.cpp) and the benchmark that tabulates them over
-// resolutions and lattice placements (bench/bead_hydrodynamics.cpp).
+// One sphere, or two approaching, in the SPH fluid against exact Stokes-flow results,
+// shared by the tests (tests/unit/test_sph_beads.cpp) and the benchmarks that tabulate
+// them over resolutions and lattice placements (bench/bead_hydrodynamics.cpp,
+// bench/squeeze_force.cpp).
 //
 // Both loads are averaged over a window of time, not read at one step: the fluid
 // particles next to the sphere pass its frozen particles one lattice spacing at a time,
@@ -10,6 +11,7 @@
 #pragma once
 #include <cmath>
 #include <functional>
+#include <vector>
 
 #include "engine/hydrodynamic_reference.hpp"
 #include "engine/models/sph_model.hpp"
@@ -87,6 +89,49 @@ inline double torque_over_exact(double dx, double L, LoadWindow w,
     ++count;
   }
   return sum / static_cast<double>(count);
+}
+
+// Two spheres approaching along x, each at U = 0.01 (relative speed 0.02, Re = 0.05),
+// from a gap of 1.2 a, centred on offset + the box centre, with the lubrication
+// correction on. At each of the gaps (descending) the first step at or below it gives
+// the SPH force (the pair's mean, along the line of centres), the correction, and the
+// exact squeeze force in unbounded fluid and in the periodic box (Stokesian-dynamics
+// image correction, engine/hydrodynamic_reference.hpp). The run stops at a gap of
+// 0.009 a. Throws what the engine throws if the run goes unstable.
+struct SqueezeProbe {
+  double gap = 0, sph = 0, correction = 0, exact_free = 0, exact_box = 0;
+  double ratio() const { return (sph + correction) / exact_box; }
+};
+
+inline std::vector<SqueezeProbe> squeeze_probes(double dx, const Vec3& box, const Vec3& offset,
+                                                const std::vector<double>& gaps, int threads = 0,
+                                                const ParamsEdit& edit = {}) {
+  const double U = 0.01, s0 = 1.2, eta = 0.2;
+  const Vec3 half(1 + s0 / 2, 0, 0);
+  Params p = sph_beads(box.x(), box.y(), box.z(), dx, (s0 - 0.009) / (2 * U),
+                       {offset - half, offset + half});
+  p.lubrication.enabled = true;
+  p.fluid.threads = threads;
+  if (edit) edit(p);
+  auto sim = make_simulation(p);
+  auto& m = dynamic_cast<SphModel&>(*sim);
+  m.prescribe_bead(0, Vec3(U, 0, 0), Vec3::Zero(), false);
+  m.prescribe_bead(1, Vec3(-U, 0, 0), Vec3::Zero(), false);
+  std::vector<SqueezeProbe> out;
+  while (sim->state().step < sim->setup().steps && out.size() < gaps.size()) {
+    sim->step();
+    const double s = m.bead_separation(1, 0).norm() - 2;
+    if (s > gaps[out.size()]) continue;
+    SqueezeProbe q;
+    q.gap = s;
+    q.sph = 0.5 * (m.beads()[1].hydro_force.x() - m.beads()[0].hydro_force.x());
+    q.correction = m.lubrication_resistance(0, 1).normal * 2 * U;
+    q.exact_free = reference::approach_force(s, 1, eta, 2 * U);
+    q.exact_box = q.exact_free * reference::approach_lambda_periodic(s, 1, box, Vec3(1, 0, 0)) /
+                  reference::approach_lambda(s, 1);
+    out.push_back(q);
+  }
+  return out;
 }
 
 }  // namespace magchain::scenes

@@ -6,9 +6,12 @@
 // sanitizer pass.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "engine/hydrodynamic_reference.hpp"
 #include "engine/models/sph_model.hpp"
@@ -202,6 +205,7 @@ namespace {
 struct NoSlipRule {
   const char* reference;
   double min_distance, beta_max;  // min_distance in units of dx
+  double stiffness_max = 0;       // the limiter's bound (0 = off)
 };
 
 void expect_force_pass_matches_brute_force(const NoSlipRule& rule) {
@@ -211,6 +215,9 @@ void expect_force_pass_matches_brute_force(const NoSlipRule& rule) {
   p.fluid.no_slip_reference = rule.reference;
   p.fluid.no_slip_min_distance = rule.min_distance;
   p.fluid.no_slip_beta_max = rule.beta_max;
+  p.fluid.no_slip_stiffness_max = rule.stiffness_max;
+  const double dt = 0.05;  // below the limit 0.0625 at dx = 0.5, cs = 2
+  p.time.dt = dt;
   auto sim = make_simulation(p);
   SphModel& m = as_sph(*sim);
   m.prescribe_bead(0, Vec3(0.01, -0.02, 0.005), Vec3(0.03, 0.01, -0.02), false);
@@ -230,17 +237,55 @@ void expect_force_pass_matches_brute_force(const NoSlipRule& rule) {
     d[i] = sum;
     P[i] = eos.pressure(mass * sum);
   }
-  // Artificial velocity of bead particle c seen by fluid particle f.
-  auto art = [&](std::size_t f, std::size_t c) {
+  // The extrapolation ratio d_c / max(d_f, d_min), capped, of bead particle c seen by f.
+  auto ratio_of = [&](std::size_t f, std::size_t c) {
     const auto& B = m.beads()[q.bead[c]];
     const Vec3 X = B.centre();
     const Vec3 xf = X + image(pos(q, f) - X, L), xc = X + image(pos(q, c) - X, L);
     const Vec3 nrm = (xf - X).normalized();
     const double df = (xf - X).norm() - a;
     const double dc = a - (xc - X).dot(nrm);
-    double beta = 1 + (rule.min_distance > 0 ? dc / std::max(df, rule.min_distance * dx)
-                                              : (df > 0 ? dc / df : 1e300));
-    beta = std::min(beta, rule.beta_max);
+    const double r = rule.min_distance > 0 ? dc / std::max(df, rule.min_distance * dx)
+                                           : (df > 0 ? dc / df : 1e300);
+    return std::min(r, rule.beta_max - 1);
+  };
+  // The limiter's factor of each fluid particle: the viscous terms' drag tensor on its
+  // velocity, A = sum_j 5 eta (1/d_f^2 + 1/d_j^2) |W'|/r e e^T (1 + ratio for bead
+  // particles j), kept at dt lambda_max(A)/m <= stiffness_max by scaling the ratios.
+  auto lambda_max = [](const Mat3& A) {
+    Eigen::SelfAdjointEigenSolver<Mat3> es(A);
+    return es.eigenvalues()(2);
+  };
+  std::vector<double> gamma(n, 1.0);
+  std::size_t limited = 0;
+  for (std::size_t f = 0; f < n && rule.stiffness_max > 0; ++f) {
+    if (q.bead[f] >= 0) continue;
+    Mat3 base = Mat3::Zero(), ext = Mat3::Zero();
+    for (std::size_t j = 0; j < n; ++j) {
+      const Vec3 r = image(pos(q, f) - pos(q, j), L);
+      const double rn = r.norm();
+      if (j == f || rn >= w.rcut) continue;
+      const Vec3 e = r / rn;
+      const double kappa = -5 * eta * (1 / (d[f] * d[f]) + 1 / (d[j] * d[j])) * w.dw(rn) / rn;
+      base += kappa * e * e.transpose();
+      if (q.bead[j] >= 0) ext += kappa * ratio_of(f, j) * e * e.transpose();
+    }
+    const double bound = rule.stiffness_max * mass / dt;
+    if (ext.trace() > 0 && lambda_max(base + ext) > bound) {
+      gamma[f] = std::clamp((bound - lambda_max(base)) / lambda_max(ext), 0.0, 1.0);
+      ++limited;
+    }
+  }
+  if (rule.stiffness_max > 0) {
+    EXPECT_GT(limited, 10u) << rule.reference;  // the bound is low enough to bind
+  }
+  // Artificial velocity of bead particle c seen by fluid particle f.
+  auto art = [&](std::size_t f, std::size_t c) {
+    const auto& B = m.beads()[q.bead[c]];
+    const Vec3 X = B.centre();
+    const Vec3 xf = X + image(pos(q, f) - X, L), xc = X + image(pos(q, c) - X, L);
+    const Vec3 nrm = (xf - X).normalized();
+    const double beta = 1 + gamma[f] * ratio_of(f, c);
     auto rigid_velocity = [&](const Vec3& x) { return Vec3(B.v + B.omega.cross(x - B.com)); };
     const Vec3 vf(q.vx[f], q.vy[f], q.vz[f]);
     if (rigid) {  // w_c = -(beta - 1) w_f, w the velocity relative to the rigid motion
@@ -291,6 +336,17 @@ TEST(SphBeads, TheAuthorsNoSlipRuleMatchesABruteForceReference) {
   expect_force_pass_matches_brute_force({"surface", 0.0, 1.5});
 }
 
+// The stability limiter, with a bound low enough (0.25; the default is 1.75) to bind at
+// dx = a/2, where the default does not (here dt lambda_max/m reaches 0.66 with the
+// default rule, 0.28 with the authors', 0.22 without the extrapolation): the scaled
+// ratios of the fluid particles it limits, on both sides of each pair.
+TEST(SphBeads, TheNoSlipStabilityLimiterMatchesABruteForceReference) {
+  const Params defaults;
+  expect_force_pass_matches_brute_force({"rigid", defaults.fluid.no_slip_min_distance,
+                                         defaults.fluid.no_slip_beta_max, 0.25});
+  expect_force_pass_matches_brute_force({"surface", 0.0, 1.5, 0.25});
+}
+
 // ---------------------------------------------------------------------------------------
 // Hydrodynamics against exact Stokes-flow results (long runs)
 // ---------------------------------------------------------------------------------------
@@ -336,45 +392,59 @@ TEST(SphFlow, TorqueOnARotatingSphereApproachesTheExactValueWithResolution) {
   EXPECT_GT(r3, r2 + 0.1);
 }
 
-// Two spheres approaching at relative speed 2U = 0.02 from a gap of 1.2 a (dx = a/3, box
+// Two spheres approaching at relative speed 0.02 from a gap of 1.2 a (dx = a/3, box
 // 10 x 7 x 7): the SPH force plus the lubrication correction (below 0.125 a, shifted)
-// against the exact squeeze force (engine/hydrodynamic_reference.hpp). Measured:
-// 1.101, 1.102, 1.070 at 1-0.5 a (the small periodic box and the start 10 time units
-// earlier add about 5 %: 1.068 at 1 a in a box 20 x 14 x 14, another placement);
-// 1.292 and 1.190 at 0.3 and 0.2 a, the SPH force alone, where a layer of particles is
-// squeezed out of a gap of about dx (no cut-off can take that away: the correction only
-// adds); 1.018, 1.092, 1.065, 1.037 at 0.1-0.01 a. The issue asks for 10 % everywhere.
-TEST(SphFlow, ApproachingSpheresFollowTheExactSqueezeForce) {
-  const double U = 0.01, s0 = 1.2, eta = 0.2;
-  Params p = scenes::sph_beads(10, 7, 7, 1.0 / 3.0, (s0 - 0.009) / (2 * U),
-                               {Vec3(-(1 + s0 / 2), 0.013, 0.021), Vec3(1 + s0 / 2, 0.013, 0.021)});
-  p.lubrication.enabled = true;
-  auto sim = make_simulation(p);
-  SphModel& m = as_sph(*sim);
-  m.prescribe_bead(0, Vec3(U, 0, 0), Vec3::Zero(), false);
-  m.prescribe_bead(1, Vec3(-U, 0, 0), Vec3::Zero(), false);
-  struct Probe {
-    double gap, tolerance;
-  };
-  const Probe probes[] = {{1.0, 0.15}, {0.7, 0.15}, {0.5, 0.15}, {0.3, 0.35}, {0.2, 0.35},
-                          {0.1, 0.10}, {0.05, 0.10}, {0.02, 0.10}, {0.01, 0.10}};
-  std::size_t next = 0;
-  while (sim->state().step < sim->setup().steps && next < std::size(probes)) {
-    sim->step();
-    const double s = m.bead_separation(1, 0).norm() - 2;
-    if (s > probes[next].gap) continue;
-    const double sph = 0.5 * (m.beads()[1].hydro_force.x() - m.beads()[0].hydro_force.x());
-    const double lub = m.lubrication_resistance(0, 1).normal * 2 * U;
-    const double exact = reference::approach_force(s, 1, eta, 2 * U);
-    std::printf("gap %.4f: SPH %.4f + lubrication %.4f = %.4f, exact %.4f (ratio %.3f)\n", s, sph,
-                lub, sph + lub, exact, (sph + lub) / exact);
-    EXPECT_NEAR((sph + lub) / exact, 1.0, probes[next].tolerance) << "gap " << s;
-    if (s < 0.02) {
-      EXPECT_LT(sph, 0.3 * exact);  // the correction carries the small gaps
+// against the exact squeeze force in the same periodic box (the two-sphere series plus
+// the images' far field; engine/hydrodynamic_reference.hpp). The images add 14 % at 1 a
+// and 0.5 % at 0.01 a; against the unbounded force the SPH reads 1.10 at 1-0.7 a.
+// The issue asks for 10 % from 1 a to 0.01 a; at 0.3 and 0.2 a a layer of particles is
+// squeezed out of a gap of about dx (the correction only adds, so no cut-off takes that
+// away), and the test holds 25 % there. `squeeze_force` tabulates 16 placements (README).
+namespace {
+
+struct SqueezeProbeTolerance {
+  double gap, tolerance;
+};
+constexpr SqueezeProbeTolerance kSqueezeProbes[] = {
+    {1.0, 0.10}, {0.7, 0.10}, {0.5, 0.10}, {0.3, 0.25}, {0.2, 0.25},
+    {0.1, 0.10}, {0.05, 0.10}, {0.02, 0.10}, {0.01, 0.10}};
+
+void expect_squeeze_force_followed(const Vec3& offset, const Params& defaults = Params()) {
+  std::vector<double> gaps;
+  for (const auto& p : kSqueezeProbes) gaps.push_back(p.gap);
+  const double limiter = defaults.fluid.no_slip_stiffness_max;
+  const auto got = scenes::squeeze_probes(1.0 / 3.0, Vec3(10, 7, 7), offset, gaps, 0,
+                                          [limiter](Params& p) {
+                                            p.fluid.no_slip_stiffness_max = limiter;
+                                          });
+  ASSERT_EQ(got.size(), std::size(kSqueezeProbes));
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    const auto& q = got[k];
+    std::printf("gap %.4f: SPH %.4f + lubrication %.4f = %.4f, exact %.4f in the box (ratio "
+                "%.3f), %.4f unbounded (%.3f)\n", q.gap, q.sph, q.correction, q.sph + q.correction,
+                q.exact_box, q.ratio(), q.exact_free, (q.sph + q.correction) / q.exact_free);
+    EXPECT_NEAR(q.ratio(), 1.0, kSqueezeProbes[k].tolerance) << "gap " << q.gap;
+    if (q.gap < 0.015) {
+      EXPECT_LT(q.sph, 0.3 * q.exact_box);  // the correction carries the smallest gap
     }
-    ++next;
   }
-  EXPECT_EQ(next, std::size(probes));
+}
+
+}  // namespace
+
+// Measured: 0.965, 0.986, 0.973 at 1-0.5 a; 1.202 and 1.124 at 0.3 and 0.2 a; 0.982,
+// 1.066, 1.053, 1.031 at 0.1-0.01 a.
+TEST(SphFlow, ApproachingSpheresFollowTheExactSqueezeForce) {
+  expect_squeeze_force_followed(Vec3(0, 0.013, 0.021));
+}
+
+// Two placements where, before the no-slip stability limiter, a fluid particle caught
+// in the closing gap blew the run up (Mach 0.63 at a gap of 0.017 a, offset (0, 0.07,
+// 0.12)) or spiked the force to 6.2 times the exact one at 0.02 a (0, 0.1, 0.05). With
+// it: 1.003 ... 1.047 and 0.991 ... 1.041 (lowest 0.910 at 0.1 a, highest 1.183 at 0.3 a).
+TEST(SphFlow, BeadsClosingOnAFluidParticleStayStable) {
+  expect_squeeze_force_followed(Vec3(0, 0.07, 0.12));
+  expect_squeeze_force_followed(Vec3(0, 0.1, 0.05));
 }
 
 TEST(HydrodynamicReference, ApproachSeriesHasTheKnownLimits) {
