@@ -409,14 +409,10 @@ constexpr SqueezeProbeTolerance kSqueezeProbes[] = {
     {1.0, 0.10}, {0.7, 0.10}, {0.5, 0.10}, {0.3, 0.25}, {0.2, 0.25},
     {0.1, 0.10}, {0.05, 0.10}, {0.02, 0.10}, {0.01, 0.10}};
 
-void expect_squeeze_force_followed(const Vec3& offset, const Params& defaults = Params()) {
+void expect_squeeze_force_followed(const Vec3& offset) {
   std::vector<double> gaps;
   for (const auto& p : kSqueezeProbes) gaps.push_back(p.gap);
-  const double limiter = defaults.fluid.no_slip_stiffness_max;
-  const auto got = scenes::squeeze_probes(1.0 / 3.0, Vec3(10, 7, 7), offset, gaps, 0,
-                                          [limiter](Params& p) {
-                                            p.fluid.no_slip_stiffness_max = limiter;
-                                          });
+  const auto got = scenes::squeeze_probes(1.0 / 3.0, Vec3(10, 7, 7), offset, gaps);
   ASSERT_EQ(got.size(), std::size(kSqueezeProbes));
   for (std::size_t k = 0; k < got.size(); ++k) {
     const auto& q = got[k];
