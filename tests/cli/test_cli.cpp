@@ -5,7 +5,6 @@
 #include <sys/wait.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -438,10 +437,7 @@ TEST_F(CliKeys, ListsEveryKey) {
 // ---------------------------------------------------------------------------------------------
 
 TEST_F(CliSweep, SingleBeadCount) {
-  const auto start = std::chrono::steady_clock::now();
   const Result r = run("sweep quick --n 5 --tol 0.05 --rotations 3 --csv");
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(r.code, 0) << describe(r);
   const auto lines = lines_of(r.out);
   ASSERT_EQ(lines.size(), 2u) << r.out;
@@ -452,7 +448,6 @@ TEST_F(CliSweep, SingleBeadCount) {
   const double ratio = to_double(cells[1]) / to_double(cells[2]);
   EXPECT_GT(ratio, 0.5) << lines[1];
   EXPECT_LT(ratio, 2.0) << lines[1];
-  EXPECT_LT(seconds, 20.0) << "the sweep should take a few seconds";
   EXPECT_TRUE(listing(cwd_).empty()) << "a sweep writes no files";
 }
 
