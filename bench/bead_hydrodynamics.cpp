@@ -4,7 +4,7 @@
 // tests assert on a subset of it).
 //
 //   bead_hydrodynamics [--dx-over-a 2,3,4] [--placements generic,cell,site]
-//                      [--rule default|authors] [--drag-window 100,300]
+//                      [--rule default|curvature|authors] [--drag-window 100,300]
 //                      [--torque-window 30,150] [--box 8] [--threads 0]
 #include "tests/support/bead_hydrodynamics.hpp"
 
@@ -33,8 +33,10 @@ int main(int argc, char** argv) {
                   "sphere centre: generic (the tests'), cell (the centre of a lattice cell), "
                   "site (on a lattice site), face (the centre of a cell's face)",
                   CLI::IsMember({"generic", "cell", "site", "face"}));
-  app.add_option("--rule", rule, "no-slip rule: default (this program's) or authors (SPEC 1.6)")
-      ->check(CLI::IsMember({"default", "authors"}));
+  app.add_option("--rule", rule,
+                 "no-slip rule: default (this program's), curvature (the default with "
+                 "fluid.no_slip_curvature) or authors (SPEC 1.6)")
+      ->check(CLI::IsMember({"default", "curvature", "authors"}));
   bench::add_list(app, "--drag-window", drag_window, "drag averaged over t in [from, to]",
                   bench::kNonNegative)
       ->expected(2);
@@ -56,6 +58,7 @@ int main(int argc, char** argv) {
       p.fluid.no_slip_beta_max = 1.5;
     };
   }
+  if (rule == "curvature") edit = [](Params& p) { p.fluid.no_slip_curvature = true; };
   fmt::print("box {}^3, phi = {:.5f}, rule {}; drag averaged over t = {}-{}, torque over {}-{}\n",
              box, 4.0 / 3.0 * M_PI / (box * box * box), rule, drag_window[0], drag_window[1],
              torque_window[0], torque_window[1]);

@@ -5,7 +5,7 @@
 // The table of the README's "Hydrodynamics against exact results".
 //
 //   squeeze_force [--dx-over-a 3] [--box 10,7,7] [--cutoffs 0.125] [--x-steps 4]
-//                 [--stiffness-max <default>] [--threads 0] [--runs]
+//                 [--stiffness-max <default>] [--curvature] [--threads 0] [--runs]
 //
 // The placements: the pair's centre is shifted along x by k dx/x-steps (k = 0 ..
 // x-steps - 1, a lattice period) and across by four fixed offsets, the test's first.
@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Squeeze force of two approaching SPH spheres against the exact one in the box"};
   int n = 3, x_steps = 4, threads = 0;
   std::vector<double> box{10, 7, 7}, cutoffs{0.125};
-  bool runs = false;
+  bool runs = false, curvature = false;
   double stiffness_max = Params().fluid.no_slip_stiffness_max;
   app.add_option("--dx-over-a", n, "a/dx")->check(CLI::Range(2, 8));
   bench::add_list(app, "--box", box, "box sides in radii", bench::kNonNegative)->expected(3);
@@ -41,14 +41,16 @@ int main(int argc, char** argv) {
   app.add_option("--stiffness-max", stiffness_max,
                  "fluid.no_slip_stiffness_max (the no-slip stability limiter; 0 = off)")
       ->check(CLI::Range(0.0, 2.0));
+  app.add_flag("--curvature", curvature, "fluid.no_slip_curvature = true (the second-order term)");
   app.add_flag("--runs", runs, "print every run's ratios, not only the summary");
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   const double dx = 1.0 / n;
   const std::vector<double> gaps{1.0, 0.7, 0.5, 0.4, 0.3, 0.25, 0.2, 0.15, 0.1, 0.05, 0.02, 0.01};
   const Vec3 across[] = {{0, 0.013, 0.021}, {0, 0.1, 0.05}, {0, 0.167, 0.167}, {0, 0.07, 0.12}};
   const Vec3 L(box[0], box[1], box[2]);
-  fmt::print("dx = a/{}, box {} x {} x {}, no-slip limiter {}; (SPH + correction) / exact "
-             "force in the box\n", n, box[0], box[1], box[2], stiffness_max);
+  fmt::print("dx = a/{}, box {} x {} x {}, no-slip limiter {}, curvature term {}; (SPH + "
+             "correction) / exact force in the box\n", n, box[0], box[1], box[2], stiffness_max,
+             curvature ? "on" : "off");
   for (double cut : cutoffs) {
     std::vector<std::vector<double>> ratio(gaps.size());
     int failed = 0;
@@ -59,9 +61,10 @@ int main(int argc, char** argv) {
         std::vector<scenes::SqueezeProbe> got;
         try {
           got = scenes::squeeze_probes(dx, L, offset, gaps, threads,
-                                       [cut, stiffness_max](Params& p) {
+                                       [cut, stiffness_max, curvature](Params& p) {
                                          p.lubrication.sph_cutoff = cut;
                                          p.fluid.no_slip_stiffness_max = stiffness_max;
+                                         p.fluid.no_slip_curvature = curvature;
                                        });
         } catch (const std::exception& e) {  // an unstable run: reported, left out
           fmt::print("cut-off {} offset ({:.3f}, {:.3f}, {:.3f}): {}\n", cut, offset.x(),

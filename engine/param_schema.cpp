@@ -137,6 +137,11 @@ std::vector<ParamSpec> make_schema() {
   t.push_back(real("fluid.no_slip_min_distance", "dx",
                    "SPH no-slip: lower bound of d_f in the factor 1 + d_c/d_f; 0 = none",
                    0, false, 1, [](Params& p) -> double& { return p.fluid.no_slip_min_distance; }));
+  t.push_back(boolean("fluid.no_slip_curvature",
+                      "SPH no-slip: extrapolate the tangential relative velocity with the "
+                      "sphere's curvature, (1 + d_f/a)(1 + d_c/a) times the linear factor "
+                      "(needs fluid.no_slip_reference = \"rigid\")",
+                      [](Params& p) -> bool& { return p.fluid.no_slip_curvature; }));
   t.push_back(text("fluid.no_slip_reference",
                    "SPH no-slip: extrapolate the fluid velocity relative to the bead's rigid "
                    "motion at each point, or relative to the surface point's velocity "
@@ -407,6 +412,10 @@ namespace {
 template <class Err>
 void validate_sph(const Params& p, Err&& err) {
   const double dx = p.fluid.dx, rcut = 3 * dx * p.fluid.h_over_dx;
+  if (p.fluid.no_slip_curvature && p.fluid.no_slip_reference != "rigid")
+    err("fluid.no_slip_curvature",
+        "the curvature term extrapolates the velocity relative to the rigid motion: it needs "
+        "fluid.no_slip_reference = \"rigid\" (got \"" + p.fluid.no_slip_reference + "\")");
   if (p.beads.count > 0) {
     // A bead is a rigid set of lattice particles: it needs a few lattice spacings across.
     if (p.beads.radius < 1.5 * dx) {

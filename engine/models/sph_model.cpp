@@ -47,6 +47,7 @@ SphModel::SphModel(const Params& p, const RunSetup& setup, SimState initial)
   no_slip_settings_.beta_max = p.fluid.no_slip_beta_max;
   no_slip_settings_.min_distance = p.fluid.no_slip_min_distance * dx;
   no_slip_settings_.rigid_reference = p.fluid.no_slip_reference == "rigid";
+  no_slip_settings_.curvature = p.fluid.no_slip_curvature;
   no_slip_settings_.stiffness_max = p.fluid.no_slip_stiffness_max;
   const int nx = static_cast<int>(std::lround(p.box.lx / dx));
   const int ny = static_cast<int>(std::lround(p.box.ly / dx));

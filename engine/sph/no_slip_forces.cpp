@@ -34,8 +34,10 @@ struct Kinematics {  // what the no-slip rule needs of a bead, world frame
 
 // The artificial velocity of bead particle c (at xc) in its pair with fluid particle f,
 // v = base - extrapolated: base is the bead's velocity at c (rigid reference) or at f's
-// surface point, extrapolated = ratio (v_f - that reference velocity at f's side).
-// gamma (0 <= gamma <= 1) scales the ratio: the stability limiter's factor for f.
+// surface point, extrapolated = ratio (v_f - that reference velocity at f's side), its
+// tangential part times k with the curvature term. ratio: the largest amplification
+// (ratio k with the curvature term), which the limiter bounds. gamma (0 <= gamma <= 1)
+// scales the ratio: the stability limiter's factor for f.
 struct Artificial {
   Vec3 v, extrapolated;
   double ratio;
@@ -64,7 +66,14 @@ Artificial artificial_velocity(const Vec3& xf, const Vec3& vf, const Vec3& xc,
   if (s.rigid_reference) {  // relative to the bead's rigid motion at f and at c
     const Vec3 uf = B.v + B.omega.cross(B.arm + rf);
     const Vec3 uc = B.v + B.omega.cross(B.arm + rc);
-    const Vec3 ext = ratio * (vf - uf);
+    const Vec3 w = vf - uf;
+    if (s.curvature) {  // the tangential part to second order (header); k >= 1
+      const double k = (1 + std::max(d_f, 0.0) / B.a) * (1 + d_c / B.a);
+      const Vec3 w_n = n * n.dot(w);
+      const Vec3 ext = ratio * (k * (w - w_n) + w_n);
+      return {uc - ext, ext, ratio * k};  // ratio k bounds the amplification (limiter)
+    }
+    const Vec3 ext = ratio * w;
     return {uc - ext, ext, ratio};
   }
   const Vec3 vs = B.v + B.omega.cross(B.arm + B.a * n);  // relative to the surface point

@@ -17,6 +17,18 @@
 // every bead particle deeper than d_f/2 at the capped velocity, so the surface slips;
 // bounding d_f from below (d_min = dx/4) keeps beta finite at the surface instead. The
 // two references agree for a bead that only translates.
+// Curvature (option, rigid reference only): next to a no-slip sphere the tangential
+// relative velocity w_t at a distance s from the surface obeys, from the Stokes
+// equations with w = 0 on the surface, w_t'' = -(2/a) w_t' + (tangential pressure
+// gradient)/eta: w_t = w1 s (1 - s/a + ...) when that gradient vanishes (a turning sphere:
+// w = Omega x r (a^3/r^3 - 1) = -3 Omega x n s (1 - s/a + 4 s^2/3a^2)). The linear rule
+// reads w1 as w_f/d_f and continues w_t into the bead as -w1 d_c; to second order w1 =
+// (w_f/d_f)(1 + d_f/a) and w_t(-d_c) = -w1 d_c (1 + d_c/a), so the tangential part gets
+//   v_c = u(x_c) - r [k (w_f - n (n.w_f)) + n (n.w_f)],  k = (1 + d_f/a)(1 + d_c/a),
+// w_f = v_f - u(x_f); the normal part (O(s^2) at the surface) keeps the linear rule. The
+// pressure-gradient term (for a translating sphere it adds half as much again, w_t'' =
+// -(3/a) w_t') is left out (not tried: it needs the tangential pressure gradient at the
+// surface, to be taken from the particles' pressures).
 // In that pair c also takes f's pressure (so a bead exerts no spurious pressure of its
 // own frozen density) and keeps its own number density.
 // Pairs of two particles of the same bead are skipped (their forces cancel within the
@@ -57,6 +69,9 @@ struct NoSlipSettings {
   double beta_max = 1.5;
   double min_distance = 0;      // d_f >= this in the ratio d_c/d_f (absolute); 0 = no bound
   bool rigid_reference = false;  // velocities relative to the rigid motion, not to V_s
+  // With rigid_reference: the tangential part of the relative velocity extrapolated to
+  // second order in the sphere's curvature (the ratio times (1 + d_f/a)(1 + d_c/a)).
+  bool curvature = false;
   bool bead_bead_pairs = false;  // pairs of particles of two different beads
   // Stability limiter (0 = off): a fluid particle whose pairs with bead particles make
   // dt lambda_max(A)/m exceed stiffness_max has its extrapolation ratios scaled down

@@ -324,6 +324,17 @@ TEST(ScenarioRange, SphChainMustFitTheBoxAndBeadsNeedParticles) {
       "test.toml"));
 }
 
+TEST(ScenarioRange, TheNoSlipCurvatureTermNeedsTheRigidReference) {
+  const std::string tail = "[beads]\ncount = 0\n[field]\nomega = 0.0\n[time]\nduration = 1.0\n";
+  const Strings m = errors_of(
+      "[fluid]\nmodel = \"sph\"\nno_slip_curvature = true\nno_slip_reference = \"surface\"\n" + tail);
+  ASSERT_EQ(m.size(), 1u) << joined(m);
+  EXPECT_EQ(m[0].rfind("test.toml:3:21: fluid.no_slip_curvature: the curvature term extrapolates", 0), 0u)
+      << m[0];
+  EXPECT_NO_THROW(mc::parse_scenario("[fluid]\nmodel = \"sph\"\nno_slip_curvature = true\n" + tail,
+                                     "test.toml"));
+}
+
 // ---------------------------------------------------------------------------------------------
 // Exclusive groups: field.omega / field.omega_ratio, time.rotations / time.duration
 // ---------------------------------------------------------------------------------------------

@@ -206,6 +206,7 @@ struct NoSlipRule {
   const char* reference;
   double min_distance, beta_max;  // min_distance in units of dx
   double stiffness_max = 0;       // the limiter's bound (0 = off)
+  bool curvature = false;         // the second-order tangential term (rigid reference)
 };
 
 void expect_force_pass_matches_brute_force(const NoSlipRule& rule) {
@@ -216,6 +217,7 @@ void expect_force_pass_matches_brute_force(const NoSlipRule& rule) {
   p.fluid.no_slip_min_distance = rule.min_distance;
   p.fluid.no_slip_beta_max = rule.beta_max;
   p.fluid.no_slip_stiffness_max = rule.stiffness_max;
+  p.fluid.no_slip_curvature = rule.curvature;
   const double dt = 0.05;  // below the limit 0.0625 at dx = 0.5, cs = 2
   p.time.dt = dt;
   auto sim = make_simulation(p);
@@ -249,6 +251,14 @@ void expect_force_pass_matches_brute_force(const NoSlipRule& rule) {
                                            : (df > 0 ? dc / df : 1e300);
     return std::min(r, rule.beta_max - 1);
   };
+  // The curvature term's factor on the tangential part: (1 + d_f/a)(1 + d_c/a), or 1.
+  auto curvature_of = [&](std::size_t f, std::size_t c) {
+    if (!rule.curvature) return 1.0;
+    const Vec3 X = m.beads()[q.bead[c]].centre();
+    const Vec3 rf = image(pos(q, f) - X, L), rc = image(pos(q, c) - X, L);
+    const double df = rf.norm() - a, dc = a - rc.dot(rf.normalized());
+    return (1 + std::max(df, 0.0) / a) * (1 + dc / a);
+  };
   // The limiter's factor of each fluid particle: the viscous terms' drag tensor on its
   // velocity, A = sum_j 5 eta (1/d_f^2 + 1/d_j^2) |W'|/r e e^T (1 + ratio for bead
   // particles j), kept at dt lambda_max(A)/m <= stiffness_max by scaling the ratios.
@@ -268,7 +278,7 @@ void expect_force_pass_matches_brute_force(const NoSlipRule& rule) {
       const Vec3 e = r / rn;
       const double kappa = -5 * eta * (1 / (d[f] * d[f]) + 1 / (d[j] * d[j])) * w.dw(rn) / rn;
       base += kappa * e * e.transpose();
-      if (q.bead[j] >= 0) ext += kappa * ratio_of(f, j) * e * e.transpose();
+      if (q.bead[j] >= 0) ext += kappa * ratio_of(f, j) * curvature_of(f, j) * e * e.transpose();
     }
     const double bound = rule.stiffness_max * mass / dt;
     if (ext.trace() > 0 && lambda_max(base + ext) > bound) {
@@ -289,7 +299,9 @@ void expect_force_pass_matches_brute_force(const NoSlipRule& rule) {
     auto rigid_velocity = [&](const Vec3& x) { return Vec3(B.v + B.omega.cross(x - B.com)); };
     const Vec3 vf(q.vx[f], q.vy[f], q.vz[f]);
     if (rigid) {  // w_c = -(beta - 1) w_f, w the velocity relative to the rigid motion
-      return Vec3(rigid_velocity(xc) - (beta - 1) * (vf - rigid_velocity(xf)));
+      const Vec3 wf = vf - rigid_velocity(xf);
+      const Vec3 normal = nrm.dot(wf) * nrm, tangential = wf - normal;
+      return Vec3(rigid_velocity(xc) - (beta - 1) * (curvature_of(f, c) * tangential + normal));
     }
     const Vec3 vs = rigid_velocity(X + a * nrm);
     return Vec3(vf - beta * (vf - vs));  // v_f - v_c = beta (v_f - V_s)
@@ -347,6 +359,15 @@ TEST(SphBeads, TheNoSlipStabilityLimiterMatchesABruteForceReference) {
   expect_force_pass_matches_brute_force({"surface", 0.0, 1.5, 0.25});
 }
 
+// The curvature term (fluid.no_slip_curvature), without and with the limiter binding.
+TEST(SphBeads, TheCurvatureTermOfTheNoSlipRuleMatchesABruteForceReference) {
+  const Params defaults;
+  expect_force_pass_matches_brute_force({"rigid", defaults.fluid.no_slip_min_distance,
+                                         defaults.fluid.no_slip_beta_max, 0, true});
+  expect_force_pass_matches_brute_force({"rigid", defaults.fluid.no_slip_min_distance,
+                                         defaults.fluid.no_slip_beta_max, 0.25, true});
+}
+
 // ---------------------------------------------------------------------------------------
 // Hydrodynamics against exact Stokes-flow results (long runs)
 // ---------------------------------------------------------------------------------------
@@ -390,6 +411,19 @@ TEST(SphFlow, TorqueOnARotatingSphereApproachesTheExactValueWithResolution) {
               "a/3: %.4f\n", r2, r3);
   EXPECT_NEAR(r3, 1.0, 0.05);
   EXPECT_GT(r3, r2 + 0.1);
+}
+
+// fluid.no_slip_curvature (not the default): the tangential relative velocity extrapolated
+// to second order in the sphere's curvature, exact to that order for a turning sphere.
+// Measured (`bead_hydrodynamics`, the curvature term on): torque 0.941 (a/2), 1.018
+// (a/3), 1.003 (a/4); at a/3 0.978-1.053 over four placements. Its drag at a/3 reads
+// 1.010 here and 1.039 with the sphere centred in a lattice cell (README).
+TEST(SphFlow, WithTheCurvatureTermTheTorqueIsWithinThreePercentAtAThirdOfTheRadius) {
+  const scenes::LoadWindow w{30, 150};
+  const auto curvature = [](Params& p) { p.fluid.no_slip_curvature = true; };
+  const double r3 = scenes::torque_over_exact(1.0 / 3.0, 8, w, scenes::kGenericPlacement, 0, curvature);
+  std::printf("torque / 8 pi eta a^3 Omega (1 + phi) with the curvature term, dx = a/3: %.4f\n", r3);
+  EXPECT_NEAR(r3, 1.0, 0.03);
 }
 
 // Two spheres approaching at relative speed 0.02 from a gap of 1.2 a (dx = a/3, box
