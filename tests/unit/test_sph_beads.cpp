@@ -239,25 +239,30 @@ void expect_force_pass_matches_brute_force(const NoSlipRule& rule) {
     d[i] = sum;
     P[i] = eos.pressure(mass * sum);
   }
-  // The extrapolation ratio d_c / max(d_f, d_min), capped, of bead particle c seen by f.
-  auto ratio_of = [&](std::size_t f, std::size_t c) {
-    const auto& B = m.beads()[q.bead[c]];
-    const Vec3 X = B.centre();
+  // Fluid particle f and bead particle c, both taken to the image nearest c's sphere
+  // centre X: f's surface normal, d_f and d_c.
+  struct PairGeometry {
+    Vec3 X, xf, xc, nrm;
+    double df, dc;
+  };
+  auto geometry = [&](std::size_t f, std::size_t c) {
+    const Vec3 X = m.beads()[q.bead[c]].centre();
     const Vec3 xf = X + image(pos(q, f) - X, L), xc = X + image(pos(q, c) - X, L);
     const Vec3 nrm = (xf - X).normalized();
-    const double df = (xf - X).norm() - a;
-    const double dc = a - (xc - X).dot(nrm);
-    const double r = rule.min_distance > 0 ? dc / std::max(df, rule.min_distance * dx)
-                                           : (df > 0 ? dc / df : 1e300);
+    return PairGeometry{X, xf, xc, nrm, (xf - X).norm() - a, a - (xc - X).dot(nrm)};
+  };
+  // The extrapolation ratio d_c / max(d_f, d_min), capped, of bead particle c seen by f.
+  auto ratio_of = [&](std::size_t f, std::size_t c) {
+    const PairGeometry g = geometry(f, c);
+    const double r = rule.min_distance > 0 ? g.dc / std::max(g.df, rule.min_distance * dx)
+                                           : (g.df > 0 ? g.dc / g.df : 1e300);
     return std::min(r, rule.beta_max - 1);
   };
   // The curvature term's factor on the tangential part: (1 + d_f/a)(1 + d_c/a), or 1.
   auto curvature_of = [&](std::size_t f, std::size_t c) {
     if (!rule.curvature) return 1.0;
-    const Vec3 X = m.beads()[q.bead[c]].centre();
-    const Vec3 rf = image(pos(q, f) - X, L), rc = image(pos(q, c) - X, L);
-    const double df = rf.norm() - a, dc = a - rc.dot(rf.normalized());
-    return (1 + std::max(df, 0.0) / a) * (1 + dc / a);
+    const PairGeometry g = geometry(f, c);
+    return (1 + std::max(g.df, 0.0) / a) * (1 + g.dc / a);
   };
   // The limiter's factor of each fluid particle: the viscous terms' drag tensor on its
   // velocity, A = sum_j 5 eta (1/d_f^2 + 1/d_j^2) |W'|/r e e^T (1 + ratio for bead
@@ -292,18 +297,16 @@ void expect_force_pass_matches_brute_force(const NoSlipRule& rule) {
   // Artificial velocity of bead particle c seen by fluid particle f.
   auto art = [&](std::size_t f, std::size_t c) {
     const auto& B = m.beads()[q.bead[c]];
-    const Vec3 X = B.centre();
-    const Vec3 xf = X + image(pos(q, f) - X, L), xc = X + image(pos(q, c) - X, L);
-    const Vec3 nrm = (xf - X).normalized();
+    const PairGeometry g = geometry(f, c);
     const double beta = 1 + gamma[f] * ratio_of(f, c);
     auto rigid_velocity = [&](const Vec3& x) { return Vec3(B.v + B.omega.cross(x - B.com)); };
     const Vec3 vf(q.vx[f], q.vy[f], q.vz[f]);
     if (rigid) {  // w_c = -(beta - 1) w_f, w the velocity relative to the rigid motion
-      const Vec3 wf = vf - rigid_velocity(xf);
-      const Vec3 normal = nrm.dot(wf) * nrm, tangential = wf - normal;
-      return Vec3(rigid_velocity(xc) - (beta - 1) * (curvature_of(f, c) * tangential + normal));
+      const Vec3 wf = vf - rigid_velocity(g.xf);
+      const Vec3 normal = g.nrm.dot(wf) * g.nrm, tangential = wf - normal;
+      return Vec3(rigid_velocity(g.xc) - (beta - 1) * (curvature_of(f, c) * tangential + normal));
     }
-    const Vec3 vs = rigid_velocity(X + a * nrm);
+    const Vec3 vs = rigid_velocity(g.X + a * g.nrm);
     return Vec3(vf - beta * (vf - vs));  // v_f - v_c = beta (v_f - V_s)
   };
   double worst = 0;
