@@ -39,6 +39,20 @@ if(MAGCHAIN_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
+# Precompiled headers for the targets of several files: the standard and Eigen headers
+# nearly every file includes (through engine/vec.hpp), and GoogleTest and nlohmann/json
+# where the tests use them, parsed once per target instead of once per file.
+# scripts/test.sh builds the project three times (release, ASan, TSan); README, "Tests
+# and benchmarks", gives the build times with and without.
+option(MAGCHAIN_PCH "Precompile the common headers of the multi-file targets" ON)
+set(MAGCHAIN_PCH_COMMON <algorithm> <cmath> <cstdint> <functional> <memory> <stdexcept> <string>
+  <vector> <Eigen/Core> <Eigen/Geometry>)
+function(magchain_precompile target)
+  if(MAGCHAIN_PCH)
+    target_precompile_headers(${target} PRIVATE ${MAGCHAIN_PCH_COMMON} ${ARGN})
+  endif()
+endfunction()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)

@@ -27,3 +27,15 @@ target_link_libraries(squeeze_force PRIVATE magchain_engine fmt::fmt CLI11::CLI1
 
 add_executable(chain_friction chain_friction.cpp)
 target_link_libraries(chain_friction PRIVATE magchain_app fmt::fmt CLI11::CLI11 magchain_warnings)
+
+# The benchmarks are one file each: one precompiled header (magchain_precompile, the
+# top-level CMakeLists.txt) made for bench_sph_chain serves those that link fmt and CLI11
+# (GCC takes a precompiled header compiled with fewer -D macros than the file's own, and
+# ignores it, parsing the headers, when a macro it was made with is missing).
+magchain_precompile(bench_sph_chain <fmt/core.h> <CLI/CLI.hpp>)
+if(MAGCHAIN_PCH)
+  foreach(b bench_sph_throughput sph_validation bench_render bench_stream bead_hydrodynamics
+          squeeze_force chain_friction)
+    target_precompile_headers(${b} REUSE_FROM bench_sph_chain)
+  endforeach()
+endif()

@@ -4,6 +4,7 @@ file(GLOB MAGCHAIN_ENGINE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/models/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sph/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
 add_library(magchain_engine STATIC ${MAGCHAIN_ENGINE_SOURCES})
+magchain_precompile(magchain_engine)
 target_include_directories(magchain_engine PUBLIC ${PROJECT_SOURCE_DIR})
 # sqrt and friends need not set errno, and nothing reads the floating-point exception
 # flags: lets them inline, and branches around conversions be made branch-free and

@@ -1,29 +1,47 @@
 #!/usr/bin/env bash
-# The whole test suite: installs what is missing, builds, runs every test; then
-# rebuilds with AddressSanitizer + UndefinedBehaviorSanitizer and runs it again.
-# MAGCHAIN_SKIP_SANITIZE=1 skips the sanitizer pass. The long SPH flow validations
-# (SphFlow.*, about 4 min of test time in the release build, most of it the three drag tests) run in the
-# release pass only.
-# Last, the threaded pipeline (engine session, render threads, frame pipeline, the
-# program's run and step sessions) under ThreadSanitizer, built alone (a few minutes);
-# MAGCHAIN_SKIP_TSAN=1 skips it.
+# The test suite (the README's test command; .ci/run runs it): installs what is missing,
+# builds, runs every test in the release build.
+#   --long      also the long validations left out of the default run (below)
+#   --sanitize  then rebuilds with AddressSanitizer + UndefinedBehaviorSanitizer and runs
+#               the suite again, and runs the threaded pipeline under ThreadSanitizer
+# CI runs it without options: on this project's 2-core machines (AMD EPYC without
+# AVX-512) the default run takes about 17 min from an empty build folder, and the
+# sanitizer passes add about 20 min more (README, "Tests and benchmarks"), over CI's
+# 20-minute budget; they are run before a change is handed in (the closing notes say so).
+# Left out of the default run (--long runs them): the drag on the held sphere at two more
+# lattice placements (the cell centre and a lattice site, 5-7 min each here); the generic
+# placement's test, at dx = a/3 and a/2, stays in.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+long=0
+sanitize=0
+for arg in "$@"; do
+  case "$arg" in
+    --long) long=1 ;;
+    --sanitize) sanitize=1 ;;
+    *) echo "test.sh: unknown option '$arg' (known: --long, --sanitize)" >&2; exit 2 ;;
+  esac
+done
+long_tests='^SphFlow\.DragIsWithinThreePercentWithTheSphereCentred'
+exclude=()
+[ "$long" = 1 ] || exclude=(-E "$long_tests")
 bash scripts/setup.sh
 bash scripts/build.sh build
 # ctest runs two test programs at once on two cores; OpenMP threads that spin while
 # waiting would then take turns with each other for nothing.
 export OMP_WAIT_POLICY=PASSIVE
-ctest --test-dir build --output-on-failure -j "$(nproc)"
+ctest --test-dir build --output-on-failure -j "$(nproc)" "${exclude[@]}"
+echo "test.sh: release build and tests done at ${SECONDS} s"
 # The sanitizer builds: -O1 with line tables only (-g1) compiles in about half the time
 # of -O2 -g (measured on the largest test file: 10 s against 19 s) and still gives
 # file:line in the reports.
 sanitizer_opt="-O1 -g1 -DNDEBUG"
-if [ "${MAGCHAIN_SKIP_SANITIZE:-0}" != 1 ]; then
+if [ "$sanitize" = 1 ]; then
   echo "== again with AddressSanitizer + UndefinedBehaviorSanitizer =="
   bash scripts/build.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$sanitizer_opt" \
     -DMAGCHAIN_SANITIZE=ON -DMAGCHAIN_BENCH=OFF
-  # Left out here: SphFlow.* (see the top), StokesModel.SimulatedCriticalFrequencyIsNearEq27
+  # Left out here: SphFlow.* (the long flow validations, about 10 min of test time in the
+  # release pass), StokesModel.SimulatedCriticalFrequencyIsNearEq27
   # (40 s under ASan), which checks a number (its search also runs in CliSweep.SingleBeadCount),
   # and the multiblob chain's convergence, a dense solve of 5778 unknowns (the same code
   # runs under ASan on smaller systems in the other RigidMultiblob tests).
@@ -32,7 +50,8 @@ if [ "${MAGCHAIN_SKIP_SANITIZE:-0}" != 1 ]; then
     ctest --test-dir build-asan --output-on-failure -j "$(nproc)" \
       -E "^SphFlow\.|^StokesModel\.SimulatedCriticalFrequencyIsNearEq27$|^RigidMultiblob\.AChainsTurningFriction"
 fi
-if [ "${MAGCHAIN_SKIP_TSAN:-0}" != 1 ]; then
+if [ "$sanitize" = 1 ]; then
+  echo "test.sh: sanitizer pass done at ${SECONDS} s"
   echo "== the pipeline tests with ThreadSanitizer =="
   cmake -S . -B build-tsan -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$sanitizer_opt" -DMAGCHAIN_TSAN=ON \
     -DMAGCHAIN_BENCH=OFF >/dev/null

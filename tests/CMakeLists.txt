@@ -1,6 +1,7 @@
 include(GoogleTest)
 file(GLOB MAGCHAIN_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(magchain_unit_tests ${MAGCHAIN_UNIT_TESTS})
+magchain_precompile(magchain_unit_tests <gtest/gtest.h>)
 target_link_libraries(magchain_unit_tests PRIVATE magchain_app GTest::gtest GTest::gtest_main magchain_warnings)
 gtest_discover_tests(magchain_unit_tests DISCOVERY_TIMEOUT 60)
 
@@ -18,6 +19,7 @@ add_subdirectory(pipeline)
 # The state stream (engine/io) and its commands (run writes it, play reads it).
 file(GLOB MAGCHAIN_STREAM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stream/*.cpp)
 add_executable(magchain_stream_tests ${MAGCHAIN_STREAM_TESTS})
+magchain_precompile(magchain_stream_tests <gtest/gtest.h> <nlohmann/json.hpp>)
 target_compile_definitions(magchain_stream_tests PRIVATE
   MAGCHAIN_BIN="$<TARGET_FILE:magchain>" MAGCHAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(magchain_stream_tests PRIVATE magchain_app zstd::libzstd_shared GTest::gtest GTest::gtest_main
