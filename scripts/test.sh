@@ -26,7 +26,9 @@ long_tests='^SphFlow\.DragIsWithinThreePercentWithTheSphereCentred'
 exclude=()
 [ "$long" = 1 ] || exclude=(-E "$long_tests")
 bash scripts/setup.sh
-bash scripts/build.sh build
+# The program and the test programs only (target magchain_tests, tests/CMakeLists.txt): the
+# benchmarks, about a quarter of a full build's compile time, are built by scripts/main.sh.
+MAGCHAIN_BUILD_TARGET=magchain_tests bash scripts/build.sh build
 # ctest runs two test programs at once on two cores; OpenMP threads that spin while
 # waiting would then take turns with each other for nothing.
 export OMP_WAIT_POLICY=PASSIVE
@@ -38,7 +40,7 @@ echo "test.sh: release build and tests done at ${SECONDS} s"
 sanitizer_opt="-O1 -g1 -DNDEBUG"
 if [ "$sanitize" = 1 ]; then
   echo "== again with AddressSanitizer + UndefinedBehaviorSanitizer =="
-  bash scripts/build.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$sanitizer_opt" \
+  MAGCHAIN_BUILD_TARGET=magchain_tests bash scripts/build.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$sanitizer_opt" \
     -DMAGCHAIN_SANITIZE=ON -DMAGCHAIN_BENCH=OFF
   # Left out here: SphFlow.* (the long flow validations, about 10 min of test time in the
   # release pass), StokesModel.SimulatedCriticalFrequencyIsNearEq27
