@@ -5,8 +5,8 @@
 #   --sanitize  then rebuilds with AddressSanitizer + UndefinedBehaviorSanitizer and runs
 #               the suite again, and runs the threaded pipeline under ThreadSanitizer
 # CI runs it without options: on this project's 2-core machines (AMD EPYC without
-# AVX-512) the default run takes about 17 min from an empty build folder, and the
-# sanitizer passes add about 20 min more (README, "Tests and benchmarks"), over CI's
+# AVX-512) the default run takes about 17-19 min from an empty build folder, and the
+# sanitizer passes add about 27 min more (README, "Tests and benchmarks"), beyond CI's
 # 20-minute budget; they are run before a change is handed in (the closing notes say so).
 # Left out of the default run (--long runs them): the drag on the held sphere at two more
 # lattice placements (the cell centre and a lattice site, 5-7 min each here); the generic
@@ -42,7 +42,7 @@ if [ "$sanitize" = 1 ]; then
   echo "== again with AddressSanitizer + UndefinedBehaviorSanitizer =="
   MAGCHAIN_BUILD_TARGET=magchain_tests bash scripts/build.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$sanitizer_opt" \
     -DMAGCHAIN_SANITIZE=ON -DMAGCHAIN_BENCH=OFF
-  # Left out here: SphFlow.* (the long flow validations, about 10 min of test time in the
+  # Left out here: SphFlow.* (the long flow validations, about 18 min of test time in the
   # release pass), StokesModel.SimulatedCriticalFrequencyIsNearEq27
   # (40 s under ASan), which checks a number (its search also runs in CliSweep.SingleBeadCount),
   # and the multiblob chain's convergence, a dense solve of 5778 unknowns (the same code
