@@ -380,7 +380,9 @@ TEST(SphBeads, TheCurvatureTermOfTheNoSlipRuleMatchesABruteForceReference) {
 // dx = a/3. Measured here: drag 0.984, 1.014 and 0.971 at the three placements (the
 // bead has 124, 136 and 99 particles), 0.927 at dx = a/2; `bead_hydrodynamics` adds
 // a/4 (0.993). With the authors' rule: 0.934 (generic, a/3) and 0.825 (a/2).
-// The three placements are three tests, so that ctest runs them side by side.
+// The three placements are three tests, so that ctest runs them side by side; the cell
+// centre and the site are left out of the default `scripts/test.sh` (5-7 min each on
+// machines without AVX-512) and run with `--long`.
 TEST(SphFlow, DragOnAHeldSphereMatchesHasimotoWithinThreePercentAtAThirdOfTheRadius) {
   const scenes::LoadWindow w{100, 300};
   const double generic = scenes::drag_over_hasimoto(1.0 / 3.0, 8, w);
