@@ -51,9 +51,8 @@ if [ "$sanitize" = 1 ]; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions="$PWD/tests/render/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j "$(nproc)" \
       -E "^SphFlow\.|^StokesModel\.SimulatedCriticalFrequencyIsNearEq27$|^RigidMultiblob\.AChainsTurningFriction"
-fi
-if [ "$sanitize" = 1 ]; then
   echo "test.sh: sanitizer pass done at ${SECONDS} s"
+
   echo "== the pipeline tests with ThreadSanitizer =="
   cmake -S . -B build-tsan -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$sanitizer_opt" -DMAGCHAIN_TSAN=ON \
     -DMAGCHAIN_BENCH=OFF >/dev/null
