@@ -50,7 +50,18 @@ ChainGeometry analyze_chain(const Vec3s& x, double radius, double psi, double th
     g.fragments = n;
     return g;
   }
+  // Positions that are not finite, or so large that their distances overflow (a run
+  // that blew up; a stream frame read back), have no chain geometry: n fragments.
+  for (const auto& p : x)
+    if (!p.allFinite()) {
+      g.fragments = n;
+      return g;
+    }
   const auto edges = backbone(x, radius);
+  if (static_cast<int>(edges.size()) != n - 1) {
+    g.fragments = n;
+    return g;
+  }
   g.min_gap = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) g.min_gap = std::min(g.min_gap, (x[i] - x[j]).norm() - 2 * radius);
@@ -73,6 +84,7 @@ ChainGeometry analyze_chain(const Vec3s& x, double radius, double psi, double th
     if (adj[i].size() > 2) return g;
     if (adj[i].size() == 1 && end < 0) end = i;
   }
+  if (end < 0) return g;
   // Start from the end with the lower index so the order is deterministic.
   g.path.push_back(end);
   for (int prev = -1, cur = end; static_cast<int>(g.path.size()) < n;) {

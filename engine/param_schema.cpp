@@ -535,6 +535,16 @@ std::vector<ParamError> validate(const Params& p) {
     if (p.beads.positions.size() != static_cast<std::size_t>(p.beads.count))
       err("beads.positions", "has " + std::to_string(p.beads.positions.size()) +
                                  " entries but beads.count is " + std::to_string(p.beads.count));
+    // Far beyond any chain, and where the squared distances of the diagnostics overflow.
+    const double reach = 1e6 * a;
+    for (std::size_t i = 0; i < p.beads.positions.size(); ++i)
+      if (!(p.beads.positions[i].cwiseAbs().maxCoeff() <= reach)) {
+        std::ostringstream os;
+        const Vec3& c = p.beads.positions[i];
+        os << "bead " << i << " at (" << c.x() << ", " << c.y() << ", " << c.z()
+           << ") is beyond +-1e6 a of the origin";
+        err("beads.positions", os.str());
+      }
     for (std::size_t i = 0; i < p.beads.positions.size(); ++i)
       for (std::size_t j = i + 1; j < p.beads.positions.size(); ++j) {
         double r = (p.beads.positions[i] - p.beads.positions[j]).norm();

@@ -52,6 +52,29 @@ std::string num(double x) {
   return os.str();
 }
 
+// The number of steps of length dt in t_end. A run of more than 1e11 steps (days for the
+// fastest model) is taken for a mistake in the parameters named, not run; an overflowing
+// or undefined count (dt of 1e-300, an automatic dt of zero) is refused the same way.
+// slack: how far above a whole number t_end/dt may be and still count as it.
+std::int64_t step_count(double t_end, double dt, double slack, const std::string& key,
+                        const std::string& what) {
+  constexpr double kMaxSteps = 1e11;
+  const double n = std::ceil(t_end / dt - slack);
+  if (!(dt > 0) || !(n <= kMaxSteps))
+    throw ParamException(key, what + "dt = " + num(dt) + " gives " + num(t_end / dt) +
+                                  " steps for the run's " + num(t_end) +
+                                  " time units: more than 1e11 (check time.dt, time.duration or "
+                                  "time.rotations, field.omega)");
+  return std::max<std::int64_t>(1, static_cast<std::int64_t>(n));
+}
+
+// Steps between samples: a sample interval longer than the run samples its start and end.
+std::int64_t sample_stride(double interval, double dt, std::int64_t steps) {
+  const double k = interval / dt;
+  if (!(k >= 1)) return 1;
+  return std::llround(std::min(k, static_cast<double>(std::max<std::int64_t>(1, steps))));
+}
+
 }  // namespace
 
 RunSetup resolve_run(const Params& p) {
@@ -72,7 +95,16 @@ RunSetup resolve_run(const Params& p) {
                                             (2 * a + s.equilibrium_gap) / a);
   }
   s.omega = p.field.omega_is_ratio ? p.field.omega_ratio * s.omega_c_eq27 : p.field.omega;
+  if (!std::isfinite(s.omega))
+    throw ParamException(p.field.omega_is_ratio ? "field.omega_ratio" : "field.omega",
+                         "the field's angular frequency is " + num(s.omega) +
+                             (p.field.omega_is_ratio ? " (w_c of Eq. 27 = " + num(s.omega_c_eq27) +
+                                                           " from magnetic.F0, fluid.viscosity, beads.radius)"
+                                                     : ""));
   s.t_end = p.time.rotations > 0 ? p.time.rotations * 2 * M_PI / s.omega : p.time.duration;
+  if (!(s.t_end > 0 && std::isfinite(s.t_end)))
+    throw ParamException(p.time.rotations > 0 ? "time.rotations" : "time.duration",
+                         "the run lasts " + num(s.t_end) + " time units (omega = " + num(s.omega) + ")");
   const double period = s.omega > 0 ? 2 * M_PI / s.omega : s.t_end;
   if (p.time.dt > 0) {
     s.dt_auto = false;
@@ -83,10 +115,10 @@ RunSetup resolve_run(const Params& p) {
                                           " rad per step, at most 2 pi/20 = 0.314");
     if (s.dt > s.t_end)
       throw ParamException("time.dt", "longer than the run (" + num(s.t_end) + ")");
-    s.steps = static_cast<std::int64_t>(std::ceil(s.t_end / s.dt - 1e-9));
+    s.steps = step_count(s.t_end, s.dt, 1e-9, "time.dt", "");
   }
   const double interval = period / p.time.samples_per_rotation;
-  s.sample_every = s.dt > 0 ? std::max<std::int64_t>(1, std::llround(interval / s.dt)) : 1;
+  s.sample_every = s.dt > 0 ? sample_stride(interval, s.dt, s.steps) : 1;
   return s;
 }
 
@@ -115,11 +147,12 @@ std::unique_ptr<Simulation> make_simulation(const Params& p) {
     // Resolve the field's rotation when there are beads to turn; take at least 10 steps.
     double dt = std::min(sim->auto_dt(), rs.t_end / 10);
     if (rs.omega > 0 && p.beads.count > 0) dt = std::min(dt, 2 * M_PI / rs.omega / 400);
-    rs.steps = static_cast<std::int64_t>(std::ceil(rs.t_end / dt));
+    rs.steps = step_count(rs.t_end, dt, 0, "time.dt",
+                          std::string("the automatic time step of the ") + sim->model_name() + " model, ");
     rs.dt = rs.t_end / static_cast<double>(rs.steps);
     const double period = rs.omega > 0 ? 2 * M_PI / rs.omega : rs.t_end;
     const double interval = period / p.time.samples_per_rotation;
-    rs.sample_every = std::max<std::int64_t>(1, std::llround(interval / rs.dt));
+    rs.sample_every = sample_stride(interval, rs.dt, rs.steps);
   } else if (rs.dt > limit * sim->substep_allowance()) {
     if (sim->substep_allowance() == 1)
       throw ParamException("time.dt", "unstable: above the time-step limit " + num(limit) +

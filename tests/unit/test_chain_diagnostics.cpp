@@ -18,6 +18,20 @@ TEST(ChainDiagnostics, LineLagIsFoldedModuloPi) {
   EXPECT_NEAR(line_lag(M_PI / 2, Vec3(1, 0, 0)), M_PI / 2, 1e-15);  // (-pi/2, pi/2]
 }
 
+// A blown-up state (NaN) or one so large that the distances overflow (a stream frame
+// read back, a diverged run): no chain geometry, every bead its own fragment.
+TEST(ChainDiagnostics, PositionsWithoutDistancesHaveNoChainGeometry) {
+  for (const double bad : {std::nan(""), 1e300, -1e300, HUGE_VAL}) {
+    Vec3s x = straight_chain(5, 1.0, 0.01, 0.3);
+    x[2].z() = bad;
+    if (bad == 1e300) x[3].z() = -1e300;  // finite, but their distance overflows
+    const ChainGeometry g = analyze_chain(x, 1.0, 0.0, 0.05);
+    EXPECT_EQ(g.fragments, 5) << bad;
+    EXPECT_TRUE(g.path.empty()) << bad;
+    EXPECT_TRUE(std::isnan(g.central_angle)) << bad;
+  }
+}
+
 TEST(ChainDiagnostics, StraightChainAtAnAngle) {
   const double chi = 0.7, psi = 0.9;
   const Vec3s x = straight_chain(7, 1.0, 0.005, chi);

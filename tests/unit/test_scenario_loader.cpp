@@ -494,6 +494,14 @@ TEST(ScenarioPositions, OverlappingBeads) {
             "2a = 2)");
 }
 
+// Finite but absurd positions (their squared distances overflow) are refused up front.
+TEST(ScenarioPositions, PositionsFarBeyondAnyChainAreRefused) {
+  expect_single(errors_of(positions_scenario(2, "positions", "[[0, 0, 1e300], [2.5, 0, 0]]")),
+                "test.toml:4:13: beads.positions: bead 0 at (0, 0, 1e+300) is beyond +-1e6 a of "
+                "the origin");
+  load(positions_scenario(2, "positions", "[[0, 0, 999999], [2.5, 0, 0]]"));
+}
+
 TEST(ScenarioPositions, TouchingBeadsDoNotOverlap) {
   load(positions_scenario(2, "positions", "[[0, 0, 0], [2, 0, 0]]"));
 }

@@ -248,6 +248,38 @@ TEST(StokesModel, InertialAndOverdampedAgreeAtLowReynoldsNumber) {
   EXPECT_NEAR(rs.steady_phase_lag, rd.steady_phase_lag, 1e-6);
 }
 
+// Run lengths that overflow the step count, or that no machine could finish (more than
+// 1e11 steps), are refused naming a key; a sample interval longer than the run samples
+// its start and end (its stride is the step count, not an overflowed integer).
+TEST(StokesModel, RunLengthsBeyondAnyMachineAreRefusedNamingTheKey) {
+  auto refused_key = [](const Params& p) -> std::string {
+    try {
+      make_simulation(p);
+    } catch (const ParamException& e) {
+      return e.key();
+    }
+    return "accepted";
+  };
+  Params p = scenes::paper_chain(7, 1.0, 1.0);
+  p.time.dt = 1e-300;
+  EXPECT_EQ(refused_key(p), "time.dt");
+  p.time.dt = 1e-8;  // 3.5e11 steps over the two rotations of this chain
+  EXPECT_EQ(refused_key(p), "time.dt");
+  p.time.dt = 0;  // automatic: the inertial step of beads 1e50 times lighter than water
+  p.fluid.dynamics = "inertial";
+  p.beads.density = 1e-50;
+  EXPECT_EQ(refused_key(p), "time.dt");
+  p = scenes::paper_chain(7, 1.0, 1.0);
+  p.fluid.viscosity = 5e-324;  // w_c of Eq. 27 overflows
+  EXPECT_EQ(refused_key(p), "field.omega_ratio");
+
+  p = scenes::paper_chain(7, 1.0, 1.0);
+  p.time.samples_per_rotation = 1e-300;
+  const auto sim = make_simulation(p);
+  EXPECT_EQ(sim->setup().sample_every, sim->setup().steps);
+  EXPECT_GT(sim->setup().steps, 100);
+}
+
 TEST(StokesModel, UnstableOrUnresolvedTimeStepsAreRefused) {
   Params p = scenes::paper_chain(7, 1.0, 1.0);
   p.time.dt = 300;  // omega dt > 2 pi/20
