@@ -3,8 +3,11 @@
 // repulsion and dipole strength.
 #include <fmt/core.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <system_error>
 
 #include "app/commands.hpp"
 #include "app/scenario_loader.hpp"
@@ -62,9 +65,18 @@ int cmd_theory(const TheoryOptions& o) {
       fmt::print(stderr, "error: --ode {}: cannot open for writing\n", o.ode);
       return kExitBadInput;
     }
-    fmt::print(f, "t,psi,chi,lag\n");
-    for (const auto& x : samples) fmt::print(f, "{:.10g},{:.10g},{:.10g},{:.10g}\n", x.t, x.psi, x.chi, x.lag);
-    std::fclose(f);
+    bool written = true;
+    try {
+      fmt::print(f, "t,psi,chi,lag\n");
+      for (const auto& x : samples) fmt::print(f, "{:.10g},{:.10g},{:.10g},{:.10g}\n", x.t, x.psi, x.chi, x.lag);
+    } catch (const std::system_error&) {
+      written = false;
+    }
+    written = std::fflush(f) == 0 && !std::ferror(f) && written;
+    if (std::fclose(f) != 0 || !written) {
+      fmt::print(stderr, "error: --ode {}: cannot write: {}\n", o.ode, std::strerror(errno));
+      return kExitFailure;
+    }
     const double lag = samples.back().lag;
     fmt::print(stderr, "Eq. 24 for N = {} at omega = {:.6g} ({:.3g} w_c): lag at t = {:.6g} is {:.4f} rad "
                        "(Eq. 20 steady lag: {:.4f} rad); {} rows in {}\n",

@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "engine/checkpoint.hpp"
 
@@ -69,14 +70,20 @@ std::future<SessionReply> EngineSession::submit(SessionCommand command) {
 void EngineSession::loop() {
   // A fresh start observes (and samples) the initial state, as run_chain does; a
   // restored one was sampled before its checkpoint.
+  // A failure there (the sample's outputs cannot be written) is every command's reply.
+  std::string start_error;
   if (!progress_.started) {
     observe_current(true);
     if (on_sample_) {
       const SimState& s = sim_->state();
-      on_sample_(*sim_,
-                 ChainSample{s.t, s.step, s.field_phase, geometry_, progress_.tracker.breakups(),
-                             progress_.tracker.reattachments()},
-                 progress_);
+      try {
+        on_sample_(*sim_,
+                   ChainSample{s.t, s.step, s.field_phase, geometry_, progress_.tracker.breakups(),
+                               progress_.tracker.reattachments()},
+                   progress_);
+      } catch (const std::exception& e) {
+        start_error = e.what();
+      }
     }
   } else {
     geometry_ = analyze_chain(sim_->state().beads.x, sim_->state().beads.radius, sim_->state().field_phase,
@@ -93,6 +100,8 @@ void EngineSession::loop() {
     stop_.store(false);
     SessionReply r;
     try {
+      if (!start_error.empty() && !std::holds_alternative<session::Quit>(item.command))
+        throw std::runtime_error(start_error);
       r = apply(item.command);
     } catch (const std::exception& e) {
       r = SessionReply{};

@@ -1,6 +1,10 @@
 // magchain: wiring of the command line to the subcommands (CLI11).
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
+#include <system_error>
 
 #include "app/commands.hpp"
 
@@ -96,17 +100,32 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitBadInput;
   }
-  if (*run_cmd) {
-    if (run.scenario.empty() == run.resume.empty()) {
-      std::cerr << "error: run: give a SCENARIO, or --resume STREAM|CHECKPOINT\n";
-      return kExitBadInput;
-    }
-    return cmd_run(run);
+  if (*run_cmd && run.scenario.empty() == run.resume.empty()) {
+    std::cerr << "error: run: give a SCENARIO, or --resume STREAM|CHECKPOINT\n";
+    return kExitBadInput;
   }
-  if (*theory_cmd) return cmd_theory(theory);
-  if (*sweep_cmd) return cmd_sweep(sweep);
-  if (*play_cmd) return cmd_play(play);
-  if (*keys_cmd) return cmd_keys();
-  if (*step_cmd) return cmd_step(step);
-  return kExitBadInput;
+  // What the subcommands leave uncaught (fmt::print throws std::system_error when stdout
+  // cannot be written, e.g. a full disk) ends with a message, not std::terminate.
+  int code = kExitBadInput;
+  try {
+    if (*run_cmd) code = cmd_run(run);
+    else if (*theory_cmd) code = cmd_theory(theory);
+    else if (*sweep_cmd) code = cmd_sweep(sweep);
+    else if (*play_cmd) code = cmd_play(play);
+    else if (*keys_cmd) code = cmd_keys();
+    else if (*step_cmd) code = cmd_step(step);
+  } catch (const std::system_error& e) {
+    std::fprintf(stderr, "error: cannot write the output: %s\n", e.what());
+    return kExitFailure;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitFailure;
+  }
+  // Buffered output that cannot be written (stdout on a full disk) is an error too.
+  std::cout.flush();
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout) {
+    std::fprintf(stderr, "error: cannot write the standard output: %s\n", std::strerror(errno));
+    return kExitFailure;
+  }
+  return code;
 }

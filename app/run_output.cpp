@@ -1,6 +1,8 @@
 #include "app/run_output.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fmt/core.h>
@@ -11,13 +13,20 @@
 
 namespace magchain {
 
+void flush_or_throw(std::ofstream& out, const std::string& path) {
+  errno = 0;
+  out.flush();
+  if (!out)
+    throw std::runtime_error(path + ": cannot write" + (errno ? std::string(": ") + std::strerror(errno) : ""));
+}
+
 const char* series_header() {
   return "t,step,field_angle,central_angle,chain_lag,end_lag,max_gap,min_gap,fragments,"
          "breakups,reattachments,substeps";
 }
 
 SeriesWriter::SeriesWriter(const std::string& path, bool append)
-    : out_(path, append ? std::ios::app : std::ios::trunc) {
+    : path_(path), out_(path, append ? std::ios::app : std::ios::trunc) {
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
   if (!append) out_ << series_header() << '\n';
 }
@@ -45,7 +54,7 @@ const char* fluid_series_header() {
 }
 
 FluidSeriesWriter::FluidSeriesWriter(const std::string& path, bool append)
-    : out_(path, append ? std::ios::app : std::ios::trunc) {
+    : path_(path), out_(path, append ? std::ios::app : std::ios::trunc) {
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
   if (!append) out_ << fluid_series_header() << '\n';
 }
@@ -58,7 +67,7 @@ void FluidSeriesWriter::write(double t, std::int64_t step, const FluidSummary& f
 }
 
 BondWriter::BondWriter(const std::string& path, int beads, bool append)
-    : out_(path, append ? std::ios::app : std::ios::trunc), bonds_(std::max(0, beads - 1)) {
+    : path_(path), out_(path, append ? std::ios::app : std::ios::trunc), bonds_(std::max(0, beads - 1)) {
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
   if (append) return;
   out_ << "t";

@@ -10,15 +10,19 @@
 
 namespace magchain {
 
+// Flushes a CSV file; a failed write (a full disk) throws std::runtime_error naming it.
+void flush_or_throw(std::ofstream& out, const std::string& path);
+
 // series.csv of a fluid-only run (no beads): the state of the fluid per sample.
 class FluidSeriesWriter {
  public:
   // append: continue an existing file (run --resume), without writing the header.
   explicit FluidSeriesWriter(const std::string& path, bool append = false);  // throws std::runtime_error
   void write(double t, std::int64_t step, const FluidSummary& f);
-  void flush() { out_.flush(); }
+  void flush() { flush_or_throw(out_, path_); }  // throws std::runtime_error naming the file
 
  private:
+  std::string path_;
   std::ofstream out_;
 };
 const char* fluid_series_header();
@@ -29,9 +33,10 @@ class BondWriter {
  public:
   BondWriter(const std::string& path, int beads, bool append = false);  // throws std::runtime_error
   void write(const ChainSample& s);
-  void flush() { out_.flush(); }
+  void flush() { flush_or_throw(out_, path_); }  // throws std::runtime_error naming the file
 
  private:
+  std::string path_;
   std::ofstream out_;
   int bonds_;
 };
@@ -40,9 +45,10 @@ class SeriesWriter {
  public:
   explicit SeriesWriter(const std::string& path, bool append = false);  // throws std::runtime_error
   void write(const ChainSample& s, std::int64_t substeps);
-  void flush() { out_.flush(); }
+  void flush() { flush_or_throw(out_, path_); }  // throws std::runtime_error naming the file
 
  private:
+  std::string path_;
   std::ofstream out_;
 };
 

@@ -118,6 +118,7 @@ void write_vtp(const std::string& path, const stream::StreamHeader& h, const str
       << "    </Piece>\n"
       << "  </PolyData>\n"
       << "</VTKFile>\n";
+  out.flush();  // the buffer's last bytes: a full disk shows here
   if (!out) throw std::runtime_error(path + ": cannot write");
 }
 
@@ -128,6 +129,7 @@ void write_pvd(const std::string& path, const std::vector<std::pair<double, std:
   for (const auto& [t, file] : files)
     out << fmt::format("    <DataSet timestep=\"{:.17g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, xml_escape(file));
   out << "  </Collection>\n</VTKFile>\n";
+  out.flush();  // the buffer's last bytes: a full disk shows here
   if (!out) throw std::runtime_error(path + ": cannot write");
 }
 
