@@ -1,12 +1,16 @@
 // `magchain run SCENARIO [--out DIR] [--set k=v]...`
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <filesystem>
 #include <fmt/core.h>
 #include <fstream>
+#include <utility>
 
 #include <chrono>
 #include <spawn.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -33,8 +37,32 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted = true; }
 
-// Creates the folder and checks it can be written, before anything runs.
-void prepare_output(const std::string& dir) {
+// An exclusive advisory lock on an output folder (flock on the folder itself): held
+// while the run goes on, released when this closes its descriptor or the process ends,
+// however it ends.
+class FolderLock {
+ public:
+  FolderLock() = default;
+  explicit FolderLock(int fd) : fd_(fd) {}
+  FolderLock(FolderLock&& o) noexcept : fd_(std::exchange(o.fd_, -1)) {}
+  FolderLock& operator=(FolderLock&& o) noexcept {
+    std::swap(fd_, o.fd_);
+    return *this;
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  ~FolderLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+
+ private:
+  int fd_ = -1;
+};
+
+// Creates the folder and checks it can be written, before anything runs; then locks it,
+// so that a second run or resume into the same folder is refused instead of
+// interleaving its files with this one's.
+FolderLock prepare_output(const std::string& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -45,6 +73,25 @@ void prepare_output(const std::string& dir) {
     if (!out) throw std::runtime_error("--out " + dir + ": the folder is not writable");
   }
   fs::remove(probe, ec);
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  FolderLock held(fd);
+  if (fd >= 0 && ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK)
+    throw std::runtime_error("--out " + dir + ": another magchain run is writing into this folder; "
+                             "wait for it to end or give another --out");
+  // (A file system without flock leaves the folder unlocked.)
+  return held;
+}
+
+// A new run into a folder that holds an earlier run's outputs: the ones this run would
+// not rewrite at once go first, so that a run stopped early never leaves them beside its
+// own (summary.json and the movie are written last; bonds.csv and run.mcs only by
+// runs with beads and with a stream).
+void remove_previous_outputs(const std::string& dir, bool fluid_only, bool stream) {
+  std::error_code ec;
+  std::vector<std::string> stale = {"summary.json", "movie.mp4"};
+  if (fluid_only) stale.push_back("bonds.csv");
+  if (!stream) stale.push_back("run.mcs");
+  for (const auto& f : stale) std::filesystem::remove(dir + "/" + f, ec);
 }
 
 double fmt_deg(double rad) { return rad * 180.0 / M_PI; }
@@ -143,6 +190,7 @@ int cmd_run(const RunOptions& o) {
   std::unique_ptr<SavedState> saved;
   bool in_place = false;  // continue the stream and series of the interrupted run in its folder
   std::string history_csv;  // resumed from a stream: the series beside it (the theta(t) plot)
+  FolderLock folder_lock;   // held until the run's outputs are complete
   try {
     std::vector<std::string> overrides = o.overrides;
     for (auto& r : render_overrides(o)) overrides.push_back(std::move(r));
@@ -170,11 +218,21 @@ int cmd_run(const RunOptions& o) {
     if (!o.out.empty()) dir = o.out;
     else if (from_stream) dir = stream_dir.empty() ? "." : stream_dir;
     else dir = "out/" + sc.params.name;
-    prepare_output(dir);
+    folder_lock = prepare_output(dir);
     if (from_stream) {
       std::error_code ec;
       in_place = fs::equivalent(dir, stream_dir.empty() ? "." : stream_dir, ec) &&
                  fs::path(saved->path).filename() == "run.mcs";
+    }
+    if (saved && sim->state().step > sim->setup().steps)
+      throw std::runtime_error("--resume " + saved->path + ": the checkpoint is at step " +
+                               std::to_string(sim->state().step) + ", past the run's end (" +
+                               std::to_string(sim->setup().steps) +
+                               " steps): give a longer time.duration or time.rotations");
+    if (in_place) {  // the series must reach the checkpoint; checked before anything is cut
+      const std::int64_t need = samples_through(sim->setup(), sim->state().step);
+      csv_rows_end(dir + "/series.csv", need);
+      if (sc.params.beads.count > 0) csv_rows_end(dir + "/bonds.csv", need);
     }
     if (sc.render.frames) prepare_frames(dir + "/frames");
     if (sc.params.output.stream)
@@ -250,8 +308,9 @@ int cmd_run(const RunOptions& o) {
   auto previous = std::signal(SIGINT, on_sigint);
   int code = kExitOk;
   try {
-    write_file_atomically(dir + "/scenario.toml", sc.effective + "\n");
     const bool fluid_only = sc.params.beads.count == 0;
+    if (!in_place) remove_previous_outputs(dir, fluid_only, oset.stream);
+    write_file_atomically(dir + "/scenario.toml", sc.effective + "\n");
     std::unique_ptr<SeriesWriter> series;
     std::unique_ptr<BondWriter> bonds;
     std::unique_ptr<FluidSeriesWriter> fluid;

@@ -436,7 +436,9 @@ int cmd_step(const StepOptions& o) {
     if (first == std::string::npos || line[first] == '#') continue;
     json reply;
     const bool go = session.handle(line, reply);
-    std::cout << reply.dump() << '\n' << std::flush;
+    // Invalid UTF-8 in the command (echoed in the reply) becomes U+FFFD instead of an
+    // exception: the session goes on.
+    std::cout << reply.dump(-1, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
     if (!go) break;
   }
   sigaction(SIGINT, &previous, nullptr);

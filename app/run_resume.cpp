@@ -17,7 +17,7 @@ std::int64_t samples_through(const RunSetup& s, std::int64_t step) {
   return n;
 }
 
-void keep_csv_rows(const std::string& path, std::int64_t rows) {
+std::size_t csv_rows_end(const std::string& path, std::int64_t rows) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open it to continue the run");
   std::stringstream ss;
@@ -33,7 +33,11 @@ void keep_csv_rows(const std::string& path, std::int64_t rows) {
                                " (continue into a new folder with --out)");
     end = nl + 1;
   }
-  in.close();
+  return end;
+}
+
+void keep_csv_rows(const std::string& path, std::int64_t rows) {
+  const std::size_t end = csv_rows_end(path, rows);
   std::error_code ec;
   std::filesystem::resize_file(path, end, ec);
   if (ec) throw std::runtime_error(path + ": cannot cut it back to the checkpoint: " + ec.message());

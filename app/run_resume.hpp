@@ -20,6 +20,8 @@ std::int64_t samples_through(const RunSetup& setup, std::int64_t step);
 // last line after a crash goes). Throws std::runtime_error naming the file when it
 // has fewer rows.
 void keep_csv_rows(const std::string& path, std::int64_t rows);
+// The byte offset where keep_csv_rows would cut (it changes nothing; the same error).
+std::size_t csv_rows_end(const std::string& path, std::int64_t rows);
 
 // The (t, central_angle) columns of the first `rows` rows of a series.csv (an empty field
 // is NaN): the samples a resumed run's overlay plots before its own, so that its theta(t)

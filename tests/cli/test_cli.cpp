@@ -567,3 +567,101 @@ TEST_F(CliRun, SphChainRunWritesTheChainSeriesAndTheFluidSummary) {
   EXPECT_GT(j["fluid"]["particles"].get<int>(), 24 * 12 * 24 - 3 * 40);
   EXPECT_TRUE(j["completed"].get<bool>());
 }
+
+// ---------------------------------------------------------------------------------------------
+// Output folders: one writer at a time, refusals cut nothing, write errors are errors
+// ---------------------------------------------------------------------------------------------
+
+// A run or resume into a folder that another run is writing is refused before it
+// touches a file (the folder's flock, app/cmd_run.cpp); the first run is not disturbed.
+TEST_F(CliBadInput, ASecondRunIntoABusyFolderIsRefused) {
+  const std::string bin = quote(MAGCHAIN_BIN);
+  const std::string script =
+      "cd " + quote(cwd_.string()) + " && { " + bin +
+      " run fig3_0.4w --set time.rotations=500 --no-frames --out o -q >first.txt 2>&1 & } && "
+      "for i in $(seq 600); do [ -s o/series.csv ] && break; sleep 0.1; done; " + bin +
+      " run quick --no-frames --out o -q >second.txt 2>&1; echo $? >second_rc.txt; " + bin +
+      " run --resume o/run.mcs -q >third.txt 2>&1; echo $? >third_rc.txt; "
+      "kill -INT %1; wait %1; echo $? >first_rc.txt";
+  ASSERT_EQ(std::system(("bash -c " + quote(script)).c_str()), 0);
+  EXPECT_EQ(read_file(cwd_ / "second_rc.txt"), "2\n") << read_file(cwd_ / "second.txt");
+  EXPECT_TRUE(contains(read_file(cwd_ / "second.txt"), "another magchain run is writing into this folder"))
+      << read_file(cwd_ / "second.txt");
+  EXPECT_EQ(read_file(cwd_ / "third_rc.txt"), "2\n") << read_file(cwd_ / "third.txt");
+  EXPECT_EQ(read_file(cwd_ / "first_rc.txt"), "130\n") << read_file(cwd_ / "first.txt");
+  // The first run's outputs are its own: its scenario, and a stream that plays to the end.
+  EXPECT_TRUE(contains(read_file(cwd_ / "o" / "scenario.toml"), "rotations = 500"));
+  const Result info = run("play o/run.mcs --info");
+  EXPECT_EQ(info.code, 0) << describe(info);
+  EXPECT_FALSE(contains(info.err, "corrupt")) << info.err;
+}
+
+// A resume in place that is refused (the series is short of the checkpoint, or the
+// run would end before it) leaves the stream and the series as they were.
+TEST_F(CliBadInput, ARefusedResumeCutsNothing) {
+  const Result good = run("run quick --no-frames --set time.dt=0.25 --out o -q");
+  ASSERT_EQ(good.code, 0) << describe(good);
+  const std::string stream = read_file(cwd_ / "o" / "run.mcs");
+  const std::string bonds = read_file(cwd_ / "o" / "bonds.csv");
+  const auto rows = lines_of(read_file(cwd_ / "o" / "series.csv"));
+  ASSERT_GT(rows.size(), 20u);
+  std::string short_series;
+  for (std::size_t k = 0; k < 11; ++k) short_series += rows[k] + "\n";
+  const std::string series = read_file(cwd_ / "o" / "series.csv");
+
+  const Result past = run("run --resume o/run.mcs --set time.rotations=0.5 -q");
+  EXPECT_EQ(past.code, 2) << describe(past);
+  EXPECT_TRUE(contains(past.err, "past the run's end")) << past.err;
+  EXPECT_TRUE(read_file(cwd_ / "o" / "series.csv") == series);
+
+  write_file(cwd_ / "o" / "series.csv", short_series);
+  const Result cut = run("run --resume o/run.mcs -q");
+  EXPECT_EQ(cut.code, 2) << describe(cut);
+  EXPECT_TRUE(contains(cut.err, "series.csv: has 10 complete rows")) << cut.err;
+  EXPECT_TRUE(read_file(cwd_ / "o" / "run.mcs") == stream) << "the stream was cut";
+  EXPECT_TRUE(read_file(cwd_ / "o" / "bonds.csv") == bonds) << "bonds.csv was cut";
+  EXPECT_TRUE(read_file(cwd_ / "o" / "series.csv") == short_series);
+}
+
+// A full disk (here /dev/full) on a series file, the standard output or --ode: exit 1
+// and the file named, never a report of success nor std::terminate.
+TEST_F(CliBadInput, WriteErrorsAreReportedNamingTheFile) {
+  for (const char* file : {"series.csv", "bonds.csv"}) {
+    const fs::path dir = cwd_ / (std::string("full_") + file);
+    fs::create_directories(dir);
+    fs::create_symlink("/dev/full", dir / file);
+    const Result r = run("run quick --no-frames --set time.rotations=0.3 -q --out " + quote(dir.string()));
+    EXPECT_EQ(r.code, 1) << file << "\n" << describe(r);
+    EXPECT_TRUE(contains(r.err, std::string(file) + ": cannot write: No space left on device")) << r.err;
+  }
+  const Result keys = run("keys >/dev/full");
+  EXPECT_EQ(keys.code, 1) << describe(keys);
+  EXPECT_TRUE(contains(keys.err, "cannot write")) << keys.err;
+  const Result ode = run("theory quick --ode /dev/full");
+  EXPECT_EQ(ode.code, 1) << describe(ode);
+  EXPECT_TRUE(contains(ode.err, "--ode /dev/full: cannot write")) << ode.err;
+}
+
+// A new run into a folder with an earlier run's outputs removes the ones it will not
+// write again (here the earlier stream), so the folder never mixes two runs.
+TEST_F(CliRun, ARerunLeavesNoOutputsOfTheEarlierRun) {
+  ASSERT_EQ(run("run quick --no-frames --out o -q").code, 0);
+  ASSERT_TRUE(fs::exists(cwd_ / "o" / "run.mcs"));
+  const Result r = run("run quick --no-frames --set output.stream=false --out o -q");
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_FALSE(fs::exists(cwd_ / "o" / "run.mcs"));
+  EXPECT_TRUE(fs::exists(cwd_ / "o" / "summary.json"));
+}
+
+// Bytes that are not UTF-8 in a `step` command: a JSON error reply (the bytes as
+// U+FFFD), and the session goes on to its next command.
+TEST_F(CliRun, StepSessionSurvivesCommandsThatAreNotUtf8) {
+  write_file(cwd_ / "cmds.txt", "frob\xff\xfe\nstatus\nquit\n");
+  const Result s = run("step quick -q < cmds.txt");
+  EXPECT_EQ(s.code, 0) << describe(s);
+  const auto replies = lines_of(s.out);
+  ASSERT_EQ(replies.size(), 3u) << s.out;
+  const auto first = nlohmann::json::parse(replies[0]);
+  EXPECT_FALSE(first["ok"].get<bool>());
+  EXPECT_TRUE(nlohmann::json::parse(replies[1])["ok"].get<bool>()) << replies[1];
+}
