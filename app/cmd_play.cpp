@@ -280,8 +280,12 @@ int cmd_play(const PlayOptions& o) {
         try {
           f = r.read(k);
         } catch (const StreamError& err) {
-          fmt::print(stderr, "warning: {}: {}; stopped after frame {}\n", o.stream, err.what(),
-                     last_played >= 0 ? std::to_string(last_played) : std::string("(none)"));
+          // A frame the stream lists that does not read back is corrupt: the frames before
+          // it are kept, and the exit says the file is bad (2). Following a stream still
+          // being written, it is where the writer stopped: a warning.
+          fmt::print(stderr, "{}: {}: {}; stopped after frame {}\n", o.follow ? "warning" : "error", o.stream,
+                     err.what(), last_played >= 0 ? std::to_string(last_played) : std::string("(none)"));
+          if (!o.follow) code = kExitBadInput;
           stop = true;
           break;
         }

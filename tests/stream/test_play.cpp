@@ -299,13 +299,14 @@ TEST_F(Play, BadStreamsAreRefusedOrPlayedToTheLastGoodFrame) {
   EXPECT_EQ(c.code, 0) << c.err;
   EXPECT_NE(c.err.find("warning: cut.mcs: byte " + std::to_string(e[4].offset) + ": frame 4 is incomplete"), std::string::npos) << c.err;
   EXPECT_NE(c.out.find("play: 4 frames (0..3) exported"), std::string::npos) << c.out;
-  // A flipped byte in frame 3 of a closed stream: frames 0..2 play, the warning names its offset.
+  // A flipped byte in frame 3 of a closed stream: frames 0..2 play, the error names its
+  // offset, and the exit says the file is bad.
   std::string flip = good;
   flip[e[3].offset + e[3].size / 2] ^= 0x08;
   write("flip.mcs", flip);
   const Result f = magchain("play flip.mcs --vtk flip");
-  EXPECT_EQ(f.code, 0) << f.err;
-  EXPECT_NE(f.err.find("byte " + std::to_string(e[3].offset) + ": frame 3 is corrupt"), std::string::npos) << f.err;
+  EXPECT_EQ(f.code, 2) << f.err;
+  EXPECT_NE(f.err.find("error: flip.mcs: byte " + std::to_string(e[3].offset) + ": frame 3 is corrupt"), std::string::npos) << f.err;
   EXPECT_NE(f.out.find("play: 3 frames (0..2) exported"), std::string::npos) << f.out;
   const Result missing = magchain("play nothing.mcs --info");
   EXPECT_EQ(missing.code, 2);
