@@ -1,5 +1,7 @@
 #include "engine/param_schema.hpp"
 
+#include <algorithm>
+
 #include <unistd.h>
 
 #include <cmath>
@@ -527,6 +529,14 @@ std::vector<ParamError> validate(const Params& p) {
   auto err = [&](const char* key, std::string msg) { errors.push_back({key, std::move(msg)}); };
   const double a = p.beads.radius;
 
+  // The name is the default output folder, out/<name>: one path component.
+  const bool control = std::any_of(p.name.begin(), p.name.end(), [](char c) {
+    return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+  });
+  if (p.name.empty() || p.name == "." || p.name == ".." || p.name.find('/') != std::string::npos || control)
+    err("name", "\"" + (control ? std::string("(control characters)") : p.name) +
+                    "\" cannot name the folder out/<name>: give a non-empty name, not . or .., "
+                    "without '/' or control characters");
   if (p.fluid.model == "sph") validate_sph(p, err);
   if (p.fluid.model == "stokes" && p.beads.count < 1)
     err("beads.count", "the stokes model needs at least one bead");

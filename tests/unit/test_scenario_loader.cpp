@@ -407,6 +407,19 @@ TEST(ScenarioOverride, BareWordIsAString) {
   EXPECT_EQ(words.params.name, "my first run");
 }
 
+// The name is the default output folder out/<name>: a name that would leave out/ or
+// write into it directly is refused.
+TEST(ScenarioOverride, NamesThatAreNotOneFolderAreRefused) {
+  for (const char* bad : {"name=../../escaped", "name=a/b", "name=/tmp/x", "name=..", "name=\"\"",
+                          "name=\"a\\nb\""}) {
+    const Strings m = errors_of(kMinimal, {bad});
+    ASSERT_EQ(m.size(), 1u) << bad << ": " << joined(m);
+    EXPECT_TRUE(contains(m[0], "name: ")) << m[0];
+    EXPECT_TRUE(contains(m[0], "cannot name the folder out/<name>")) << m[0];
+  }
+  EXPECT_EQ(load(kMinimal, {"name=run-1.b_2"}).params.name, "run-1.b_2");
+}
+
 TEST(ScenarioOverride, OmegaReplacesOmegaRatio) {
   const mc::Scenario sc = load(kMinimal, {"field.omega=0.001"});
   EXPECT_FALSE(sc.params.field.omega_is_ratio);
