@@ -34,8 +34,14 @@ namespace magchain {
 
 namespace {
 
+// Ctrl-C (SIGINT) and SIGTERM (kill, a batch system's time limit) end the run the same
+// way: the outputs are closed and summarised; the exit is 128 + the signal's number.
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint(int) { g_interrupted = true; }
+std::atomic<int> g_signal{0};
+extern "C" void on_sigint(int sig) {
+  g_signal = sig;
+  g_interrupted = true;
+}
 
 // An exclusive advisory lock on an output folder (flock on the folder itself): held
 // while the run goes on, released when this closes its descriptor or the process ends,
@@ -305,7 +311,9 @@ int cmd_run(const RunOptions& o) {
   }
 
   g_interrupted = false;
+  g_signal = 0;
   auto previous = std::signal(SIGINT, on_sigint);
+  auto previous_term = std::signal(SIGTERM, on_sigint);
   int code = kExitOk;
   try {
     const bool fluid_only = sc.params.beads.count == 0;
@@ -478,7 +486,9 @@ int cmd_run(const RunOptions& o) {
                            {"stream_every", oset.stream_every}, {"engine_wait_seconds", sstats.wait_seconds}};
     }
     if (pipeline) summary["render"]["dropped"] = fstats.dropped;
-    write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
+    // (Paths that are not UTF-8 are stored with U+FFFD rather than failing the run here.)
+    write_file_atomically(dir + "/summary.json",
+                          summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 
     if (!r.error.empty()) {
       fmt::print(stderr, "error: the run failed: {}\n", r.error);
@@ -542,6 +552,8 @@ int cmd_run(const RunOptions& o) {
     code = kExitFailure;
   }
   std::signal(SIGINT, previous);
+  std::signal(SIGTERM, previous_term);
+  if (code == kExitInterrupted && g_signal.load() == SIGTERM) code = 128 + SIGTERM;
   return code;
 }
 

@@ -551,6 +551,21 @@ TEST_F(CliRun, InterruptKeepsTheOutputsAndSaysSo) {
   EXPECT_EQ(split(rows.back(), ',').size(), split(rows[0], ',').size());
 }
 
+// SIGTERM (kill, a batch system's limit) ends the run as Ctrl-C does, with 128 + 15.
+TEST_F(CliRun, TerminateKeepsTheOutputsAndSaysSo) {
+  const std::string cmd = "cd " + quote(cwd_.string()) +
+                          " && timeout --preserve-status -s TERM 1 " + quote(MAGCHAIN_BIN) +
+                          " run fig3_0.4w --set time.rotations=500 --no-frames --out o -q >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 143);
+  const auto j = nlohmann::json::parse(read_file(cwd_ / "o" / "summary.json"));
+  EXPECT_TRUE(j["interrupted"].get<bool>());
+  const Result info = run("play o/run.mcs --info");
+  EXPECT_EQ(info.code, 0) << describe(info);
+  EXPECT_TRUE(contains(info.out, "closed (seek index present)")) << info.out;
+}
+
 TEST_F(CliRun, SphChainRunWritesTheChainSeriesAndTheFluidSummary) {
   const Result r = run("run sph_fig3_3.2w --set beads.count=3 --set box.lx=12 --set box.ly=6 "
                        "--set box.lz=12 --set time.rotations=0.02 --no-frames --out o -q");
