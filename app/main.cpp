@@ -1,6 +1,8 @@
 // magchain: wiring of the command line to the subcommands (CLI11).
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -9,13 +11,21 @@
 #include "app/commands.hpp"
 
 namespace {
+// NaN stands for "not given" in the options' defaults, so a NaN given is refused here.
+const CLI::Validator kNotNaN(
+    [](std::string& s) -> std::string {
+      return std::isnan(std::strtod(s.c_str(), nullptr)) ? "not a number: " + s : std::string();
+    },
+    "", "not NaN");
+
 // --view --size --colormap --slab --color-max --whole-box --no-overlay (run and play).
 void add_view_options(CLI::App* cmd, magchain::ViewOptions& v) {
   cmd->add_option("--view", v.view, "fig2 (fluid slice by speed) or fig4 (bonds, field line, sectors) (render.view)");
   cmd->add_option("--size", v.size, "image size WxH, e.g. 1280x720 (render.width, render.height)");
-  cmd->add_option("--slab", v.slab, "fig2: thickness of the fluid slice [a] (render.slab)");
+  cmd->add_option("--slab", v.slab, "fig2: thickness of the fluid slice [a] (render.slab)")->check(kNotNaN);
   cmd->add_option("--colormap", v.colormap, "jet, viridis or gray (render.colormap)");
-  cmd->add_option("--color-max", v.color_max, "speed at the top of the colour scale, 0 = per frame (render.color_max)");
+  cmd->add_option("--color-max", v.color_max, "speed at the top of the colour scale, 0 = per frame (render.color_max)")
+      ->check(kNotNaN);
   cmd->add_flag("--whole-box", v.whole_box, "fig2: show the whole periodic box (render.whole_box)");
   cmd->add_flag("--no-overlay", v.no_overlay, "no Dear ImGui overlay (render.overlay.enabled = false)");
 }
@@ -83,11 +93,11 @@ int main(int argc, char** argv) {
   play_cmd->add_option("--set", play.overrides, "override a render.* key: --set render.key=value")->take_all()->allow_extra_args(false);
   add_view_options(play_cmd, play);
   play_cmd->add_option("--frame", play.frame, "only stream frame K (from 0)")->check(CLI::NonNegativeNumber);
-  play_cmd->add_option("--time", play.time, "only the last frame at or before time T");
+  play_cmd->add_option("--time", play.time, "only the last frame at or before time T")->check(kNotNaN);
   play_cmd->add_option("--from", play.from, "first frame of a range")->check(CLI::NonNegativeNumber);
   play_cmd->add_option("--to", play.to, "last frame of a range (inclusive)")->check(CLI::NonNegativeNumber);
-  play_cmd->add_option("--from-time", play.from_time, "range: frames with t >= T");
-  play_cmd->add_option("--to-time", play.to_time, "range: frames with t <= T");
+  play_cmd->add_option("--from-time", play.from_time, "range: frames with t >= T")->check(kNotNaN);
+  play_cmd->add_option("--to-time", play.to_time, "range: frames with t <= T")->check(kNotNaN);
   play_cmd->add_flag("--follow", play.follow, "keep reading a stream still being written, until its index appears");
   play_cmd->add_option("--timeout", play.timeout, "--follow: stop after this many seconds without a new frame (at once when the writer is gone)")->check(CLI::PositiveNumber);
   play_cmd->add_flag("--quiet,-q", play.quiet, "--follow: no line per frame");

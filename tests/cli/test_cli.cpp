@@ -389,6 +389,12 @@ TEST_F(CliBadInput, UnknownOptionOrMissingScenario) {
   EXPECT_EQ(no_scenario.code, 2) << describe(no_scenario);
   const Result unknown = run("run quick --frobnicate");
   EXPECT_EQ(unknown.code, 2) << describe(unknown);
+  // NaN is the options' "not given": given, it is refused rather than ignored.
+  for (const char* nan_option : {"--slab nan", "--color-max NaN"}) {
+    const Result r = run(std::string("run quick -q ") + nan_option);
+    EXPECT_EQ(r.code, 2) << nan_option << "\n" << describe(r);
+    EXPECT_TRUE(contains(r.err, "not a number")) << r.err;
+  }
   EXPECT_TRUE(listing(cwd_).empty());
 }
 
