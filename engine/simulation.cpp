@@ -94,6 +94,15 @@ RunSetup resolve_run(const Params& p) {
       s.omega_c_eq27 = theory::omega_c_eq27(p.beads.count, p.magnetic.F0, p.fluid.viscosity, a,
                                             (2 * a + s.equilibrium_gap) / a);
   }
+  // A straight chain whose gaps are already past the breakup threshold (breakup_threshold
+  // in chain_run.cpp) would be reported as broken at t = 0, at no bond.
+  const double breakup_gap = p.diagnostics.breakup_factor * s.equilibrium_gap;
+  if (p.beads.layout == "straight" && p.beads.count >= 2 && p.beads.gap >= breakup_gap)
+    throw ParamException("beads.gap", num(p.beads.gap) + " a is at or beyond the breakup gap " +
+                                          num(breakup_gap) +
+                                          " a (diagnostics.breakup_factor x the equilibrium gap): "
+                                          "the chain would start broken (beads.layout = \"positions\" places separate "
+                                          "beads)");
   s.omega = p.field.omega_is_ratio ? p.field.omega_ratio * s.omega_c_eq27 : p.field.omega;
   if (!std::isfinite(s.omega))
     throw ParamException(p.field.omega_is_ratio ? "field.omega_ratio" : "field.omega",

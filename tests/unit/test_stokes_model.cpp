@@ -274,6 +274,10 @@ TEST(StokesModel, RunLengthsBeyondAnyMachineAreRefusedNamingTheKey) {
   EXPECT_EQ(refused_key(p), "field.omega_ratio");
 
   p = scenes::paper_chain(7, 1.0, 1.0);
+  p.beads.gap = 10;  // every bond past the breakup gap at t = 0
+  EXPECT_EQ(refused_key(p), "beads.gap");
+
+  p = scenes::paper_chain(7, 1.0, 1.0);
   p.time.samples_per_rotation = 1e-300;
   const auto sim = make_simulation(p);
   EXPECT_EQ(sim->setup().sample_every, sim->setup().steps);
