@@ -539,38 +539,41 @@ TEST_F(CliBadInput, SphSetUpsAreRefusedNamingTheKey) {
   EXPECT_TRUE(contains(r.err, "time.dt: unstable")) << r.err;
 }
 
-TEST_F(CliRun, InterruptKeepsTheOutputsAndSaysSo) {
-  // SIGINT after 1 s of a run that would take minutes: exit 130, series and summary kept.
-  const std::string cmd = "cd " + quote(cwd_.string()) +
-                          " && timeout --preserve-status -s INT 1 " + quote(MAGCHAIN_BIN) +
-                          " run fig3_0.4w --set time.rotations=500 --out o -q >/dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
-  const auto j = nlohmann::json::parse(read_file(cwd_ / "o" / "summary.json"));
-  EXPECT_TRUE(j["interrupted"].get<bool>());
-  EXPECT_FALSE(j["completed"].get<bool>());
-  const auto rows = lines_of(read_file(cwd_ / "o" / "series.csv"));
-  EXPECT_GT(rows.size(), 10u);
-  // The last row is whole (the writer flushed complete lines; its last cell, substeps, is
-  // never empty).
-  EXPECT_EQ(split(rows.back(), ',').size(), split(rows[0], ',').size());
+// The stream was closed with its index (play --info says so).
+void stream_is_closed(const fs::path& stream) {
+  const std::string cmd = quote(MAGCHAIN_BIN) + " play " + quote(stream.string()) + " --info 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char chunk[4096];
+  for (std::size_t n; (n = fread(chunk, 1, sizeof chunk, pipe)) > 0;) out.append(chunk, n);
+  EXPECT_EQ(pclose(pipe), 0) << out;
+  EXPECT_TRUE(contains(out, "closed (seek index present)")) << out;
 }
 
-// SIGTERM (kill, a batch system's limit) ends the run as Ctrl-C does, with 128 + 15.
-TEST_F(CliRun, TerminateKeepsTheOutputsAndSaysSo) {
-  const std::string cmd = "cd " + quote(cwd_.string()) +
-                          " && timeout --preserve-status -s TERM 1 " + quote(MAGCHAIN_BIN) +
+// SIGINT (Ctrl-C) or SIGTERM (kill, a batch system's limit) 1 s into a run that would
+// take minutes: exit 128 + the signal's number, series, summary and stream closed.
+void expect_signal_ends_the_run_cleanly(const fs::path& cwd, const char* signal, int exit_code) {
+  const std::string cmd = "cd " + quote(cwd.string()) + " && timeout --preserve-status -s " + signal +
+                          " 1 " + quote(MAGCHAIN_BIN) +
                           " run fig3_0.4w --set time.rotations=500 --no-frames --out o -q >/dev/null 2>&1";
   const int status = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 143);
-  const auto j = nlohmann::json::parse(read_file(cwd_ / "o" / "summary.json"));
-  EXPECT_TRUE(j["interrupted"].get<bool>());
-  const Result info = run("play o/run.mcs --info");
-  EXPECT_EQ(info.code, 0) << describe(info);
-  EXPECT_TRUE(contains(info.out, "closed (seek index present)")) << info.out;
+  ASSERT_TRUE(WIFEXITED(status)) << signal;
+  EXPECT_EQ(WEXITSTATUS(status), exit_code) << signal;
+  const auto j = nlohmann::json::parse(read_file(cwd / "o" / "summary.json"));
+  EXPECT_TRUE(j["interrupted"].get<bool>()) << signal;
+  EXPECT_FALSE(j["completed"].get<bool>()) << signal;
+  const auto rows = lines_of(read_file(cwd / "o" / "series.csv"));
+  EXPECT_GT(rows.size(), 10u) << signal;
+  // The last row is whole (the writer flushed complete lines; its last cell, substeps, is
+  // never empty).
+  EXPECT_EQ(split(rows.back(), ',').size(), split(rows[0], ',').size()) << signal;
+  stream_is_closed(cwd / "o" / "run.mcs");
 }
+
+TEST_F(CliRun, InterruptKeepsTheOutputsAndSaysSo) { expect_signal_ends_the_run_cleanly(cwd_, "INT", 130); }
+
+TEST_F(CliRun, TerminateKeepsTheOutputsAndSaysSo) { expect_signal_ends_the_run_cleanly(cwd_, "TERM", 143); }
 
 TEST_F(CliRun, SphChainRunWritesTheChainSeriesAndTheFluidSummary) {
   const Result r = run("run sph_fig3_3.2w --set beads.count=3 --set box.lx=12 --set box.ly=6 "
