@@ -79,6 +79,10 @@ FolderLock prepare_output(const std::string& dir) {
     if (!out) throw std::runtime_error("--out " + dir + ": the folder is not writable");
   }
   fs::remove(probe, ec);
+  // An output file's name taken by a folder would fail the run at its end (the summary).
+  for (const char* name : {"summary.json", "scenario.toml", "series.csv", "bonds.csv", "run.mcs", "movie.mp4"})
+    if (fs::is_directory(dir + "/" + name))
+      throw std::runtime_error("--out " + dir + ": " + name + " is a folder, where the run writes a file");
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   FolderLock held(fd);
   if (fd >= 0 && ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK)

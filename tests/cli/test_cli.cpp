@@ -666,6 +666,15 @@ TEST_F(CliBadInput, WriteErrorsAreReportedNamingTheFile) {
   EXPECT_TRUE(contains(ode.err, "--ode /dev/full: cannot write")) << ode.err;
 }
 
+// A folder where the run writes a file is found before the run, not at its end.
+TEST_F(CliBadInput, AFolderInPlaceOfAnOutputFileIsRefusedUpFront) {
+  fs::create_directories(cwd_ / "o" / "summary.json");
+  const Result r = run("run quick --no-frames --out o -q");
+  EXPECT_EQ(r.code, 2) << describe(r);
+  EXPECT_TRUE(contains(r.err, "summary.json is a folder, where the run writes a file")) << r.err;
+  EXPECT_FALSE(fs::exists(cwd_ / "o" / "series.csv"));
+}
+
 // A new run into a folder with an earlier run's outputs removes the ones it will not
 // write again (here the earlier stream), so the folder never mixes two runs.
 TEST_F(CliRun, ARerunLeavesNoOutputsOfTheEarlierRun) {
