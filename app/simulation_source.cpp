@@ -50,6 +50,9 @@ SavedState read_saved_state(const std::string& path) {
   const auto& e = r.entries();
   std::size_t k = e.size();
   while (k > 0 && !(e[k - 1].flags & stream::kHasCheckpoint)) --k;
+  if (k == 0 && e.empty())
+    throw std::runtime_error(path + ": the stream has no whole frame after its header (the run stopped "
+                             "before its first sample was written): nothing to resume from");
   if (k == 0)
     throw std::runtime_error(path + ": none of its " + std::to_string(e.size()) +
                              " frames holds a checkpoint (output.checkpoint_every was 0 when it was written)");

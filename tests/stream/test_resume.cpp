@@ -323,4 +323,16 @@ TEST_F(Resume, AStreamWithoutCheckpointsOrWithPhysicsOverridesIsRefused) {
   EXPECT_NE(err().find("magnetic.F0: cannot be changed"), std::string::npos) << err();
   EXPECT_EQ(magchain("run quick --resume b/run.mcs -q"), 2);
   EXPECT_EQ(magchain("run --resume no-such-file -q"), 2);
+  // Only the header (the run was killed before its first frame): said so.
+  std::size_t header = 0;
+  {
+    magchain::stream::StateStreamReader r((dir_ / "b/run.mcs").string());
+    header = r.header_size();
+  }
+  fs::create_directories(dir_ / "c");
+  {
+    std::ofstream(dir_ / "c/run.mcs", std::ios::binary) << slurp(dir_ / "b/run.mcs").substr(0, header);
+  }
+  EXPECT_EQ(magchain("run --resume c/run.mcs -q"), 2);
+  EXPECT_NE(err().find("no whole frame after its header"), std::string::npos) << err();
 }
