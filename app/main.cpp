@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
-#include <system_error>
 
 #include "app/commands.hpp"
 
@@ -124,9 +123,6 @@ int main(int argc, char** argv) {
     else if (*play_cmd) code = cmd_play(play);
     else if (*keys_cmd) code = cmd_keys();
     else if (*step_cmd) code = cmd_step(step);
-  } catch (const std::system_error& e) {
-    std::fprintf(stderr, "error: cannot write the output: %s\n", e.what());
-    return kExitFailure;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitFailure;
