@@ -524,6 +524,8 @@ int cmd_run(const RunOptions& o) {
       fmt::print("  followed the field: steady phase lag {:.2f} deg (Eq. 20: {:.2f} deg), central angle {:.2f} deg\n",
                  fmt_deg(r.steady_phase_lag), fmt_deg(summary["eq20_phase_lag"].is_null() ? NAN : summary["eq20_phase_lag"].get<double>()),
                  fmt_deg(r.steady_central_angle));
+    else if (!r.window_covered)
+      fmt::print("  did not break; the run is shorter than one rotation, too short to measure a steady phase lag\n");
     else
       fmt::print("  did not break; no steady phase lag within the last rotation\n");
     fmt::print("  outputs: {0}/series.csv{1}, {0}/summary.json\n", dir, fluid_only ? "" : ", " + dir + "/bonds.csv");

@@ -11,6 +11,15 @@ double breakup_threshold(const Simulation& sim) {
   return p.diagnostics.breakup_factor * gap;
 }
 
+namespace {
+
+// One field rotation; without rotation, the whole run.
+double rotation_period(const Simulation& sim) {
+  return sim.setup().omega > 0 ? 2 * M_PI / sim.setup().omega : sim.setup().t_end;
+}
+
+}  // namespace
+
 bool is_sample_step(const Simulation& sim) {
   const std::int64_t step = sim.state().step;
   return step % sim.setup().sample_every == 0 || step == sim.setup().steps;
@@ -24,8 +33,7 @@ ChainGeometry observe_chain(const Simulation& sim, const ChainRunOptions& opt,
   if (s.beads.size() >= 2) progress.tracker.update(s.t, g, s.beads.x, radius);
   progress.started = true;
   if (!sample) return g;
-  const double period = sim.setup().omega > 0 ? 2 * M_PI / sim.setup().omega : sim.setup().t_end;
-  const double window_start = sim.setup().t_end - opt.steady_window * period;
+  const double window_start = sim.setup().t_end - opt.steady_window * rotation_period(sim);
   if (s.t >= window_start - 1e-9 && g.fragments == 1 && std::isfinite(g.chain_lag)) {
     progress.lags.emplace_back(s.t, g.chain_lag);
     progress.central.push_back(g.central_angle);
@@ -86,7 +94,8 @@ ChainRunResult chain_run_result(const Simulation& sim, const ChainRunOptions& op
   }
   const auto& lags = progress.lags;
   const auto& central = progress.central;
-  if (r.completed && !r.broke && lags.size() >= 4) {
+  r.window_covered = r.t >= opt.steady_window * rotation_period(sim) * (1 - 1e-9);
+  if (r.completed && !r.broke && r.window_covered && lags.size() >= 4) {
     double lo = lags.front().second, hi = lo, sum = 0, csum = 0;
     for (const auto& [t, l] : lags) {
       lo = std::min(lo, l);

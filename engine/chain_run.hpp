@@ -24,7 +24,8 @@ struct ChainSample {
 struct ChainRunOptions {
   bool stop_at_breakup = false;  // end the run at the first breakup (sweeps)
   // Steady state: over the last `steady_window` rotations, the chain lag must vary by
-  // less than `steady_tolerance` rad.
+  // less than `steady_tolerance` rad. A run shorter than the window has no steady
+  // state (a chain given no time to lag would otherwise read as steady at lag 0).
   double steady_window = 1.0;
   double steady_tolerance = 0.02;
 };
@@ -43,6 +44,7 @@ struct ChainRunResult {
   double steady_phase_lag = std::numeric_limits<double>::quiet_NaN();
   double steady_central_angle = std::numeric_limits<double>::quiet_NaN();
   double threshold = 0;  // breakup gap used
+  bool window_covered = false;  // the run lasted at least the steady window
 };
 
 // What a chain run carries from step to step besides the simulation: the breakup

@@ -226,6 +226,25 @@ TEST(StokesModel, SameInputGivesTheSameBits) {
   }
 }
 
+// A chain given no time to lag (a run far shorter than the steady window of one
+// rotation) must not read as steady at lag 0; the same chain over 1.5 rotations does
+// reach its steady lag.
+TEST(StokesModel, ARunShorterThanARotationHasNoSteadyLag) {
+  for (const double rotations : {1e-50, 1e-6, 0.3}) {
+    Params p = scenes::paper_chain(7, 0.5, rotations);
+    p.time.samples_per_rotation = 1e9;  // every step a sample: enough for a steady test
+    const auto r = run_chain(*make_simulation(p), ChainRunOptions{});
+    ASSERT_TRUE(r.completed) << r.error;
+    EXPECT_FALSE(r.window_covered) << rotations;
+    EXPECT_TRUE(std::isnan(r.steady_phase_lag)) << rotations << ": " << r.steady_phase_lag;
+    EXPECT_TRUE(std::isnan(r.steady_central_angle)) << rotations;
+  }
+  const auto r = run_chain(*make_simulation(scenes::paper_chain(7, 0.5, 1.5)), ChainRunOptions{});
+  EXPECT_TRUE(r.window_covered);
+  ASSERT_TRUE(std::isfinite(r.steady_phase_lag));
+  EXPECT_GT(r.steady_phase_lag, 0.5 * theory::steady_phase_lag(0.5, 1.0));
+}
+
 TEST(StokesModel, HalvingTheTimeStepChangesTheSteadyLagLittle) {
   Params p = scenes::paper_chain(7, 0.6, 2.0);
   auto s1 = make_simulation(p);
