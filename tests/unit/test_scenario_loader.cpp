@@ -263,6 +263,14 @@ TEST(ScenarioRange, NegativeViscosity) {
                 "test.toml:2:13: fluid.viscosity: must be in (0, 1e+12], got -0.2");
 }
 
+// A kernel too narrow for its lattice: at h = 0.5 dx the fluid at rest started 53 % off
+// its density (review C8). The bound 0.75 keeps the lattice sum of the kernel within 1 %
+// (SphFlow.TheNarrowestKernelAllowedGivesTheRestDensityWithinOnePercent).
+TEST(ScenarioRange, AKernelTooNarrowForTheLatticeIsRefused) {
+  expect_single(errors_of(std::string("[fluid]\nh_over_dx = 0.5\n") + kMinimal),
+                "test.toml:2:13: fluid.h_over_dx: must be in [0.75, 4], got 0.5");
+}
+
 TEST(ScenarioRange, ZeroViscosityIsOutsideTheOpenRange) {
   expect_single(errors_of(std::string("[fluid]\nviscosity = 0.0\n") + kMinimal),
                 "test.toml:2:13: fluid.viscosity: must be in (0, 1e+12], got 0");

@@ -123,6 +123,26 @@ TEST(SphFluid, AtRestStaysAtRest) {
   EXPECT_LT(f->max_speed, 1e-6 * 2.0);  // 1e-6 cs
 }
 
+// The lowest fluid.h_over_dx the loader takes (0.75): the density pass on the lattice at
+// rest gives the brute-force lattice sum of the kernel, within 1 % of rho0.
+TEST(SphFluid, TheNarrowestKernelAllowedGivesTheRestDensityWithinOnePercent) {
+  const double dx = 1.0 / 3.0, h_over_dx = 0.75;
+  Params p = scenes::sph_box(3, 3, 3, dx, 1.0);
+  p.fluid.h_over_dx = h_over_dx;
+  auto sim = make_simulation(p);
+  sim->step();
+  const QuinticKernel k(h_over_dx * dx);
+  double wsum = 0;
+  for (int i = -3; i <= 3; ++i)
+    for (int j = -3; j <= 3; ++j)
+      for (int l = -3; l <= 3; ++l) wsum += k.w(dx * Vec3(i, j, l).norm());
+  const double lattice_error = std::abs(wsum * dx * dx * dx - 1);
+  const auto f = sim->fluid_summary();
+  ASSERT_TRUE(f);
+  EXPECT_NEAR(f->density_error_max, lattice_error, 1e-6);
+  EXPECT_LT(f->density_error_max, 0.01);
+}
+
 namespace {
 
 // Amplitude of u_x against sin(k y) (Kolmogorov) over all particles.
