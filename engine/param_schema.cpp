@@ -460,6 +460,24 @@ void validate_sph(const Params& p, Err&& err) {
     particles *= std::round(n);
   }
   if (particles > 2e8) err("fluid.dx", "more than 2e8 particles");
+  // Lossy stream quanta: every stored value must fit 2^31 quanta. Positions lie in the
+  // box; speeds stay below cs / 2 (beyond, the run stops as unstable). Checked here, not
+  // only when a frame is written, so that a run is not refused after it has started.
+  if (p.output.stream_fluid != "none") {
+    const double most = 2147483647.0;
+    const double longest = std::max({p.box.lx, p.box.ly, p.box.lz});
+    auto too_fine = [&](const char* key, double quantum, double largest, const char* what) {
+      if (quantum > 0 && largest / quantum > most) {
+        std::ostringstream os;
+        os << "stores " << what << " up to " << largest << " in more than 2^31 quanta of "
+           << quantum << "; use at least " << largest / most << " (or 0 for float32)";
+        err(key, os.str());
+      }
+    };
+    too_fine("output.stream_quantum_x", p.output.stream_quantum_x, longest, "positions");
+    too_fine("output.stream_quantum_v", p.output.stream_quantum_v, p.fluid.sound_speed,
+             "velocities (below the speed of sound)");
+  }
   // Memory: particle arrays (13 numbers) and the neighbour list (4 bytes an entry, rows of
   // about 1.2 times the neighbours within rcut + skin).
   const double radius = rcut + p.fluid.skin * dx;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include "engine/io/byte_buffer.hpp"
@@ -44,9 +45,12 @@ void put_fluid_component(ByteWriter& w, const std::vector<Eigen::Vector3f>& v, c
     std::vector<std::int32_t> q(n);
     for (std::size_t i = 0; i < n; ++i) {
       const double r = std::nearbyint(static_cast<double>(at(i)) / quantum);
-      if (!(std::fabs(r) <= 2147483647.0))
-        throw std::runtime_error(std::string(what) + ": the value " + std::to_string(at(i)) +
-                                 " is more than 2^31 quanta of " + std::to_string(quantum) + "; use a larger quantum");
+      if (!(std::fabs(r) <= 2147483647.0)) {
+        std::ostringstream os;
+        os << what << ": the value " << at(i) << " is more than 2^31 quanta of " << quantum
+           << "; use a larger quantum";
+        throw std::runtime_error(os.str());
+      }
       q[i] = static_cast<std::int32_t>(r);
     }
     w.put_shuffled(q);

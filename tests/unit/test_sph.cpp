@@ -423,6 +423,18 @@ TEST(SphFluid, BadSetUpsAreRefusedNamingTheKey) {
   p = scenes::sph_box(3, 3, 3, 1.0 / 3.0, 1.0);
   p.beads.count = 3;  // a chain of length 6 in a box of 3
   EXPECT_EQ(key_of(p).rfind("box.lx: the chain of 3 beads", 0), 0u) << key_of(p);
+  // Stream quanta too fine for any value to fit 2^31 of them: refused up front, not
+  // after the run has started writing (cs = 2: velocities need quanta of 9.3e-10 or more).
+  p = scenes::sph_box(3, 3, 3, 1.0 / 3.0, 1.0);
+  p.output.stream_quantum_v = 1e-300;
+  EXPECT_EQ(key_of(p).rfind("output.stream_quantum_v: stores velocities (below the speed of sound) up to 2 "
+                            "in more than 2^31 quanta of 1e-300; use at least 9.31323e-10", 0), 0u) << key_of(p);
+  p.output.stream_quantum_v = 1e-9;
+  EXPECT_EQ(key_of(p), "");
+  p.output.stream_quantum_x = 1e-12;
+  EXPECT_EQ(key_of(p).rfind("output.stream_quantum_x: stores positions up to 3", 0), 0u) << key_of(p);
+  p.output.stream_fluid = "none";  // nothing quantised
+  EXPECT_EQ(key_of(p), "");
   p = scenes::sph_box(3, 3, 3, 1.0 / 3.0, 1.0);
   p.time.dt = 0.1;  // above the acoustic limit 0.25 dx/cs = 0.0417
   try {
