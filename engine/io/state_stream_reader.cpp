@@ -272,6 +272,32 @@ bool StateStreamReader::load_index() {
   return true;
 }
 
+void StateStreamReader::warn_unread_index(std::uint64_t off, const Extent& e) {
+  const std::uint64_t after = off + e.size;
+  std::string why;
+  if (e.magic == kSkippableFooterMagic) {
+    why = "a footer with no index before it";
+  } else if (after == file_size_) {
+    why = "the index has no footer after it";
+  } else {
+    const Extent f = extent_at(after);
+    if (f.kind == Extent::Skippable && f.magic == kSkippableFooterMagic && f.size == kFooterSize &&
+        after + f.size < file_size_) {
+      // Said even when load_index() has warned: the file's last bytes, which it read as
+      // a footer, are not this stream's (for example a second stream appended).
+      const std::uint64_t extra = file_size_ - (after + f.size);
+      warnings_.push_back("byte " + std::to_string(after + f.size) + ": " + std::to_string(extra) +
+                          (extra == 1 ? " byte follows" : " bytes follow") + " the footer at byte " +
+                          std::to_string(after) + "; they are not part of the stream");
+      return;
+    }
+    why = "the footer at byte " + std::to_string(after) + " is damaged or cut off";
+  }
+  if (warnings_.empty())
+    warnings_.push_back("byte " + std::to_string(off) + ": the stream's index was not read (" + why +
+                        "); the frames were scanned instead");
+}
+
 void StateStreamReader::scan() {
   while (scan_end_ < file_size_) {
     const std::uint64_t off = scan_end_;
@@ -289,8 +315,12 @@ void StateStreamReader::scan() {
     }
     if (e.kind == Extent::Skippable) {
       // The index (or footer) of a stream: the end of its frames. When load_index() did
-      // not take it, it is damaged (a warning says so) or still being written.
-      if (e.magic == kSkippableIndexMagic || e.magic == kSkippableFooterMagic) return;
+      // not take it, the index is damaged (load_index() said so), or the footer is, or
+      // bytes follow the footer (said here), or the stream is being closed right now.
+      if (e.magic == kSkippableIndexMagic || e.magic == kSkippableFooterMagic) {
+        warn_unread_index(off, e);
+        return;
+      }
       scan_end_ = off + e.size;  // a skippable frame of someone else's: skip it
       continue;
     }

@@ -65,6 +65,8 @@ class StateStreamReader {
   std::vector<std::uint8_t> decompress(std::uint64_t off, const std::vector<std::uint8_t>& frame) const;
   bool load_index();
   void scan();
+  // A warning for an index (or footer) frame at off that load_index() did not take.
+  void warn_unread_index(std::uint64_t off, const Extent& e);
   void stat_size();
 
   std::string path_;

@@ -409,6 +409,60 @@ TEST_F(Stream, ADamagedIndexFallsBackToScanningWithAWarning) {
   expect_same_beads(r.read(3).snapshot, snaps[3]);
 }
 
+// A damaged footer, a footer cut short, or bytes after the footer (a second stream
+// appended, say): the frames are found by scanning, and a warning names where.
+TEST_F(Stream, ADamagedFooterOrBytesAfterItAreNamedByOffset) {
+  const std::string p = file("a.mcs");
+  const auto snaps = write_stream(p, make_header(3, 0, FluidStorage::None), 4);
+  const auto good = slurp(p);
+  const std::uint64_t foot = good.size() - kFooterSize;
+  std::uint64_t index_at = 0;
+  {
+    StateStreamReader r(p);
+    ASSERT_TRUE(r.indexed());
+    EXPECT_TRUE(r.warnings().empty());
+    index_at = r.entries().back().offset + r.entries().back().size;
+  }
+  const std::string at = "byte " + std::to_string(index_at) + ": the stream's index was not read (";
+  auto scanned = [&](const std::vector<std::uint8_t>& bytes) {
+    spit(file("b.mcs"), bytes);
+    StateStreamReader r(file("b.mcs"));
+    EXPECT_FALSE(r.indexed());
+    EXPECT_EQ(r.frames(), 4u);
+    if (r.frames() == 4u) expect_same_beads(r.read(3).snapshot, snaps[3]);
+    return r.warnings();
+  };
+  auto expect_scanned = [&](const std::vector<std::uint8_t>& bytes, const std::string& why) {
+    const auto w = scanned(bytes);
+    ASSERT_EQ(w.size(), 1u) << why;
+    EXPECT_EQ(w[0], at + why + "); the frames were scanned instead");
+  };
+  auto b = good;
+  b[b.size() - 2] ^= 0x01;  // the footer's end tag
+  expect_scanned(b, "the footer at byte " + std::to_string(foot) + " is damaged or cut off");
+  b = good;
+  b[foot] ^= 0x01;  // the footer's magic number
+  expect_scanned(b, "the footer at byte " + std::to_string(foot) + " is damaged or cut off");
+  b = good;
+  b.resize(b.size() - 10);  // cut inside the footer
+  expect_scanned(b, "the footer at byte " + std::to_string(foot) + " is damaged or cut off");
+  b = good;
+  b.resize(foot);  // cut after the index
+  expect_scanned(b, "the index has no footer after it");
+  const std::string follow = " the footer at byte " + std::to_string(foot) + "; they are not part of the stream";
+  b = good;
+  b.push_back(0);  // one byte appended
+  auto w = scanned(b);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0], "byte " + std::to_string(good.size()) + ": 1 byte follows" + follow);
+  b = good;
+  b.insert(b.end(), good.begin(), good.end());  // the stream twice: the last bytes look
+  w = scanned(b);                                 // like a footer, of the second copy
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_NE(w[0].find("the seek index is damaged"), std::string::npos) << w[0];
+  EXPECT_EQ(w[1], "byte " + std::to_string(good.size()) + ": " + std::to_string(good.size()) + " bytes follow" + follow);
+}
+
 TEST_F(Stream, AStreamIsReadWhileItIsWritten) {
   const std::string p = file("live.mcs");
   const StreamHeader h = make_header(4, 500, FluidStorage::All);
