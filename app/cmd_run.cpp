@@ -239,7 +239,8 @@ int cmd_run(const RunOptions& o) {
                                std::to_string(sim->state().step) + ", past the run's end (" +
                                std::to_string(sim->setup().steps) +
                                " steps): give a longer time.duration or time.rotations");
-    if (in_place) {  // the series must reach the checkpoint; checked before anything is cut
+    if (in_place) {  // the kept frames and the series must be whole; checked before anything is cut
+      check_kept_frames(saved->path, saved->frames.size());
       const std::int64_t need = samples_through(sim->setup(), sim->state().step);
       csv_rows_end(dir + "/series.csv", need);
       if (sc.params.beads.count > 0) csv_rows_end(dir + "/bonds.csv", need);

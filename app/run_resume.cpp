@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/io/state_stream_reader.hpp"
+
 namespace magchain {
 
 std::int64_t samples_through(const RunSetup& s, std::int64_t step) {
@@ -41,6 +43,18 @@ void keep_csv_rows(const std::string& path, std::int64_t rows) {
   std::error_code ec;
   std::filesystem::resize_file(path, end, ec);
   if (ec) throw std::runtime_error(path + ": cannot cut it back to the checkpoint: " + ec.message());
+}
+
+void check_kept_frames(const std::string& path, std::size_t frames) {
+  stream::StateStreamReader r(path);
+  for (std::size_t k = 0; k < frames && k < r.frames(); ++k) {
+    try {
+      r.read(k);
+    } catch (const stream::StreamError& e) {
+      throw std::runtime_error(path + ": " + e.what() + "; resuming in place would keep it (resume into a new "
+                               "folder with --out: its stream starts at the checkpoint)");
+    }
+  }
 }
 
 namespace {

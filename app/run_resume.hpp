@@ -23,6 +23,12 @@ void keep_csv_rows(const std::string& path, std::int64_t rows);
 // The byte offset where keep_csv_rows would cut (it changes nothing; the same error).
 std::size_t csv_rows_end(const std::string& path, std::int64_t rows);
 
+// Reads back frames 0 .. frames-1 of the stream at path, the ones an in-place resume
+// keeps: throws std::runtime_error naming the first that does not read back (its byte
+// offset), before anything is cut. An indexed stream's frames are otherwise checked
+// only when played, so a corrupt one would stay in the resumed stream unnoticed.
+void check_kept_frames(const std::string& path, std::size_t frames);
+
 // The (t, central_angle) columns of the first `rows` rows of a series.csv (an empty field
 // is NaN): the samples a resumed run's overlay plots before its own, so that its theta(t)
 // plot shows the whole run as the uninterrupted run's does. Empty when the file is

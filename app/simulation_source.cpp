@@ -79,6 +79,9 @@ SimulationStart start_simulation(const std::string& source, const std::vector<st
     } catch (const stream::StreamError& e) {
       throw std::runtime_error(source + ": " + e.what());
     }
+    // What the reader noticed (a cut-off tail, a damaged index, bytes after the footer):
+    // the run goes on from the last checkpoint before it.
+    for (const auto& w : saved.warnings) fmt::print(stderr, "warning: {}: {}\n", source, w);
     s.scenario = parse_scenario(saved.scenario, source + " (its scenario)", overrides);
     // Since the effective text names every key, only a state saved by an earlier
     // magchain lacks some; it goes on with this build's defaults for them, which may

@@ -647,6 +647,25 @@ TEST_F(CliBadInput, ARefusedResumeCutsNothing) {
   EXPECT_TRUE(read_file(cwd_ / "o" / "series.csv") == short_series);
 }
 
+// A closed stream's index lists its frames without checking them; a resume in place
+// keeps the frames before its checkpoint, so it reads them back first and refuses to
+// keep a corrupt one (it used to exit 0 and leave it there). Into a new folder, whose
+// stream starts at the checkpoint, the same resume goes on.
+TEST_F(CliBadInput, AResumeInPlaceRefusesToKeepACorruptFrame) {
+  const Result good = run("run quick --no-frames --set time.dt=0.25 --out o -q");
+  ASSERT_EQ(good.code, 0) << describe(good);
+  std::string stream = read_file(cwd_ / "o" / "run.mcs");
+  stream[stream.size() / 5] = static_cast<char>(stream[stream.size() / 5] ^ 0x10);  // long before the last checkpoint
+  write_file(cwd_ / "o" / "run.mcs", stream);
+  const Result r = run("run --resume o/run.mcs -q");
+  EXPECT_EQ(r.code, 2) << describe(r);
+  EXPECT_TRUE(contains(r.err, "is corrupt")) << r.err;
+  EXPECT_TRUE(contains(r.err, "resuming in place would keep it")) << r.err;
+  EXPECT_TRUE(read_file(cwd_ / "o" / "run.mcs") == stream) << "the stream was changed";
+  const Result elsewhere = run("run --resume o/run.mcs --out p -q");
+  EXPECT_EQ(elsewhere.code, 0) << describe(elsewhere);
+}
+
 // A full disk (here /dev/full) on a series file, the standard output or --ode: exit 1
 // and the file named, never a report of success nor std::terminate.
 TEST_F(CliBadInput, WriteErrorsAreReportedNamingTheFile) {

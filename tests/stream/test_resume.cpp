@@ -182,6 +182,9 @@ stream_fluid = "all"
   const std::string bytes = slurp(dir_ / "ref" / "run.mcs");
   std::ofstream(dir_ / "cut" / "run.mcs", std::ios::binary) << bytes.substr(0, e.offset + e.size / 2);
   ASSERT_EQ(magchain("run --resume cut/run.mcs -q"), 0) << err();
+  // The reader's finding is passed on, naming the cut frame's offset.
+  EXPECT_NE(err().find("warning: cut/run.mcs: byte " + std::to_string(e.offset) + ": frame 10 is incomplete"),
+            std::string::npos) << err();
   EXPECT_TRUE(slurp(dir_ / "cut" / "run.mcs") == bytes) << "the streams differ";
   EXPECT_EQ(slurp(dir_ / "cut" / "series.csv"), slurp(dir_ / "ref" / "series.csv"));
   EXPECT_EQ(slurp(dir_ / "cut" / "bonds.csv"), slurp(dir_ / "ref" / "bonds.csv"));
