@@ -17,6 +17,7 @@
 #include "app/frame_pipeline.hpp"
 #include "app/scenario_loader.hpp"
 #include "app/view_overrides.hpp"
+#include "app/run_output.hpp"
 #include "app/vtk_export.hpp"
 #include "engine/chain_diagnostics.hpp"
 #include "engine/io/state_stream_reader.hpp"
@@ -193,8 +194,6 @@ int cmd_play(const PlayOptions& o) {
         throw std::runtime_error("--set " + s + ": play changes only render.* keys (the run is recorded)");
     for (auto& v : view_overrides(o)) overrides.push_back(std::move(v));
     sc = parse_scenario(h.scenario, o.stream + " (scenario of the stream)", overrides);
-    if (render) prepare_dir("--out", o.out);
-    if (vtk) prepare_dir("--vtk", o.vtk);
   } catch (const ScenarioError& e) {
     for (const auto& m : e.messages()) fmt::print(stderr, "error: {}\n", m);
     return kExitBadInput;
@@ -232,6 +231,20 @@ int cmd_play(const PlayOptions& o) {
     }
     if (!o.follow && static_cast<std::size_t>(sel.first) >= r.frames())
       return frame_range_error(fmt::format("--from {}", sel.first));
+  }
+
+  // The output folders, once the selection is known to be good (a refused play
+  // leaves no empty folder behind).
+  try {
+    if (render) prepare_dir("--out", o.out);
+    if (vtk) {
+      prepare_dir("--vtk", o.vtk);
+      // series.pvd lists this export's frames: an earlier export's .vtp files go.
+      remove_numbered_frames(o.vtk, ".vtp");
+    }
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return kExitBadInput;
   }
 
   std::unique_ptr<FramePipeline> pipeline;

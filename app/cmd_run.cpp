@@ -139,15 +139,6 @@ void prepare_frames(const std::string& frames) {
 }
 
 // Frames of an earlier run in the folder would end up in the movie: remove them.
-void remove_old_frames(const std::string& frames) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(frames, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("frame_", 0) == 0 && e.path().extension() == ".png") fs::remove(e.path(), ec);
-  }
-}
-
 // An executable of that name on PATH, or "".
 std::string find_on_path(const std::string& name) {
   const char* path = std::getenv("PATH");
@@ -288,7 +279,7 @@ int cmd_run(const RunOptions& o) {
       fmt::print(stderr, "error: the renderer does not start: {}\n", e.what());
       return kExitFailure;
     }
-    if (!in_place) remove_old_frames(dir + "/frames");  // resumed in place: the frames go on
+    if (!in_place) remove_numbered_frames(dir + "/frames", ".png");  // resumed in place: the frames go on
     if (!o.quiet)
       fmt::print(stderr, "  frames: {} view, {} x {} px, every {} samples, into {}/frames ({})\n", rset.view,
                  rset.width, rset.height, rset.frame_every, dir, pipeline->context_description());

@@ -17,6 +17,40 @@ const CLI::Validator kNotNaN(
     },
     "", "not NaN");
 
+// Numbers at or above zero (or above it): CLI11's own NonNegativeNumber and
+// PositiveNumber print their upper end, the largest double, in 309 digits.
+CLI::Validator at_least_zero(bool strictly) {
+  return CLI::Validator(
+      [strictly](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(s.c_str(), &end);
+        if (end == s.c_str() || *end != '\0' || std::isnan(x)) return "not a number: " + s;
+        if (strictly ? !(x > 0) : !(x >= 0)) return std::string("must be ") + (strictly ? "> 0" : ">= 0") + ", got " + s;
+        return std::string();
+      },
+      strictly ? "> 0" : ">= 0", strictly ? "positive" : "non-negative");
+}
+const CLI::Validator kNonNegative = at_least_zero(false);
+const CLI::Validator kPositive = at_least_zero(true);
+
+// An option's value that must not be empty (an empty --out would be taken as not given).
+const CLI::Validator kNotEmpty(
+    [](std::string& s) -> std::string { return s.empty() ? "an empty path" : std::string(); }, "", "not empty");
+
+// The subcommand named on the command line, when it is none of the app's: its own
+// message (CLI11 says only "A subcommand is required").
+bool refuse_unknown_subcommand(CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    if (sub->check_name(argv[1])) return false;
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  std::cerr << "error: unknown subcommand \"" << argv[1] << "\" (one of " << names << ")\n"
+            << "Run with --help for more information.\n";
+  return true;
+}
+
 // --view --size --colormap --slab --color-max --whole-box --no-overlay (run and play).
 void add_view_options(CLI::App* cmd, magchain::ViewOptions& v) {
   cmd->add_option("--view", v.view, "fig2 (fluid slice by speed) or fig4 (bonds, field line, sectors) (render.view)");
@@ -42,13 +76,17 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--resume", run.resume,
                       "continue from a state stream (DIR/run.mcs: its last checkpoint frame, in place) or a "
                       "checkpoint file (magchain step's save)");
-  run_cmd->add_option("--out", run.out, "output folder (default out/<scenario name>)");
+  run_cmd->add_option("--out", run.out, "output folder (default out/<scenario name>)")->check(kNotEmpty);
   run_cmd->add_option("--set", run.overrides, "override a scenario key: --set key=value")->take_all()->allow_extra_args(false);
   run_cmd->add_flag("--quiet,-q", run.quiet, "no progress on stderr");
-  run_cmd->add_flag("--frames", run.frames, "write DIR/frames/frame_NNNNNN.png while simulating (render.frames)");
-  run_cmd->add_flag("--no-frames", run.no_frames, "no frames, whatever the scenario's [render] says");
-  run_cmd->add_flag("--movie", run.movie, "also DIR/movie.mp4 through ffmpeg (render.movie; implies --frames)");
-  run_cmd->add_option("--frame-every", run.frame_every, "samples of the series between frames (render.frame_every)");
+  auto* frames_flag = run_cmd->add_flag("--frames", run.frames, "write DIR/frames/frame_NNNNNN.png while simulating (render.frames)");
+  auto* movie_flag = run_cmd->add_flag("--movie", run.movie, "also DIR/movie.mp4 through ffmpeg (render.movie; implies --frames)");
+  auto* frame_every = run_cmd->add_option("--frame-every", run.frame_every, "samples of the series between frames (render.frame_every)")
+                          ->check(CLI::Range(1, 1000000000));
+  run_cmd->add_flag("--no-frames", run.no_frames, "no frames, whatever the scenario's [render] says")
+      ->excludes(frames_flag)
+      ->excludes(movie_flag)
+      ->excludes(frame_every);
   add_view_options(run_cmd, run);
   run_cmd->add_flag("--drop-frames", run.drop_frames,
                     "drop stream and PNG frames that find their queue full instead of waiting (counted, reported)");
@@ -62,7 +100,8 @@ int main(int argc, char** argv) {
   theory_cmd->add_option("--n-max", theory.n_max, "largest N")->check(CLI::Range(2, 10000));
   theory_cmd->add_option("--ode", theory.ode,
                          "integrate the straight-chain ODE (Eq. 24) at the scenario's N, omega and "
-                         "run length; write t,psi,chi,lag to this CSV");
+                         "run length; write t,psi,chi,lag to this CSV")
+      ->check(kNotEmpty);
 
   SweepOptions sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "simulated critical frequency w_c(N) by bisection on omega");
@@ -72,8 +111,8 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("--csv", sweep.csv, "CSV: N,wc_sim,wc_eq27,...");
   sweep_cmd->add_option("--tol", sweep.tolerance, "relative bracket width to stop at")->check(CLI::Range(1e-6, 1.0));
   sweep_cmd->add_option("--rotations", sweep.rotations, "field rotations per trial")->check(CLI::Range(0.5, 1e4));
-  sweep_cmd->add_option("--lo", sweep.lo, "initial bracket low end, multiple of Eq. 27's w_c")->check(CLI::PositiveNumber);
-  sweep_cmd->add_option("--hi", sweep.hi, "initial bracket high end, multiple of Eq. 27's w_c")->check(CLI::PositiveNumber);
+  sweep_cmd->add_option("--lo", sweep.lo, "initial bracket low end, multiple of Eq. 27's w_c")->check(kPositive);
+  sweep_cmd->add_option("--hi", sweep.hi, "initial bracket high end, multiple of Eq. 27's w_c")->check(kPositive);
   sweep_cmd->add_option("--threads", sweep.threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
 
   StepOptions step;
@@ -87,22 +126,23 @@ int main(int argc, char** argv) {
   play_cmd->add_option("stream", play.stream, "the stream file, e.g. out/quick/run.mcs")->required();
   play_cmd->add_flag("--info", play.info, "print the header and the seek index");
   play_cmd->add_flag("--json", play.json, "--info as JSON");
-  play_cmd->add_option("--out", play.out, "render the selected frames into DIR/frame_NNNNNN.png (N: stream frame)");
-  play_cmd->add_option("--vtk", play.vtk, "export the selected frames as DIR/frame_NNNNNN.vtp and DIR/series.pvd (VTK XML)");
+  play_cmd->add_option("--out", play.out, "render the selected frames into DIR/frame_NNNNNN.png (N: stream frame)")->check(kNotEmpty);
+  play_cmd->add_option("--vtk", play.vtk, "export the selected frames as DIR/frame_NNNNNN.vtp and DIR/series.pvd (VTK XML)")->check(kNotEmpty);
   play_cmd->add_option("--set", play.overrides, "override a render.* key: --set render.key=value")->take_all()->allow_extra_args(false);
   add_view_options(play_cmd, play);
-  play_cmd->add_option("--frame", play.frame, "only stream frame K (from 0)")->check(CLI::NonNegativeNumber);
+  play_cmd->add_option("--frame", play.frame, "only stream frame K (from 0)")->check(kNonNegative);
   play_cmd->add_option("--time", play.time, "only the last frame at or before time T")->check(kNotNaN);
-  play_cmd->add_option("--from", play.from, "first frame of a range")->check(CLI::NonNegativeNumber);
-  play_cmd->add_option("--to", play.to, "last frame of a range (inclusive)")->check(CLI::NonNegativeNumber);
+  play_cmd->add_option("--from", play.from, "first frame of a range")->check(kNonNegative);
+  play_cmd->add_option("--to", play.to, "last frame of a range (inclusive)")->check(kNonNegative);
   play_cmd->add_option("--from-time", play.from_time, "range: frames with t >= T")->check(kNotNaN);
   play_cmd->add_option("--to-time", play.to_time, "range: frames with t <= T")->check(kNotNaN);
   play_cmd->add_flag("--follow", play.follow, "keep reading a stream still being written, until its index appears");
-  play_cmd->add_option("--timeout", play.timeout, "--follow: stop after this many seconds without a new frame (at once when the writer is gone)")->check(CLI::PositiveNumber);
+  play_cmd->add_option("--timeout", play.timeout, "--follow: stop after this many seconds without a new frame (at once when the writer is gone)")->check(kPositive);
   play_cmd->add_flag("--quiet,-q", play.quiet, "--follow: no line per frame");
 
   auto* keys_cmd = app.add_subcommand("keys", "list every scenario key with its default, unit and range");
 
+  if (refuse_unknown_subcommand(app, argc, argv)) return kExitBadInput;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -110,7 +150,8 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
   if (*run_cmd && run.scenario.empty() == run.resume.empty()) {
-    std::cerr << "error: run: give a SCENARIO, or --resume STREAM|CHECKPOINT\n";
+    std::cerr << (run.scenario.empty() ? "error: run: give a SCENARIO, or --resume STREAM|CHECKPOINT\n"
+                                       : "error: run: give a SCENARIO or --resume STREAM|CHECKPOINT, not both\n");
     return kExitBadInput;
   }
   // What the subcommands leave uncaught (fmt::print throws std::system_error when stdout

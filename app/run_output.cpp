@@ -175,4 +175,13 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   if (ec) throw std::runtime_error(path + ": cannot rename into place: " + ec.message());
 }
 
+void remove_numbered_frames(const std::string& dir, const std::string& extension) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("frame_", 0) == 0 && e.path().extension() == extension) fs::remove(e.path(), ec);
+  }
+}
+
 }  // namespace magchain

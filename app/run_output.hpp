@@ -61,4 +61,8 @@ nlohmann::json run_summary(const Simulation& sim, const ChainRunResult& result,
 // Writes text to path atomically (path.tmp, then rename). Throws std::runtime_error.
 void write_file_atomically(const std::string& path, const std::string& text);
 
+// Removes the files frame_*<extension> of a folder (the PNG frames of `run`, the VTK
+// frames of `play --vtk`), so that a new run or export is not mixed with an earlier one's.
+void remove_numbered_frames(const std::string& dir, const std::string& extension);
+
 }  // namespace magchain

@@ -389,6 +389,28 @@ TEST_F(CliBadInput, UnknownOptionOrMissingScenario) {
   EXPECT_EQ(no_scenario.code, 2) << describe(no_scenario);
   const Result unknown = run("run quick --frobnicate");
   EXPECT_EQ(unknown.code, 2) << describe(unknown);
+  const Result unknown_cmd = run("frobnicate quick");
+  EXPECT_EQ(unknown_cmd.code, 2) << describe(unknown_cmd);
+  EXPECT_TRUE(contains(unknown_cmd.err, "unknown subcommand \"frobnicate\" (one of run, theory, sweep, step, play, keys)"))
+      << unknown_cmd.err;
+  const Result both = run("run quick --resume elsewhere/run.mcs");
+  EXPECT_EQ(both.code, 2) << describe(both);
+  EXPECT_TRUE(contains(both.err, "give a SCENARIO or --resume STREAM|CHECKPOINT, not both")) << both.err;
+  // Each refusal names the option the user typed, in a line (no 309-digit bound).
+  const std::pair<const char*, const char*> refused[] = {
+      {"run quick -q --frame-every -1", "--frame-every: Value -1 not in range 1 to 1000000000"},
+      {"run quick -q --out ''", "--out: an empty path"},
+      {"run quick -q --frames --no-frames", "--frames excludes --no-frames"},
+      {"run quick -q --movie --no-frames", "--movie excludes --no-frames"},
+      {"play some.mcs --frame -1", "--frame: must be >= 0, got -1"},
+      {"play some.mcs --follow --timeout 0", "--timeout: must be > 0, got 0"},
+      {"sweep quick --hi -2", "--hi: must be > 0, got -2"}};
+  for (const auto& [command, message] : refused) {
+    const Result r = run(command);
+    EXPECT_EQ(r.code, 2) << command << "\n" << describe(r);
+    EXPECT_TRUE(contains(r.err, message)) << command << ": " << r.err;
+    EXPECT_LT(r.err.size(), 200u) << command << ": " << r.err;
+  }
   // NaN is the options' "not given": given, it is refused rather than ignored.
   for (const char* nan_option : {"--slab nan", "--color-max NaN"}) {
     const Result r = run(std::string("run quick -q ") + nan_option);

@@ -196,6 +196,14 @@ TEST_F(Play, SeekByTimeAndRangesPickTheRightFrames) {
   EXPECT_NE(far.err.find("--frame 100000: the stream has " + std::to_string(e.size()) + " frames"), std::string::npos) << far.err;
   EXPECT_EQ(magchain("play run/run.mcs --frame 1 --time 3 --vtk x").code, 2);
   EXPECT_EQ(magchain("play run/run.mcs --time -5 --vtk x").code, 2);
+  EXPECT_EQ(magchain("play run/run.mcs --from 5 --to 2 --vtk x").code, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "x")) << "a refused play made its output folder";
+  // A second export into a folder: its series.pvd and its .vtp files agree (the
+  // earlier export's frames go).
+  ASSERT_EQ(magchain("play run/run.mcs --vtk range --frame 7").code, 0);
+  EXPECT_TRUE(fs::exists(dir_ / "range/frame_000007.vtp"));
+  EXPECT_FALSE(fs::exists(dir_ / "range/frame_000002.vtp"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "range"), fs::directory_iterator{}), 2);
   // --info --json: header and index.
   const Result info = magchain("play run/run.mcs --info --json");
   ASSERT_EQ(info.code, 0) << info.err;
