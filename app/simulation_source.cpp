@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #include "app/checkpoint_file.hpp"
@@ -109,6 +110,12 @@ SimulationStart start_simulation(const std::string& source, const std::vector<st
     s.saved = std::make_unique<SavedState>(std::move(saved));
     return s;
   }
+  // A damaged saved state would otherwise be read as a scenario, and refused for what
+  // TOML or the scenario keys make of its bytes.
+  const std::string ext = std::filesystem::path(source).extension().string();
+  if (ext == ".mcs" || ext == ".ckpt")
+    throw std::runtime_error(source + ": byte 0: not a state stream nor a checkpoint file (neither's magic "
+                             "number; the file is empty or damaged), and not a scenario");
   s.scenario = load_scenario(resolve_scenario_path(source), overrides);
   s.sim = make_simulation(s.scenario.params);
   s.origin = "scenario";

@@ -248,4 +248,15 @@ TEST_F(StepCli, EndOfInputEndsTheSessionAndBadStartsAreRefused) {
   const Session cut = run("short.ckpt", "");
   EXPECT_EQ(cut.code, 2) << describe(cut);
   EXPECT_NE(cut.err.find("truncated"), std::string::npos) << cut.err;
+
+  // Empty, or with its magic number gone: not read as a scenario (whose TOML or key
+  // errors would say nothing about the file being a damaged saved state).
+  std::ofstream(dir_ / "empty.ckpt", std::ios::binary).flush();
+  std::ofstream(dir_ / "garbage.mcs", std::ios::binary) << "\xff\xfe not a stream";
+  for (const char* file : {"empty.ckpt", "garbage.mcs"}) {
+    const Session r = run(file, "");
+    EXPECT_EQ(r.code, 2) << describe(r);
+    EXPECT_NE(r.err.find(std::string(file) + ": byte 0: not a state stream nor a checkpoint file"), std::string::npos)
+        << r.err;
+  }
 }
