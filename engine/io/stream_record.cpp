@@ -105,6 +105,21 @@ std::vector<std::uint8_t> encode_header(const StreamHeader& h) {
   return std::move(w.bytes());
 }
 
+namespace {
+
+// The run facts a reader uses (run_stream_header.cpp writes them): a time step, run
+// length, strides and lengths that no run has are a damaged or forged header. The
+// others (omega_c_eq27, equilibrium_gap, ...) may be NaN for runs without them.
+bool possible_setup_value(const std::string& key, double v) {
+  if (key == "dt" || key == "dx" || key == "box.lx" || key == "box.ly" || key == "box.lz")
+    return std::isfinite(v) && v > 0;
+  if (key == "sample_every" || key == "stream_every") return std::isfinite(v) && v >= 1;
+  if (key == "t_end" || key == "omega") return std::isfinite(v) && v >= 0;
+  return true;
+}
+
+}  // namespace
+
 StreamHeader decode_header(const std::uint8_t* p, std::size_t n) {
   ByteReader r(p, n);
   char magic[8];
@@ -116,7 +131,9 @@ StreamHeader decode_header(const std::uint8_t* p, std::size_t n) {
   if (h.version != kFormatVersion)
     throw PayloadError(8, "format version " + std::to_string(h.version) + " is not supported (this build reads version " +
                               std::to_string(kFormatVersion) + ")");
+  const std::size_t model_at = r.position();
   h.model = r.get_string("model name", 64);
+  if (h.model != "stokes" && h.model != "sph") throw PayloadError(model_at, "unknown model \"" + h.model + "\"");
   h.scenario = r.get_string("scenario text");
   h.bead_count = r.get<std::int32_t>("bead count");
   if (h.bead_count < 0 || h.bead_count > 10'000'000) throw PayloadError(r.position() - 4, "impossible bead count " + std::to_string(h.bead_count));
@@ -137,7 +154,14 @@ StreamHeader decode_header(const std::uint8_t* p, std::size_t n) {
   if (ns > 4096) throw PayloadError(r.position() - 4, "impossible setup count " + std::to_string(ns));
   for (std::uint32_t i = 0; i < ns; ++i) {
     std::string k = r.get_string("setup key", 256);
-    h.setup.emplace_back(std::move(k), r.get<double>("setup value"));
+    const std::size_t at = r.position();
+    const double v = r.get<double>("setup value");
+    if (!possible_setup_value(k, v)) {
+      std::ostringstream os;
+      os << "impossible run fact " << k << " = " << v;
+      throw PayloadError(at, os.str());
+    }
+    h.setup.emplace_back(std::move(k), v);
   }
   const auto nb = r.get<std::uint32_t>("bead particle table");
   if (nb != 0 && nb != static_cast<std::uint32_t>(h.bead_count))

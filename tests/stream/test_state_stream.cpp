@@ -384,6 +384,30 @@ TEST_F(Stream, WrongVersionIsRefusedNamingItsOffset) {
   EXPECT_NE(m.find("byte 0: header (payload byte 8): format version 2 is not supported"), std::string::npos) << m;
 }
 
+// A header whose checksum holds but whose facts no run has (forged, or written by a
+// broken build): refused naming the payload byte, not played with a NaN time step.
+TEST_F(Stream, ImpossibleHeaderFactsAreRefusedNamingTheirOffset) {
+  auto refusal = [&](const StreamHeader& h) {
+    write_stream(file("f.mcs"), h, 1);
+    return message_of([&] { StateStreamReader r(file("f.mcs")); });
+  };
+  StreamHeader h = make_header(2, 0, FluidStorage::None);
+  h.model = "bogus!";
+  EXPECT_NE(refusal(h).find("byte 0: header (payload byte 12): unknown model \"bogus!\""), std::string::npos) << refusal(h);
+  const std::pair<const char*, double> bad[] = {
+      {"dt", std::nan("")}, {"dt", 0}, {"t_end", -1}, {"omega", -1}, {"sample_every", 0}, {"box.lx", INFINITY}};
+  for (const auto& [key, value] : bad) {
+    h = make_header(2, 0, FluidStorage::None);
+    h.setup.emplace_back(key, value);
+    const std::string m = refusal(h);
+    EXPECT_NE(m.find(std::string("impossible run fact ") + key + " = "), std::string::npos) << key << ": " << m;
+    EXPECT_EQ(m.rfind("byte 0: header (payload byte ", 0), 0u) << m;
+  }
+  h = make_header(2, 0, FluidStorage::None);
+  h.setup.emplace_back("omega_c_eq27", std::nan(""));  // a fluid-only run has none
+  EXPECT_EQ(refusal(h), "(no error)");
+}
+
 TEST_F(Stream, ACorruptHeaderIsRefused) {
   const std::string p = file("a.mcs");
   write_stream(p, make_header(2, 0, FluidStorage::None), 2);
