@@ -125,7 +125,7 @@ std::vector<ParamSpec> make_schema() {
                       1, 1 << 20, [](Params& p) -> int& { return p.fluid.reorder_every; }));
   t.push_back(integer("fluid.threads", "SPH OpenMP threads; 0 = all cores", 0, 1024,
                       [](Params& p) -> int& { return p.fluid.threads; }));
-  t.push_back(real("fluid.dt_acoustic", "", "SPH: dt <= this * h/cs", 0, true, 1,
+  t.push_back(real("fluid.dt_acoustic", "", "SPH: dt <= this * h/cs (h/sqrt(cs^2 + pb/rho0) with a background pressure pb)", 0, true, 1,
                    [](Params& p) -> double& { return p.fluid.dt_acoustic; }));
   t.push_back(real("fluid.dt_viscous", "", "SPH: dt <= this * rho0 h^2/eta0", 0, true, 1,
                    [](Params& p) -> double& { return p.fluid.dt_viscous; }));

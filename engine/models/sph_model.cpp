@@ -83,7 +83,13 @@ SphModel::SphModel(const Params& p, const RunSetup& setup, SimState initial)
 
   // Time-step limits (SPEC 1.6), h = dx.
   const double h = kernel_.h;
-  dt_acoustic_ = p.fluid.dt_acoustic * h / p.fluid.sound_speed;
+  // A background pressure pb stiffens the particles' arrangement as a sound speed of
+  // sqrt(pb/rho0) would (measured: a fluid at rest with pb = 60 rho0 cs^2/4 blew up at
+  // 0.25 h/cs, at half that step it did not); it enters the acoustic limit so.
+  const double pb = p.fluid.background_pressure;
+  const double signal = pb > 0 ? std::sqrt(p.fluid.sound_speed * p.fluid.sound_speed + pb / p.fluid.density)
+                               : p.fluid.sound_speed;
+  dt_acoustic_ = p.fluid.dt_acoustic * h / signal;
   dt_viscous_ = p.fluid.dt_viscous * p.fluid.density * h * h / p.fluid.viscosity;
   const double g = p.flow.body_force == "none" ? 0.0 : std::abs(p.flow.force);
   dt_force_ = g > 0 ? p.fluid.dt_force * std::sqrt(h / g) : std::numeric_limits<double>::infinity();

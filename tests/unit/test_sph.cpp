@@ -123,6 +123,28 @@ TEST(SphFluid, AtRestStaysAtRest) {
   EXPECT_LT(f->max_speed, 1e-6 * 2.0);  // 1e-6 cs
 }
 
+// A background pressure stiffens the particle arrangement like a sound speed of
+// sqrt(pb/rho0): at 0.25 h/cs a fluid at rest with pb = 100 (cs = 2) blew up after 26
+// steps (Mach 0.88). With pb in the acoustic limit it stays at rest, and the old step
+// is refused up front naming time.dt.
+TEST(SphFluid, ABackgroundPressureEntersTheAcousticLimit) {
+  Params p = scenes::sph_box(4, 4, 4, 1.0 / 3.0, 5.0);
+  p.fluid.background_pressure = 100;
+  auto sim = make_simulation(p);
+  const double limit = 0.25 * (1.0 / 3.0) / std::sqrt(4.0 + 100.0);  // 0.25 h / sqrt(cs^2 + pb/rho0)
+  EXPECT_LE(sim->setup().dt, limit);
+  EXPECT_GT(sim->setup().dt, 0.99 * limit);  // (the duration in whole steps)
+  while (sim->state().step < sim->setup().steps) sim->step();
+  EXPECT_LT(sim->fluid_summary()->max_speed, 1e-9);
+  p.time.dt = 0.25 * (1.0 / 3.0) / 2.0;
+  try {
+    make_simulation(p);
+    FAIL() << "accepted";
+  } catch (const ParamException& e) {
+    EXPECT_EQ(e.key(), "time.dt");
+  }
+}
+
 // The lowest fluid.h_over_dx the loader takes (0.75): the density pass on the lattice at
 // rest gives the brute-force lattice sum of the kernel, within 1 % of rho0.
 TEST(SphFluid, TheNarrowestKernelAllowedGivesTheRestDensityWithinOnePercent) {
