@@ -394,7 +394,8 @@ int SphModel::advance(double dt) {
     std::ostringstream os;
     os << "step " << state_.step << " (t = " << state_.t << "): the fluid reached Mach "
        << std::sqrt(vmax2) / cs << " (max speed " << std::sqrt(vmax2)
-       << "): the run is unstable; lower time.dt or fluid.dt_acoustic/dt_viscous";
+       << "): the run is unstable; lower time.dt or fluid.dt_acoustic/dt_viscous, or raise "
+          "fluid.sound_speed if the flow itself is this fast";
     throw SimulationError(os.str());
   }
   return 1;

@@ -457,6 +457,21 @@ TEST(SphFluid, BadSetUpsAreRefusedNamingTheKey) {
   EXPECT_EQ(key_of(p).rfind("output.stream_quantum_x: stores positions up to 3", 0), 0u) << key_of(p);
   p.output.stream_fluid = "none";  // nothing quantised
   EXPECT_EQ(key_of(p), "");
+  // A chain whose beads would move faster than 0.1 cs (here omega R = 0.05 x 2 against
+  // cs = 1e-3): refused up front, not stopped as unstable at its first step.
+  p = scenes::sph_box(12, 6, 12, 0.5, 10.0);
+  p.beads.count = 2;
+  p.field.omega = 0.05;
+  p.fluid.sound_speed = 1e-3;
+  try {
+    make_simulation(p);
+    FAIL() << "accepted";
+  } catch (const ParamException& e) {
+    EXPECT_EQ(e.key(), "fluid.sound_speed");
+    EXPECT_NE(std::string(e.what()).find("too low for this chain: its beads move at about 0.1 "), std::string::npos) << e.what();
+  }
+  p.fluid.sound_speed = 2;
+  EXPECT_NO_THROW(make_simulation(p));
   p = scenes::sph_box(3, 3, 3, 1.0 / 3.0, 1.0);
   p.time.dt = 0.1;  // above the acoustic limit 0.25 dx/cs = 0.0417
   try {
