@@ -506,11 +506,13 @@ int cmd_run(const RunOptions& o) {
       fmt::print("  fluid: {} particles, max speed {:.4g}, kinetic energy {:.6g}, density error {:.3g}\n",
                  f->particles, f->max_speed, f->kinetic_energy, f->density_error_max);
     } else if (r.broke)
-      fmt::print("  broke at t = {:.6g} (bond {} of {}{}), {} breakups, {} re-attachments\n",
-                 r.first_breakup_time, r.first_breakup_bond, sc.params.beads.count - 1,
-                 BreakupTracker::is_central_bond(r.first_breakup_bond, sc.params.beads.count)
-                     ? ", central"
-                     : "",
+      fmt::print("  broke at t = {:.6g} ({}), {} breakups, {} re-attachments\n", r.first_breakup_time,
+                 r.first_breakup_bond > 0
+                     ? fmt::format("bond {} of {}{}", r.first_breakup_bond, sc.params.beads.count - 1,
+                                   BreakupTracker::is_central_bond(r.first_breakup_bond, sc.params.beads.count)
+                                       ? ", central"
+                                       : "")
+                     : std::string("the beads were not one chain then"),
                  r.breakups, r.reattachments);
     else if (std::isfinite(r.steady_phase_lag))
       fmt::print("  followed the field: steady phase lag {:.2f} deg (Eq. 20: {:.2f} deg), central angle {:.2f} deg\n",

@@ -101,12 +101,14 @@ nlohmann::json run_summary(const Simulation& sim, const ChainRunResult& r, doubl
   j["breakup_gap"] = r.threshold;
   j["broke"] = r.broke;
   j["first_breakup_time"] = number_or_null(r.first_breakup_time);
-  j["first_breakup_bond"] = r.broke ? nlohmann::json(r.first_breakup_bond) : nlohmann::json(nullptr);
-  j["first_breakup_beads"] =
-      r.broke ? nlohmann::json(r.first_breakup_beads) : nlohmann::json(nullptr);
+  // The bond is known when an intact chain broke (a break of a chain already in pieces
+  // names none): 1-based, else null.
+  const bool bond_known = r.broke && r.first_breakup_bond > 0;
+  j["first_breakup_bond"] = bond_known ? nlohmann::json(r.first_breakup_bond) : nlohmann::json(nullptr);
+  j["first_breakup_beads"] = bond_known ? nlohmann::json(r.first_breakup_beads) : nlohmann::json(nullptr);
   j["first_breakup_central"] =
-      r.broke ? nlohmann::json(BreakupTracker::is_central_bond(r.first_breakup_bond, p.beads.count))
-              : nlohmann::json(nullptr);
+      bond_known ? nlohmann::json(BreakupTracker::is_central_bond(r.first_breakup_bond, p.beads.count))
+                 : nlohmann::json(nullptr);
   j["breakups"] = r.breakups;
   j["reattachments"] = r.reattachments;
   j["steady_phase_lag"] = number_or_null(r.steady_phase_lag);

@@ -132,6 +132,9 @@ const ChainEvent* BreakupTracker::first_breakup() const {
 }
 
 void BreakupTracker::update(double t, const ChainGeometry& g, const Vec3s& x, double radius) {
+  // The first state is where the run starts: beads placed apart (beads.layout =
+  // "positions") are separate from the start, not broken at t = 0.
+  if (m_.fragments == 0) m_.fragments = g.fragments;
   if (g.fragments > m_.fragments) {
     m_.breakups += g.fragments - m_.fragments;
     ChainEvent e{ChainEvent::Breakup, t, 0, {-1, -1}, g.fragments};

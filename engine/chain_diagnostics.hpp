@@ -47,7 +47,7 @@ class BreakupTracker {
  public:
   // What the tracker carries from one update to the next (for exact checkpoints).
   struct Memory {
-    int fragments = 1;
+    int fragments = 0;  // 0: no state observed yet (the first one is the baseline)
     int breakups = 0, reattachments = 0;
     std::vector<int> last_path;
     std::vector<ChainEvent> events;

@@ -70,6 +70,27 @@ TEST(ChainDiagnostics, SShapeEndsLeadTheCentre) {
   EXPECT_LT(g.end_lag, g.central_angle);
 }
 
+// Beads placed apart (beads.layout = "positions") start separate: their first state is
+// the baseline, not a breakup at t = 0 at no bond (which the summary reported as bond 0).
+TEST(ChainDiagnostics, BeadsThatStartApartHaveNotBroken) {
+  const double a = 1.0, gap = 0.005, threshold = 2 * gap;
+  Vec3s x = straight_chain(3, a, gap, 0.0);
+  x[2].x() += 0.5;  // two fragments: beads 0-1 and bead 2
+  BreakupTracker tr;
+  tr.update(0.0, analyze_chain(x, a, 0.0, threshold), x, a);
+  EXPECT_FALSE(tr.broke());
+  EXPECT_TRUE(tr.events().empty());
+  x = straight_chain(3, a, gap, 0.0);  // bead 2 joins
+  tr.update(1.0, analyze_chain(x, a, 0.0, threshold), x, a);
+  EXPECT_EQ(tr.reattachments(), 1);
+  EXPECT_FALSE(tr.broke());
+  x[0].x() -= 0.5;  // and the chain they formed breaks at its first bond
+  tr.update(2.0, analyze_chain(x, a, 0.0, threshold), x, a);
+  ASSERT_TRUE(tr.broke());
+  EXPECT_EQ(tr.first_breakup()->bond, 1);
+  EXPECT_DOUBLE_EQ(tr.first_breakup()->t, 2.0);
+}
+
 TEST(ChainDiagnostics, BreakupAndReattachmentEvents) {
   const double a = 1.0, gap = 0.005, threshold = 2 * gap;
   Vec3s x = straight_chain(7, a, gap, 0.0);
