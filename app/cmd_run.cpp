@@ -243,7 +243,7 @@ int cmd_run(const RunOptions& o) {
     for (const auto& m : e.messages()) fmt::print(stderr, "error: {}\n", m);
     return kExitBadInput;
   } catch (const ParamException& e) {
-    fmt::print(stderr, "error: {}: {}\n", sc.source, e.what());
+    fmt::print(stderr, "error: {}\n", param_error_message(sc.source, o.overrides, e));
     return kExitBadInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -404,7 +404,7 @@ int cmd_step(const StepOptions& o) {
     for (const auto& m : e.messages()) fmt::print(stderr, "error: {}\n", m);
     return kExitBadInput;
   } catch (const ParamException& e) {
-    fmt::print(stderr, "error: {}: {}\n", o.source, e.what());
+    fmt::print(stderr, "error: {}\n", param_error_message(o.source, o.overrides, e));
     return kExitBadInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -374,4 +374,15 @@ Scenario default_scenario(const std::vector<std::string>& overrides) {
                         overrides);
 }
 
+std::string param_error_message(const std::string& source, const std::vector<std::string>& overrides,
+                                const ParamException& e) {
+  for (const auto& kv : overrides) {
+    std::string k = kv.substr(0, kv.find('='));
+    k.erase(k.find_last_not_of(" \t") + 1);
+    k.erase(0, k.find_first_not_of(" \t"));
+    if (k == e.key()) return "--set " + std::string(e.what());
+  }
+  return source + ": " + e.what();
+}
+
 }  // namespace magchain

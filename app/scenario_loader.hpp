@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/param_schema.hpp"
 #include "engine/params.hpp"
 #include "render/render_settings.hpp"
 
@@ -38,6 +39,12 @@ std::string resolve_scenario_path(const std::string& name_or_path);
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 Scenario parse_scenario(std::string_view text, std::string_view source,
                         const std::vector<std::string>& overrides = {});
+
+// The message of a refused parameter, named where its value came from: "--set key: ..."
+// when one of the overrides (key=value) sets it, else "SOURCE: key: ..." (the scenario
+// file, or the saved state).
+std::string param_error_message(const std::string& source, const std::vector<std::string>& overrides,
+                                const ParamException& e);
 
 // The scenario of all defaults (no file): only valid once the required keys are set.
 Scenario default_scenario(const std::vector<std::string>& overrides);

@@ -404,7 +404,8 @@ TEST_F(CliBadInput, UnknownOptionOrMissingScenario) {
       {"run quick -q --movie --no-frames", "--movie excludes --no-frames"},
       {"play some.mcs --frame -1", "--frame: must be >= 0, got -1"},
       {"play some.mcs --follow --timeout 0", "--timeout: must be > 0, got 0"},
-      {"sweep quick --hi -2", "--hi: must be > 0, got -2"}};
+      {"sweep quick --hi -2", "--hi: must be > 0, got -2"},
+      {"run quick -q --set time.dt=1e12", "error: --set time.dt: too large to follow the field"}};
   for (const auto& [command, message] : refused) {
     const Result r = run(command);
     EXPECT_EQ(r.code, 2) << command << "\n" << describe(r);
