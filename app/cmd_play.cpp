@@ -15,9 +15,9 @@
 
 #include "app/commands.hpp"
 #include "app/frame_pipeline.hpp"
+#include "app/run_output.hpp"
 #include "app/scenario_loader.hpp"
 #include "app/view_overrides.hpp"
-#include "app/run_output.hpp"
 #include "app/vtk_export.hpp"
 #include "engine/chain_diagnostics.hpp"
 #include "engine/io/state_stream_reader.hpp"

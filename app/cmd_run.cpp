@@ -138,7 +138,6 @@ void prepare_frames(const std::string& frames) {
   fs::remove(probe, ec);
 }
 
-// Frames of an earlier run in the folder would end up in the movie: remove them.
 // An executable of that name on PATH, or "".
 std::string find_on_path(const std::string& name) {
   const char* path = std::getenv("PATH");
@@ -279,7 +278,9 @@ int cmd_run(const RunOptions& o) {
       fmt::print(stderr, "error: the renderer does not start: {}\n", e.what());
       return kExitFailure;
     }
-    if (!in_place) remove_numbered_frames(dir + "/frames", ".png");  // resumed in place: the frames go on
+    // Frames of an earlier run in the folder would end up in the movie: they go (resumed
+    // in place, the frames go on).
+    if (!in_place) remove_numbered_frames(dir + "/frames", ".png");
     if (!o.quiet)
       fmt::print(stderr, "  frames: {} view, {} x {} px, every {} samples, into {}/frames ({})\n", rset.view,
                  rset.width, rset.height, rset.frame_every, dir, pipeline->context_description());

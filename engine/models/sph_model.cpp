@@ -84,8 +84,9 @@ SphModel::SphModel(const Params& p, const RunSetup& setup, SimState initial)
   // Time-step limits (SPEC 1.6), h = dx.
   const double h = kernel_.h;
   // A background pressure pb stiffens the particles' arrangement as a sound speed of
-  // sqrt(pb/rho0) would (measured: a fluid at rest with pb = 60 rho0 cs^2/4 blew up at
-  // 0.25 h/cs, at half that step it did not); it enters the acoustic limit so.
+  // sqrt(pb/rho0) would (measured with cs = 2, rho0 = 1: a fluid at rest with pb = 60
+  // blew up after 94 steps of 0.25 h/cs, at half that step it did not); it enters the
+  // acoustic limit so.
   const double pb = p.fluid.background_pressure;
   const double signal = pb > 0 ? std::sqrt(p.fluid.sound_speed * p.fluid.sound_speed + pb / p.fluid.density)
                                : p.fluid.sound_speed;
