@@ -153,7 +153,7 @@ TEST_F(RenderRun, BadRenderInputIsRefusedBeforeAnythingIsWritten) {
       {"--view fig9", "render.view"},
       {"--colormap rainbow", "render.colormap"},
       {"--set render.colormap=rainbow", "render.colormap"},
-      {"--frame-every 0", "render.frame_every"},
+      {"--frame-every 0", "--frame-every"},  // the option typed, with its range
       {"--set render.fps=-1", "render.fps"},
   };
   for (const auto& c : cases) {
