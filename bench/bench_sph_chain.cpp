@@ -16,7 +16,6 @@
 #include <vector>
 
 #include "bench/bench_cli.hpp"
-#include "bench/machine_speed.hpp"
 #include "engine/models/sph_model.hpp"
 #include "tests/support/sph_scenes.hpp"
 
@@ -45,8 +44,6 @@ int main(int argc, char** argv) {
   app.add_option("--skin", skin, "neighbour-list skin in dx (default: the model's)")
       ->check(bench::kNonNegative);
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
-  fmt::print("machine: {:.2f} G dependent integer additions/s on one core (about the clock this process gets)\n",
-             bench::dependent_adds_per_second() / 1e9);
   for (int th : threads) {
     Params p = chain_case(box, dx, th);
     if (skin >= 0) p.fluid.skin = skin;

@@ -23,7 +23,6 @@
 #include <vector>
 
 #include "bench/bench_cli.hpp"
-#include "bench/machine_speed.hpp"
 #include "engine/models/sph_model.hpp"
 #include "tests/support/sph_scenes.hpp"
 
@@ -132,8 +131,6 @@ int main(int argc, char** argv) {
   const bool pysph = !no_pysph;
   fmt::print("magchain SPH, 3D Taylor-Green in a periodic unit cube, c0 = 10, nu = 0.01, h = dx, "
              "cut-off 3 dx, dt = 0.25 dx/(c0+U), 5 warm-up + {} timed steps\n", timed);
-  fmt::print("machine: {:.2f} G dependent integer additions/s on one core (about the clock this process gets)\n",
-             bench::dependent_adds_per_second() / 1e9);
   fmt::print("{:>4} {:>9} {:>3} {:>10} {:>12} {:>12} {:>8} {:>6} {:>10}\n", "nx", "particles",
              "thr", "Mpart-st/s", "Mneigh-ev/s", "core-s/p-st", "B/part", "neigh", "guard");
   std::vector<std::vector<double>> ours(nxs.size());
