@@ -68,25 +68,35 @@ class FolderLock {
 // Creates the folder and checks it can be written, before anything runs; then locks it,
 // so that a second run or resume into the same folder is refused instead of
 // interleaving its files with this one's.
-FolderLock prepare_output(const std::string& dir) {
+// label: how messages name the folder ("--out DIR", or the default folder when no
+// --out was given).
+FolderLock prepare_output(const std::string& dir, const std::string& label) {
   namespace fs = std::filesystem;
   std::error_code ec;
+  // The folders this makes, innermost first: a folder that cannot be made leaves none of
+  // its parents behind either.
+  std::vector<fs::path> made;
+  for (fs::path p = dir; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) made.push_back(p);
   fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("--out " + dir + ": cannot create the folder: " + ec.message());
+  if (ec) {
+    const std::string why = ec.message();
+    for (const auto& p : made) fs::remove(p, ec);  // (only empty folders go)
+    throw std::runtime_error(label + ": cannot create the folder: " + why);
+  }
   const std::string probe = dir + "/.magchain-write-test";
   {
     std::ofstream out(probe);
-    if (!out) throw std::runtime_error("--out " + dir + ": the folder is not writable");
+    if (!out) throw std::runtime_error(label + ": the folder is not writable");
   }
   fs::remove(probe, ec);
   // An output file's name taken by a folder would fail the run at its end (the summary).
   for (const char* name : {"summary.json", "scenario.toml", "series.csv", "bonds.csv", "run.mcs", "movie.mp4"})
     if (fs::is_directory(dir + "/" + name))
-      throw std::runtime_error("--out " + dir + ": " + name + " is a folder, where the run writes a file");
+      throw std::runtime_error(label + ": " + name + " is a folder, where the run writes a file");
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   FolderLock held(fd);
   if (fd >= 0 && ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK)
-    throw std::runtime_error("--out " + dir + ": another magchain run is writing into this folder; "
+    throw std::runtime_error(label + ": another magchain run is writing into this folder; "
                              "wait for it to end or give another --out");
   // (A file system without flock leaves the folder unlocked.)
   return held;
@@ -218,7 +228,9 @@ int cmd_run(const RunOptions& o) {
     if (!o.out.empty()) dir = o.out;
     else if (from_stream) dir = stream_dir.empty() ? "." : stream_dir;
     else dir = "out/" + sc.params.name;
-    folder_lock = prepare_output(dir);
+    folder_lock = prepare_output(dir, !o.out.empty() ? "--out " + dir
+                                      : from_stream  ? "the stream's folder " + dir + " (--out gives another)"
+                                                     : "the output folder " + dir + " (out/ and the scenario's name; --out gives another)");
     if (from_stream) {
       std::error_code ec;
       in_place = fs::equivalent(dir, stream_dir.empty() ? "." : stream_dir, ec) &&

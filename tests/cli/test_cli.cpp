@@ -406,6 +406,12 @@ TEST_F(CliBadInput, UnknownOptionOrMissingScenario) {
       {"play some.mcs --follow --timeout 0", "--timeout: must be > 0, got 0"},
       {"sweep quick --hi -2", "--hi: must be > 0, got -2"},
       {"run quick -q --set time.dt=1e12", "error: --set time.dt: too large to follow the field"}};
+  // A default folder that cannot be made is named as such, not as an --out never given.
+  const Result long_name = run("run quick -q --set name=" + std::string(300, 'x'));
+  EXPECT_EQ(long_name.code, 2) << describe(long_name);
+  EXPECT_TRUE(contains(long_name.err, "error: the output folder out/xxx")) << long_name.err;
+  EXPECT_TRUE(contains(long_name.err, "(out/ and the scenario's name; --out gives another): cannot create the folder"))
+      << long_name.err;
   for (const auto& [command, message] : refused) {
     const Result r = run(command);
     EXPECT_EQ(r.code, 2) << command << "\n" << describe(r);
