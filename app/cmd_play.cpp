@@ -231,6 +231,9 @@ int cmd_play(const PlayOptions& o) {
     }
     if (!o.follow && static_cast<std::size_t>(sel.first) >= r.frames())
       return frame_range_error(fmt::format("--from {}", sel.first));
+    if (!o.follow && o.to >= 0 && static_cast<std::size_t>(o.to) >= r.frames())
+      fmt::print(stderr, "note: --to {} is past the stream's last frame, {}: the range ends there\n", o.to,
+                 r.frames() - 1);
   }
 
   // The output folders, once the selection is known to be good (a refused play

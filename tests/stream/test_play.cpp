@@ -187,6 +187,13 @@ TEST_F(Play, SeekByTimeAndRangesPickTheRightFrames) {
   for (int k = 2; k <= 4; ++k) EXPECT_TRUE(fs::exists(dir_ / ("range/frame_00000" + std::to_string(k) + ".vtp")));
   EXPECT_FALSE(fs::exists(dir_ / "range/frame_000005.vtp"));
   EXPECT_FALSE(fs::exists(dir_ / "range/frame_000001.vtp"));
+  const Result past = magchain("play run/run.mcs --vtk past --from 2 --to 100000");
+  EXPECT_EQ(past.code, 0) << past.err;
+  EXPECT_NE(past.err.find("note: --to 100000 is past the stream's last frame, " + std::to_string(e.size() - 1)),
+            std::string::npos) << past.err;
+  char last[32];
+  std::snprintf(last, sizeof last, "past/frame_%06zu.vtp", e.size() - 1);
+  EXPECT_TRUE(fs::exists(dir_ / last));
   ASSERT_EQ(magchain("play run/run.mcs --vtk trange --from-time " + std::to_string(mid) + " --to-time " + t6).code, 0);
   EXPECT_TRUE(fs::exists(dir_ / "trange/frame_000006.vtp"));
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "trange"), fs::directory_iterator{}), 2);
