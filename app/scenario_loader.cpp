@@ -194,6 +194,15 @@ class Loader {
     } catch (const toml::parse_error&) {
       snippet = toml::table{{"v", value}};  // bare words are strings: --set fluid.model=stokes
     }
+    // Checked here as well as after all overrides, since a later override of the same
+    // key (the run options' render.* keys come after the user's --set) would hide it.
+    ParamValue checked;
+    std::string why = convert(*snippet["v"].node(), spec->kind, checked);
+    if (why.empty()) why = check_value(*spec, checked);
+    if (!why.empty()) {
+      errors_.push_back("--set " + key + ": " + why);
+      return;
+    }
     if (!set_leaf(key, *snippet["v"].node())) return;
     overridden_.insert(key);
     // An override of one key of an exclusive group replaces the others.

@@ -406,6 +406,15 @@ TEST(ScenarioOverride, LaterOverrideWins) {
   EXPECT_DOUBLE_EQ(sc.params.fluid.viscosity, 0.7);
 }
 
+// An override hidden by a later one of the same key (as `run --size` comes after
+// `--set render.width=...`) is still checked: a bad value is refused, not ignored.
+TEST(ScenarioOverride, AnOverriddenOverrideIsStillChecked) {
+  expect_single(errors_of(kMinimal, {"fluid.viscosity=-1", "fluid.viscosity=0.7"}),
+                "--set fluid.viscosity: must be in (0, 1e+12], got -1");
+  expect_single(errors_of(kMinimal, {"render.width=0", "render.width=320"}),
+                "--set render.width: must be in [16, 16384], got 0");
+}
+
 TEST(ScenarioOverride, BareWordIsAString) {
   const mc::Scenario sc = load(kMinimal, {"fluid.dynamics=inertial"});
   EXPECT_EQ(sc.params.fluid.dynamics, "inertial");
