@@ -178,9 +178,7 @@ class Loader {
       errors_.push_back("--set " + kv + ": expected key=value");
       return;
     }
-    std::string key = kv.substr(0, eq);
-    key.erase(key.find_last_not_of(" \t") + 1);
-    key.erase(0, key.find_first_not_of(" \t"));
+    const std::string key = override_key(kv);
     std::string value = kv.substr(eq + 1);
     const ParamSpec* spec = find_any(key);
     if (!spec) {
@@ -383,14 +381,17 @@ Scenario default_scenario(const std::vector<std::string>& overrides) {
                         overrides);
 }
 
+std::string override_key(const std::string& kv) {
+  std::string key = kv.substr(0, kv.find('='));
+  key.erase(key.find_last_not_of(" \t") + 1);
+  key.erase(0, key.find_first_not_of(" \t"));
+  return key;
+}
+
 std::string param_error_message(const std::string& source, const std::vector<std::string>& overrides,
                                 const ParamException& e) {
-  for (const auto& kv : overrides) {
-    std::string k = kv.substr(0, kv.find('='));
-    k.erase(k.find_last_not_of(" \t") + 1);
-    k.erase(0, k.find_first_not_of(" \t"));
-    if (k == e.key()) return "--set " + std::string(e.what());
-  }
+  for (const auto& kv : overrides)
+    if (override_key(kv) == e.key()) return "--set " + std::string(e.what());
   return source + ": " + e.what();
 }
 

@@ -40,6 +40,10 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 Scenario parse_scenario(std::string_view text, std::string_view source,
                         const std::vector<std::string>& overrides = {});
 
+// The key of an override "key=value" (spaces around it dropped; the whole text when it
+// has no '=').
+std::string override_key(const std::string& kv);
+
 // The message of a refused parameter, named where its value came from: "--set key: ..."
 // when one of the overrides (key=value) sets it, else "SOURCE: key: ..." (the scenario
 // file, or the saved state).

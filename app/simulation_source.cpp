@@ -26,8 +26,7 @@ bool starts_as_stream(const std::string& path) {
 }  // namespace
 
 bool override_allowed_on_resume(const std::string& kv) {
-  std::string key = kv.substr(0, kv.find('='));
-  while (!key.empty() && key.back() == ' ') key.pop_back();
+  const std::string key = override_key(kv);
   return key.rfind("render.", 0) == 0 || key == "time.rotations" || key == "time.duration";
 }
 
@@ -71,7 +70,7 @@ SimulationStart start_simulation(const std::string& source, const std::vector<st
   if (is_saved_state(source)) {
     for (const auto& kv : overrides)
       if (!override_allowed_on_resume(kv))
-        throw std::runtime_error("--set " + kv.substr(0, kv.find('=')) +
+        throw std::runtime_error("--set " + override_key(kv) +
                                  ": cannot be changed when starting from a saved state (" + source +
                                  "); only render.*, time.rotations and time.duration can");
     SavedState saved;
