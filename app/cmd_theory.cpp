@@ -98,6 +98,9 @@ int cmd_theory(const TheoryOptions& o) {
              p.repulsion.shifted ? " (shifted)" : "");
   fmt::print("  equilibrium gap s = {:.6g} a (repulsion = aligned-pair attraction), d/a = {:.8g}\n",
              s.equilibrium_gap, dbar);
+  if (dbar >= 3)
+    fmt::print("  the gap is a or more: Eq. 27's lubrication term (near contact, Eqs. 22-25) is "
+               "zero there, so Eq. 27 equals Eq. 21\n");
   fmt::print("  mu0 M^2/eta = 3 F0/(4 pi a^2 eta) = {:.6g}\n\n",
              theory::mu0M2_from_F0(p.magnetic.F0, a) / p.fluid.viscosity);
   fmt::print("{:>4} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}\n", "N", "Eq.21 drag",

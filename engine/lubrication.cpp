@@ -5,10 +5,15 @@
 
 namespace magchain {
 
+// The log term's coefficient is a_a b (1 + 7b + b^2) / (5 (1 + b)^3), Jeffrey & Onishi's
+// (1984) g2 of X11A times a_a. Eq. 31 as printed lacks the factor b: that form is not
+// symmetric under exchanging the spheres (the pair's ln(1/s) singularity would differ
+// seen from a and from b) and disagrees with Jeffrey & Onishi unless a_a = a_b. For
+// equal radii both give 9/40 a, so the paper's equal-bead runs are unchanged.
 double lubrication_f(double s, double eta, double a_a, double a_b) {
   const double b = a_b / a_a;
   const double red = a_a * a_b / (a_a + a_b);
-  const double log_coeff = a_a * (1 + 7 * b + b * b) / (5 * std::pow(1 + b, 3));
+  const double log_coeff = a_a * b * (1 + 7 * b + b * b) / (5 * std::pow(1 + b, 3));
   return -6 * M_PI * eta * (red * red / s + log_coeff * std::log(a_a / s));
 }
 

@@ -1,7 +1,9 @@
 // Lubrication between two spheres, paper Eqs. 30-31 (Kim & Karrila), general radii:
 //   F^n_ab = f(s) (V_ab . e) e,   F^t_ab = g(s) V_ab . (1 - e e),   V_ab = V_a - V_b,
-//   f(s) = -6 pi eta [ (a_a a_b/(a_a+a_b))^2 / s + a_a (1 + 7b + b^2)/(5 (1+b)^3) ln(a_a/s) ],
+//   f(s) = -6 pi eta [ (a_a a_b/(a_a+a_b))^2 / s + a_a b (1 + 7b + b^2)/(5 (1+b)^3) ln(a_a/s) ],
 //   g(s) = -6 pi eta a_a [ 4b (2 + b + 2b^2) / (15 (1+b)^3) ] ln(a_a/s),   b = a_b/a_a.
+// The factor b in f's log term is Jeffrey & Onishi's (1984); the paper prints Eq. 31
+// without it, which only matters for unequal radii (lubrication.cpp says why).
 // It only corrects what the fluid model does not resolve: it acts below a cut-off gap,
 // the gap is clamped at a minimum, and f and g may be shifted to vanish at the cut-off
 // (SPEC 1.1). The resistances A = -f, B = -g are clamped at zero, so a cut-off beyond

@@ -61,7 +61,7 @@ double sum_R2(int N, double d) {
   return n * (n * n - 1.0) * d * d / 12.0;
 }
 
-// Eq. 25 bracket (Eq. 16 bracket / (2 a^2) without lubrication).
+// Eq. 25 bracket (2 / a^2 times Eq. 16's bracket without lubrication).
 double friction_bracket_eq25(int N, double dbar, bool with_lubrication) {
   const char* where = "friction_bracket_eq25";
   check_N(where, N);
@@ -69,13 +69,11 @@ double friction_bracket_eq25(int N, double dbar, bool with_lubrication) {
   const double n = N;
   const double d2 = dbar * dbar;
   double b = 0.5 * n * (n * n - 1.0) * d2 + 8.0 * n;
-  if (with_lubrication) b += d2 * (n - 1.0) * std::log(1.0 / (dbar - 2.0));
-  // For very wide gaps (dbar - 2 >> 1) the lubrication logarithm turns negative and the
-  // near-contact formula stops making sense.
-  if (!(b > 0.0)) {
-    fail(where, "friction bracket is non-positive at dbar = " + str(dbar) +
-                    "; the lubrication approximation does not apply at this spacing");
-  }
+  // The ln term is the neighbours' tangential lubrication (Eqs. 22-23, Eq. 31's g). Beyond
+  // a gap of a (dbar > 3) the logarithm turns negative and would take friction away, while
+  // the lubrication it stands for has gone (the engine's resistances are clamped at zero
+  // there, engine/lubrication.hpp): it counts as zero, so Eq. 27 meets Eq. 21 at dbar = 3.
+  if (with_lubrication) b += d2 * (n - 1.0) * std::max(0.0, std::log(1.0 / (dbar - 2.0)));
   return b;
 }
 

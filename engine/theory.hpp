@@ -25,7 +25,8 @@ double sum_R2(int N, double d);
 
 // Dimensionless bracket of Eq. 25: 0.5 N (N^2 - 1) dbar^2 + 8 N [+ dbar^2 (N - 1) ln(1/(dbar-2))],
 // the lubrication term only if with_lubrication (then dbar > 2 is required; otherwise
-// dbar >= 2). Without lubrication it equals the bracket of Eq. 16 divided by 2 a^2.
+// dbar >= 2; the logarithm counts as zero beyond dbar = 3, where it would turn negative).
+// Without lubrication it equals 2 / a^2 times the bracket of Eq. 16.
 double friction_bracket_eq25(int N, double dbar, bool with_lubrication);
 
 // Rotational friction coefficient C of the chain (torque = -C omega').
@@ -58,7 +59,7 @@ double omega_c_eq26(int N, double F0, double a, double dbar, double C);
 // Eq. 27 (high-order lubrication):
 // F0 / (pi eta a^2) (N-1) / dbar^3 (0.5 N (N^2-1) dbar^2 + 8N + dbar^2 (N-1) ln(1/(dbar-2)))^-1.
 // with_lubrication = false drops the ln term (which must then reduce to Eq. 21); dbar > 2 is
-// required only when the ln term is kept.
+// required only when the ln term is kept. Beyond dbar = 3 the ln term is zero (see Eq. 25).
 double omega_c_eq27(int N, double F0, double eta, double a, double dbar,
                     bool with_lubrication = true);
 

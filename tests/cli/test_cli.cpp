@@ -189,6 +189,30 @@ TEST_F(CliTheory, CsvTable) {
   }
   EXPECT_LT(rows[0][k35], rows[1][k35]);
   EXPECT_LT(rows[1][k35], rows[2][k35]);
+  // Values: the defaults are the paper's F0 = 1.63, eta = 0.2, a = 1, so x = mu0 M^2/eta =
+  // 3 F0/(4 pi eta) and Eq. 36 = x (N - 1)/(12 N (N^2 + 3)) (hand formula, not the engine's);
+  // Eq. 33 = x/(9 N^2).
+  const double x = 3 * 1.63 / (4 * M_PI * 0.2);
+  for (const auto& row : rows) {
+    const double n = row[kN];
+    EXPECT_NEAR(row[k36], x * (n - 1) / (12 * n * (n * n + 3)), 1e-9 * row[k36]) << n;
+    EXPECT_NEAR(row[k33], x / (9 * n * n), 1e-9 * row[k33]) << n;
+  }
+}
+
+// Past a gap of a, Eq. 27's near-contact lubrication term is zero and the table says so.
+TEST_F(CliTheory, AWideGapSaysEq27HasNoLubricationThere) {
+  const Result r = run("theory --csv --n-max 4 --set repulsion.F=3 --set repulsion.range=1");
+  ASSERT_EQ(r.code, 0) << describe(r);
+  for (const auto& line : lines_of(r.out)) {
+    if (line.rfind("N,", 0) == 0) continue;
+    const auto cells = split(line, ',');
+    ASSERT_GE(cells.size(), 3u) << line;
+    EXPECT_EQ(cells[1], cells[2]) << line;  // eq21 == eq27
+  }
+  const Result t = run("theory --n-max 4 --set repulsion.F=3 --set repulsion.range=1");
+  ASSERT_EQ(t.code, 0) << describe(t);
+  EXPECT_NE(t.out.find("Eq. 27 equals Eq. 21"), std::string::npos) << t.out;
 }
 
 TEST_F(CliTheory, TableMentionsTheEquilibriumGap) {

@@ -21,12 +21,33 @@ TEST(Lubrication, EqualRadiiReduceToTheKnownCoefficients) {
 
 TEST(Lubrication, UnequalRadiiHandValue) {
   // a_a = 1, a_b = 2 (b = 2), s = 0.01, eta = 1:
-  // reduced radius 2/3 -> (4/9)/0.01 = 44.444..., log coefficient 19/135, ln(100) = 4.6051702;
-  // g coefficient 4*2*(2+2+8)/(15*27) = 96/405.
+  // reduced radius 2/3 -> (4/9)/0.01 = 44.444..., log coefficient 2 * 19/135 = 38/135
+  // (Jeffrey & Onishi's g2 = b (1 + 7b + b^2) / (5 (1 + b)^3); Eq. 31 as printed drops the
+  // b and gives 19/135), ln(100) = 4.6051702; g coefficient 4*2*(2+2+8)/(15*27) = 96/405.
   EXPECT_NEAR(lubrication_f(0.01, 1.0, 1.0, 2.0),
-              -6 * M_PI * (400.0 / 9.0 + 19.0 / 135.0 * 4.605170185988091), 1e-9);
+              -6 * M_PI * (400.0 / 9.0 + 38.0 / 135.0 * 4.605170185988091), 1e-9);
   EXPECT_NEAR(lubrication_g(0.01, 1.0, 1.0, 2.0), -6 * M_PI * (96.0 / 405.0) * 4.605170185988091,
               1e-9);
+}
+
+// The singular parts of a pair's resistance belong to the pair, not to one sphere of it:
+// exchanging the spheres changes f and g only through the O(1) constant ln(a_a/a_b) that
+// the argument of the logarithm carries, the same at every gap. (Eq. 31's normal term as
+// printed fails this for unequal radii: its ln(1/s) coefficient differs by the factor b.)
+TEST(Lubrication, ExchangingTheSpheresLeavesTheSingularPartsAlone) {
+  for (double b : {0.25, 0.5, 2.0, 3.0}) {
+    const double eta = 0.7, a_a = 1.3, a_b = b * a_a;
+    auto swap_difference_f = [&](double s) {
+      return lubrication_f(s, eta, a_a, a_b) - lubrication_f(s, eta, a_b, a_a);
+    };
+    auto swap_difference_g = [&](double s) {
+      return lubrication_g(s, eta, a_a, a_b) - lubrication_g(s, eta, a_b, a_a);
+    };
+    const double f_scale = std::abs(lubrication_f(1e-4, eta, a_a, a_b));
+    const double g_scale = std::abs(lubrication_g(1e-4, eta, a_a, a_b));
+    EXPECT_NEAR(swap_difference_f(1e-4), swap_difference_f(0.3), 1e-12 * f_scale) << b;
+    EXPECT_NEAR(swap_difference_g(1e-4), swap_difference_g(0.3), 1e-12 * g_scale) << b;
+  }
 }
 
 TEST(Lubrication, CutoffClampAndShift) {

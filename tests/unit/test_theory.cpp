@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "engine/lubrication.hpp"
+#include "engine/magnetic_dipole.hpp"
 #include "engine/theory.hpp"
 #include "engine/units.hpp"
 
@@ -142,6 +144,81 @@ TEST(Theory, FrictionFromBeadSums) {
   }
 }
 
+namespace {
+
+// Bead centres of a straight chain at spacing d along the angle chi in the x-z plane.
+magchain::Vec3s straight_chain(int N, double d, double chi) {
+  magchain::Vec3s x;
+  for (int k = 0; k < N; ++k)
+    x.push_back((k - 0.5 * (N - 1)) * d * magchain::Vec3(std::cos(chi), 0, std::sin(chi)));
+  return x;
+}
+
+// Torque about the chain's centre turning it from x towards z (about -y) of forces f.
+double turning_torque(const magchain::Vec3s& x, const magchain::Vec3s& f) {
+  double t = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) t -= x[k].cross(f[k]).y();
+  return t;
+}
+
+}  // namespace
+
+// Eqs. 8-12 against the pair forces of Eq. 4 (engine/magnetic_dipole) summed bead by bead:
+// the nearest-neighbour bonds of a straight chain turn it with L F0/dbar^4 sin(2 lag), and
+// all pairs with sum_k (N - k)/k^3 / (N - 1) times that (pairs k spacings apart pull with
+// 1/k^4 on a lever k times longer).
+TEST(Theory, MagneticTorqueOfEq12IsTheTorqueOfTheBondForces) {
+  const double a = 0.7, F0 = 1.3;
+  for (int N : {2, 3, 7}) {
+    for (double lag : {0.1, 0.5, -0.3}) {
+      const double dbar = 2.0046613, chi = 0.4;
+      const magchain::Vec3 m(std::cos(chi + lag), 0, std::sin(chi + lag));
+      const auto x = straight_chain(N, dbar * a, chi);
+      magchain::Vec3s bonds(x.size(), magchain::Vec3::Zero());
+      for (int k = 0; k + 1 < N; ++k) {
+        const magchain::Vec3 f = magchain::dipole_pair_force(x[k] - x[k + 1], m, F0, a);
+        bonds[k] += f;
+        bonds[k + 1] -= f;
+      }
+      const double eq12 = th::magnetic_torque_eq12(N, F0, a, dbar, lag);
+      EXPECT_LT(rel(turning_torque(x, bonds), eq12), 1e-12) << N << " " << lag;
+      magchain::Vec3s all(x.size(), magchain::Vec3::Zero());
+      magchain::add_dipole_forces(x, m, F0, a, all);
+      double pairs = 0;
+      for (int k = 1; k < N; ++k) pairs += (N - k) / std::pow(k, 3);
+      EXPECT_LT(rel(turning_torque(x, all), eq12 * pairs / (N - 1)), 1e-12) << N << " " << lag;
+    }
+  }
+}
+
+// Eq. 25's lubrication term against Eq. 31's tangential pair forces (engine/lubrication):
+// a chain turning rigidly at Omega slides each pair of neighbours past each other at
+// Omega d, and the N - 1 pair forces resist that with pi eta a d^2 (N - 1) ln(a/s) Omega
+// (translational relative velocity only, as in Eqs. 22-23 and the authors' code).
+TEST(Theory, LubricationTermOfEq25IsTheTorqueOfThePairForces) {
+  const double eta = 0.3, a = 1.0, omega = 0.02;
+  for (int N : {2, 4, 7}) {
+    for (double dbar : {2.0046613, 2.05, 2.4}) {
+      const double d = dbar * a;
+      const auto x = straight_chain(N, d, 0.3);
+      magchain::Vec3s v;
+      for (const auto& p : x) v.push_back(magchain::Vec3(0, -omega, 0).cross(p));  // x towards z
+      const magchain::LubricationLaw law{eta, 10.0, 1e-12, false};
+      magchain::Vec3s f(x.size(), magchain::Vec3::Zero());
+      for (int k = 0; k + 1 < N; ++k) {
+        const magchain::Vec3 r = x[k] - x[k + 1];
+        const auto res = law.resistance(r.norm() - 2 * a, a, a);
+        const magchain::Vec3 fk = magchain::lubrication_pair_force(res, r.normalized(), v[k] - v[k + 1]);
+        f[k] += fk;
+        f[k + 1] -= fk;
+      }
+      const double lub = th::chain_friction_eq25(N, eta, a, dbar, true) -
+                         th::chain_friction_eq25(N, eta, a, dbar, false);
+      EXPECT_LT(rel(-turning_torque(x, f), lub * omega), 1e-11) << N << " " << dbar;
+    }
+  }
+}
+
 // Hand-computed values, mu0 M^2 / eta = 1, N = 7 (python3, math.log):
 //   Eq. 33: 1 / (9 * 49)                                  = 0.0022675736961451248
 //   Eq. 34: 6 (ln 3.5 + 2.4/7) / (16 * 343)               = 0.001744482629029713
@@ -208,14 +285,28 @@ TEST(Theory, InvalidArgumentsThrow) {
   EXPECT_THROW(th::omega_c_eq33(1, 1.0), std::invalid_argument);
   EXPECT_THROW(th::omega_c_eq34(4, -1.0), std::invalid_argument);
   EXPECT_THROW(th::all_critical_frequencies(4, kF0, kEta, 1.0, 2.0), std::invalid_argument);
-  // A lubrication bracket that turns negative (gap >> a) is rejected.
-  EXPECT_THROW(th::omega_c_eq27(2, kF0, kEta, 1.0, 200.0), std::invalid_argument);
   EXPECT_NO_THROW(th::omega_c_eq27(4, kF0, kEta, 1.0, 2.0, false));
   try {
     th::omega_c_eq27(4, kF0, kEta, 1.0, 2.0);
     FAIL() << "expected a throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("dbar"), std::string::npos) << e.what();
+  }
+}
+
+// Beyond a gap of a the lubrication logarithm of Eq. 25 would turn negative and make the
+// lubricated chain turn more easily than the drag-only one; it counts as zero there, so
+// Eq. 27 equals Eq. 21 from dbar = 3 on (where the logarithm is exactly zero) and stays
+// below it nearer contact.
+TEST(Theory, Eq27MeetsEq21WhereTheLubricationGapEnds) {
+  for (int N : {2, 4, 7}) {
+    for (double dbar : {3.0, 3.5, 12.0, 200.0}) {
+      const double eq21 = th::omega_c_eq21(N, kF0, kEta, 1.0, dbar);
+      EXPECT_LT(rel(th::omega_c_eq27(N, kF0, kEta, 1.0, dbar), eq21), 1e-13) << N << " " << dbar;
+      EXPECT_LT(rel(th::chain_friction_eq25(N, kEta, 1.0, dbar, true),
+                    th::chain_friction_eq25(N, kEta, 1.0, dbar, false)), 1e-13);
+    }
+    EXPECT_LT(th::omega_c_eq27(N, kF0, kEta, 1.0, 2.9), th::omega_c_eq21(N, kF0, kEta, 1.0, 2.9));
   }
 }
 
