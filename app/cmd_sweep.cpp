@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <thread>
 
 #include "app/commands.hpp"
+#include "app/frequency_charts.hpp"
 #include "app/scenario_loader.hpp"
 #include "engine/critical_frequency.hpp"
 #include "engine/param_schema.hpp"
@@ -45,6 +47,12 @@ int cmd_sweep(const SweepOptions& o) {
   if (!(o.lo < o.hi)) {
     fmt::print(stderr, "error: --lo {} must be below --hi {}\n", o.lo, o.hi);
     return kExitBadInput;
+  }
+  if (!o.plot.empty()) {
+    if (const std::string problem = chart_request_problem(o.plot, o.plot_size); !problem.empty()) {
+      fmt::print(stderr, "error: {}\n", problem);
+      return kExitBadInput;
+    }
   }
   Scenario sc;
   try {
@@ -103,6 +111,17 @@ int cmd_sweep(const SweepOptions& o) {
     else
       fmt::print("{:>4} {:>12.5e} {:>12.5e} {:>8.4f}  [{:.4f}, {:.4f}] {:>6}\n", r.N, r.omega_c_sim,
                  r.omega_c_eq27, ratio, r.lo, r.hi, r.trials);
+  }
+  if (!o.plot.empty()) {
+    const std::string subtitle = fmt::format("{}, {} model", sc.params.name, sc.params.fluid.model);
+    std::fflush(stdout);  // the table first
+    try {
+      write_chart(sweep_chart(results, subtitle), o.plot_size, o.plot);
+      fmt::print(stderr, "plot: {} ({})\n", o.plot, o.plot_size);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: --plot {}: {}\n", o.plot, e.what());
+      return kExitFailure;
+    }
   }
   return failures ? kExitFailure : kExitOk;
 }

@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "app/commands.hpp"
+#include "app/frequency_charts.hpp"
 #include "app/scenario_loader.hpp"
 #include "engine/param_schema.hpp"
 #include "engine/simulation.hpp"
@@ -22,6 +23,12 @@ int cmd_theory(const TheoryOptions& o) {
   if (o.n_min > o.n_max) {
     fmt::print(stderr, "error: --n-min {} is above --n-max {}\n", o.n_min, o.n_max);
     return kExitBadInput;
+  }
+  if (!o.plot.empty()) {
+    if (const std::string problem = chart_request_problem(o.plot, o.plot_size); !problem.empty()) {
+      fmt::print(stderr, "error: {}\n", problem);
+      return kExitBadInput;
+    }
   }
   Scenario sc;
   RunSetup s;
@@ -47,6 +54,18 @@ int cmd_theory(const TheoryOptions& o) {
   std::vector<theory::CriticalFrequencies> rows;
   for (int n = o.n_min; n <= o.n_max; ++n)
     rows.push_back(theory::all_critical_frequencies(n, p.magnetic.F0, p.fluid.viscosity, a, dbar));
+
+  if (!o.plot.empty()) {
+    const std::string subtitle = fmt::format("F0 = {:g}, eta = {:g}, gap {:.3g} a", p.magnetic.F0, p.fluid.viscosity,
+                                             s.equilibrium_gap);
+    try {
+      write_chart(theory_chart(rows, subtitle), o.plot_size, o.plot);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: --plot {}: {}\n", o.plot, e.what());
+      return kExitFailure;
+    }
+    fmt::print(stderr, "plot: {} (N = {}..{}, {})\n", o.plot, o.n_min, o.n_max, o.plot_size);
+  }
 
   if (!o.ode.empty()) {
     // Eq. 24 (lubrication friction of Eq. 25), overdamped, from the chain along the field.

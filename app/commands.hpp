@@ -61,6 +61,7 @@ struct TheoryOptions {
   bool csv = false;
   int n_min = 2, n_max = 20;
   std::string ode;  // write the straight-chain ODE (Eq. 24) of the scenario to this CSV
+  std::string plot, plot_size = "1280x720";  // PNG chart of w_c(N) (empty: none)
 };
 int cmd_theory(const TheoryOptions& options);
 
@@ -73,6 +74,7 @@ struct SweepOptions {
   double rotations = 4;
   double lo = 0.5, hi = 2.0;
   int threads = 0;  // 0: all cores
+  std::string plot, plot_size = "1280x720";  // PNG chart of w_c(N) against Eq. 27 (empty: none)
 };
 int cmd_sweep(const SweepOptions& options);
 

@@ -102,6 +102,9 @@ int main(int argc, char** argv) {
                          "integrate the straight-chain ODE (Eq. 24) at the scenario's N, omega and "
                          "run length; write t,psi,chi,lag to this CSV")
       ->check(kNotEmpty);
+  auto* theory_plot = theory_cmd->add_option("--plot", theory.plot, "draw w_c(N) of every model to this PNG (Fig. 5 style)")
+                          ->check(kNotEmpty);
+  theory_cmd->add_option("--plot-size", theory.plot_size, "--plot: image size WxH (default 1280x720)")->needs(theory_plot);
 
   SweepOptions sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "simulated critical frequency w_c(N) by bisection on omega");
@@ -114,6 +117,9 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--lo", sweep.lo, "initial bracket low end, multiple of Eq. 27's w_c")->check(kPositive);
   sweep_cmd->add_option("--hi", sweep.hi, "initial bracket high end, multiple of Eq. 27's w_c")->check(kPositive);
   sweep_cmd->add_option("--threads", sweep.threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
+  auto* sweep_plot = sweep_cmd->add_option("--plot", sweep.plot, "draw the simulated w_c(N) and Eq. 27 to this PNG (Fig. 5)")
+                         ->check(kNotEmpty);
+  sweep_cmd->add_option("--plot-size", sweep.plot_size, "--plot: image size WxH (default 1280x720)")->needs(sweep_plot);
 
   StepOptions step;
   auto* step_cmd = app.add_subcommand("step", "interactive, scriptable session: commands on stdin, one JSON reply line each");

@@ -2,7 +2,10 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <regex>
 #include <stdexcept>
 
@@ -17,15 +20,28 @@ std::string toml_string(const std::string& s) {
   return q + "\"";
 }
 
+bool parse_wxh(const std::string& text, int& w, int& h) {
+  static const std::regex wxh(R"(\s*(-?[0-9]+)\s*[xX]\s*(-?[0-9]+)\s*)");
+  std::smatch m;
+  if (!std::regex_match(text, m, wxh)) return false;
+  // Too many digits for an int: the largest int, which every range check refuses.
+  auto to_int = [](const std::string& digits) {
+    const long long v = std::strtoll(digits.c_str(), nullptr, 10);
+    return static_cast<int>(std::clamp<long long>(v, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+  };
+  w = to_int(m[1].str());
+  h = to_int(m[2].str());
+  return true;
+}
+
 std::vector<std::string> view_overrides(const ViewOptions& o) {
   std::vector<std::string> v;
   if (!o.size.empty()) {
-    static const std::regex wxh(R"(\s*(-?[0-9]+)\s*[xX]\s*(-?[0-9]+)\s*)");
-    std::smatch m;
-    if (!std::regex_match(o.size, m, wxh))
+    int w = 0, h = 0;
+    if (!parse_wxh(o.size, w, h))
       throw std::runtime_error("--size " + o.size + ": expected WxH, e.g. 1280x720 (render.width x render.height)");
-    v.push_back("render.width=" + m[1].str());
-    v.push_back("render.height=" + m[2].str());
+    v.push_back(fmt::format("render.width={}", w));
+    v.push_back(fmt::format("render.height={}", h));
   }
   if (!o.view.empty()) v.push_back("render.view=" + toml_string(o.view));
   if (!o.colormap.empty()) v.push_back("render.colormap=" + toml_string(o.colormap));

@@ -12,6 +12,10 @@ namespace magchain {
 // Throws std::runtime_error for a malformed --size.
 std::vector<std::string> view_overrides(const ViewOptions& o);
 
+// "WxH" (spaces allowed, x or X) into w and h; false when it is not of that form. The
+// numbers may be out of any range: the caller checks them.
+bool parse_wxh(const std::string& text, int& w, int& h);
+
 std::string toml_string(const std::string& s);  // a TOML basic string
 
 }  // namespace magchain

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "render/colormap.hpp"
+#include "render/framebuffer.hpp"
 #include "render/gl.hpp"
 #include "render/gl_context.hpp"
 #include "render/implied_flow.hpp"
@@ -174,25 +175,9 @@ struct Renderer::Gl {
   GLuint vao = 0;
   GLuint quad_vbo = 0, instance_vbo = 0, points_vbo = 0, field_vbo = 0, shape_vbo = 0;
   GLuint lut = 0, speed_texture = 0;
-  GLuint fbo = 0, color = 0;
-  int fbo_w = 0, fbo_h = 0;
+  Framebuffer target;  // what every view draws into (after context: destroyed first)
   std::string lut_name;
   ImGuiContext* imgui = nullptr;
-
-  void ensure_target(int w, int h) {
-    if (fbo && w == fbo_w && h == fbo_h) return;
-    if (!fbo) glGenFramebuffers(1, &fbo);
-    if (!color) glGenRenderbuffers(1, &color);
-    glBindRenderbuffer(GL_RENDERBUFFER, color);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw std::runtime_error("OpenGL: cannot make a " + std::to_string(w) + " x " +
-                               std::to_string(h) + " framebuffer");
-    fbo_w = w;
-    fbo_h = h;
-  }
 
   void upload_lut(const std::string& name) {
     if (name == lut_name) return;
@@ -321,7 +306,7 @@ Renderer::Renderer(RenderSettings settings, std::string dir) : settings_(std::mo
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   }
   g.upload_lut(settings_.colormap);
-  g.ensure_target(settings_.width, settings_.height);
+  g.target.ensure(settings_.width, settings_.height);
 
   IMGUI_CHECKVERSION();
   g.imgui = ImGui::CreateContext();
@@ -354,8 +339,6 @@ Renderer::~Renderer() {
   const GLuint tex[] = {g.lut, g.speed_texture};
   glDeleteTextures(2, tex);
   glDeleteVertexArrays(1, &g.vao);
-  glDeleteRenderbuffers(1, &g.color);
-  glDeleteFramebuffers(1, &g.fbo);
 }
 
 std::string Renderer::context_description() const { return gl_->context->description(); }
@@ -396,9 +379,8 @@ Image Renderer::render(const Snapshot& s, const FrameInfo& info, const ViewGeome
   Gl& gl = *gl_;
   gl.context->make_current();
   const int w = settings_.width, h = settings_.height;
-  gl.ensure_target(w, h);
+  gl.target.ensure(w, h);
   gl.upload_lut(settings_.colormap);
-  glBindFramebuffer(GL_FRAMEBUFFER, gl.fbo);
   glViewport(0, 0, w, h);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
@@ -417,7 +399,7 @@ Image Renderer::render(const Snapshot& s, const FrameInfo& info, const ViewGeome
   else
     draw_fig2(s, info, g);
   if (settings_.overlay.enabled) draw_overlay(s, info, g);
-  return read_back(w, h);
+  return gl.target.read();
 }
 
 void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g) {
@@ -625,28 +607,12 @@ void Renderer::draw_overlay(const Snapshot& s, const FrameInfo& info, const View
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 
-Image Renderer::read_back(int w, int h) {
-  Gl& gl = *gl_;
-  glBindFramebuffer(GL_FRAMEBUFFER, gl.fbo);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  std::vector<std::uint8_t> raw(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
-  if (const GLenum err = glGetError(); err != GL_NO_ERROR)
-    throw std::runtime_error(fmt::format("OpenGL error 0x{:x} while rendering", err));
-  Image img(w, h);
-  const std::size_t row = static_cast<std::size_t>(w) * 4;
-  for (int y = 0; y < h; ++y)  // GL rows are bottom first; images top first
-    std::copy_n(raw.data() + static_cast<std::size_t>(h - 1 - y) * row, row, img.rgba.data() + static_cast<std::size_t>(y) * row);
-  for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;  // opaque
-  return img;
-}
-
 Image Renderer::render_ramp(const std::string& colormap, int width, int height) {
   Gl& gl = *gl_;
   gl.context->make_current();
-  gl.ensure_target(width, height);
+  gl.target.ensure(width, height);
   gl.upload_lut(colormap);
-  glBindFramebuffer(GL_FRAMEBUFFER, gl.fbo);
+  gl.target.bind();
   glViewport(0, 0, width, height);
   glDisable(GL_BLEND);
   glClearColor(0, 0, 0, 1);
@@ -663,9 +629,9 @@ Image Renderer::render_ramp(const std::string& colormap, int width, int height) 
   gl.draw_field(speed, width, 1, true, 0, height - top, width, height, 1.0, g, width, height);
   gl.upload_lut("gray");
   gl.draw_field(speed, width, 1, true, 0, 0, width, height - top, 1.0, g, width, height);
-  Image img = read_back(width, height);
+  Image img = gl.target.read();
   gl.upload_lut(settings_.colormap);
-  gl.ensure_target(settings_.width, settings_.height);
+  gl.target.ensure(settings_.width, settings_.height);
   return img;
 }
 

@@ -65,7 +65,6 @@ class Renderer {
   void draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g);
   void draw_fig4(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g);
   void draw_overlay(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g);
-  Image read_back(int w, int h);
 
   RenderSettings settings_;
   std::unique_ptr<Gl> gl_;

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "render/image.hpp"
+
 #ifndef MAGCHAIN_BIN
 #error "MAGCHAIN_BIN must name the magchain binary"
 #endif
@@ -213,6 +215,27 @@ TEST_F(CliTheory, AWideGapSaysEq27HasNoLubricationThere) {
   const Result t = run("theory --n-max 4 --set repulsion.F=3 --set repulsion.range=1");
   ASSERT_EQ(t.code, 0) << describe(t);
   EXPECT_NE(t.out.find("Eq. 27 equals Eq. 21"), std::string::npos) << t.out;
+}
+
+// --plot draws every model's w_c(N) to a PNG of the asked size; a folder that does not
+// exist, a size out of range or --plot-size alone are refused before anything is written.
+TEST_F(CliTheory, PlotWritesAPngOfTheAskedSize) {
+  const Result r = run("theory --plot w.png --plot-size 400x300 --n-max 12");
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_NE(r.err.find("plot: w.png"), std::string::npos) << r.err;
+  const magchain::Image img = magchain::read_png((cwd_ / "w.png").string());
+  EXPECT_EQ(img.width, 400);
+  EXPECT_EQ(img.height, 300);
+  const Result missing = run("theory --plot nowhere/w.png");
+  EXPECT_EQ(missing.code, 2) << describe(missing);
+  EXPECT_NE(missing.err.find("--plot nowhere/w.png: the folder nowhere does not exist"), std::string::npos)
+      << missing.err;
+  const Result tiny = run("theory --plot t.png --plot-size 10x10");
+  EXPECT_EQ(tiny.code, 2) << describe(tiny);
+  EXPECT_NE(tiny.err.find("--plot-size 10x10"), std::string::npos) << tiny.err;
+  EXPECT_EQ(run("theory --plot-size 400x300").code, 2);
+  EXPECT_FALSE(fs::exists(cwd_ / "t.png"));
+  EXPECT_FALSE(fs::exists(cwd_ / "nowhere"));
 }
 
 TEST_F(CliTheory, TableMentionsTheEquilibriumGap) {
@@ -508,6 +531,21 @@ TEST_F(CliSweep, SingleBeadCount) {
   EXPECT_GT(ratio, 0.5) << lines[1];
   EXPECT_LT(ratio, 2.0) << lines[1];
   EXPECT_TRUE(listing(cwd_).empty()) << "a sweep writes no files";
+}
+
+// --plot draws the simulated w_c(N) with its brackets over Eq. 27; a bad --plot is refused
+// before the sweep starts.
+TEST_F(CliSweep, PlotWritesTheSweepAfterItsTable) {
+  const Result r = run("sweep quick --n 4..5 --tol 0.1 --rotations 2 --plot s.png --plot-size 320x240");
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_EQ(lines_of(r.out).size(), 4u) << r.out;  // the header line, the columns, N = 4 and 5
+  const magchain::Image img = magchain::read_png((cwd_ / "s.png").string());
+  EXPECT_EQ(img.width, 320);
+  EXPECT_EQ(img.height, 240);
+  const Result bad = run("sweep quick --n 4..11 --plot s.png/");
+  EXPECT_EQ(bad.code, 2) << describe(bad);
+  EXPECT_NE(bad.err.find("names a folder"), std::string::npos) << bad.err;
+  EXPECT_EQ(bad.out, "") << "refused before the sweep";
 }
 
 // ---------------------------------------------------------------------------------------------
