@@ -4,7 +4,7 @@ add_library(magchain_app STATIC
   run_output.cpp progress.cpp frame_pipeline.cpp stream_pipeline.cpp
   view_overrides.cpp cmd_play.cpp vtk_export.cpp
   checkpoint_file.cpp simulation_source.cpp run_resume.cpp engine_session.cpp render_worker.cpp cmd_step.cpp
-  frequency_charts.cpp)
+  frequency_charts.cpp resume_frames.cpp)
 magchain_precompile(magchain_app <fmt/core.h>)
 find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint files
 target_include_directories(magchain_app PUBLIC ${PROJECT_SOURCE_DIR})

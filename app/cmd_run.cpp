@@ -20,6 +20,7 @@
 #include "app/frame_pipeline.hpp"
 #include "app/progress.hpp"
 #include "app/run_output.hpp"
+#include "app/resume_frames.hpp"
 #include "app/run_resume.hpp"
 #include "app/simulation_source.hpp"
 #include "app/stream_pipeline.hpp"
@@ -165,7 +166,14 @@ std::string find_on_path(const std::string& name) {
 }
 
 // DIR/movie.mp4 from the frames (H.264, yuv420p so every player takes it). Throws.
-void encode_movie(const std::string& ffmpeg, const std::string& dir, double fps) {
+// The movie of frames/frame_000000.png on; ffmpeg stops at the first number missing, so a
+// gap in the numbers is refused rather than cut the movie short without a word. Returns the
+// number of frames in it.
+std::int64_t encode_movie(const std::string& ffmpeg, const std::string& dir, double fps, std::int64_t frames) {
+  for (std::int64_t k = 0; k < frames; ++k)
+    if (!std::filesystem::exists(dir + "/frames/" + frame_file_name(k)))
+      throw std::runtime_error("render.movie: " + dir + "/frames/" + frame_file_name(k) + " is missing (of " +
+                               std::to_string(frames) + " frames); no movie");
   const std::string tmp = dir + "/movie.tmp.mp4", out = dir + "/movie.mp4";
   std::vector<std::string> args = {ffmpeg, "-y", "-loglevel", "error", "-framerate", fmt::format("{}", fps),
                                    "-i", dir + "/frames/frame_%06d.png", "-c:v", "libx264", "-preset", "veryfast",
@@ -185,6 +193,7 @@ void encode_movie(const std::string& ffmpeg, const std::string& dir, double fps)
     throw std::runtime_error("render.movie: ffmpeg failed (status " + std::to_string(status) + "); the frames are in " + dir + "/frames");
   }
   std::filesystem::rename(tmp, out);
+  return frames;
 }
 
 }  // namespace
@@ -273,8 +282,23 @@ int cmd_run(const RunOptions& o) {
                s.omega, s.omega / s.omega_c_eq27, s.steps, s.dt, s.dt_auto ? " (auto)" : "");
   if (!o.quiet && !sim->describe().empty()) fmt::print(stderr, "  {}\n", sim->describe());
 
+  // What every frame shows besides its snapshot.
+  FrameInfo base_info;
+  base_info.omega_c = s.omega_c_eq27;
+  base_info.breakup_gap = breakup_threshold(*sim);
+  if (sc.params.fluid.model == "sph") {
+    base_info.particle_spacing = sc.params.fluid.dx;
+    base_info.box = Vec3(sc.params.box.lx, sc.params.box.ly, sc.params.box.lz);
+  }
+  // A resumed run has taken this many samples (the checkpoint's own included).
+  const std::int64_t resumed_at_step = sim->state().step;
+  const std::int64_t samples_done = saved ? samples_through(s, resumed_at_step) : 0;
+  auto taken = [&](std::int64_t every) { return samples_done > 0 ? (samples_done - 1) / every + 1 : 0; };
+
   // Frames: the renderer starts (GL context, shaders) before the run does.
   const RenderSettings& rset = sc.render;
+  std::int64_t kept_frames = 0;      // resumed in place: the interrupted run's PNG frames kept
+  std::size_t history_plotted = 0;   // samples the renderer's theta(t) plot has before the run's frames
   std::unique_ptr<FramePipeline> pipeline;
   if (rset.frames) {
     if (rset.movie) {
@@ -291,8 +315,37 @@ int cmd_run(const RunOptions& o) {
       return kExitFailure;
     }
     // Frames of an earlier run in the folder would end up in the movie: they go (resumed
-    // in place, the frames go on).
+    // in place, the frames go on, and those missing up to the checkpoint are made again).
     if (!in_place) remove_numbered_frames(dir + "/frames", ".png");
+    if (in_place) {
+      kept_frames = taken(rset.frame_every);
+      const std::vector<std::int64_t> missing = missing_frames(dir + "/frames", kept_frames);
+      if (!missing.empty()) {
+        KeptFrames kf;
+        kf.stream = saved->path;
+        kf.frame_every = rset.frame_every;
+        kf.stream_every = sc.params.output.stream_every;
+        kf.kept_stream_frames = static_cast<std::int64_t>(saved->frames.size());
+        kf.base = base_info;
+        if (sc.params.beads.count > 0 && !history_csv.empty()) kf.history = read_theta_history(history_csv, samples_done);
+        try {
+          const RerenderResult rr = rerender_frames(*pipeline, kf, missing);
+          history_plotted = rr.history_fed;
+          kept_frames -= static_cast<std::int64_t>(rr.rendered + rr.lost.size());
+          if (!o.quiet)
+            fmt::print(stderr, "  frames: {} of the {} before the checkpoint were missing or cut short; rendered "
+                       "again from the stream (steps/s not known for them)\n", rr.rendered, kept_frames + rr.rendered +
+                       static_cast<std::int64_t>(rr.lost.size()));
+          if (!rr.lost.empty())
+            fmt::print(stderr, "warning: frames: {} missing frames (the first {}) have no stream frame to render "
+                       "them from (output.stream_every = {}); the movie stops before them\n", rr.lost.size(),
+                       frame_file_name(rr.lost.front()), sc.params.output.stream_every);
+        } catch (const std::exception& e) {
+          fmt::print(stderr, "error: frames: rendering the missing frames again: {}\n", e.what());
+          return kExitFailure;
+        }
+      }
+    }
     if (!o.quiet)
       fmt::print(stderr, "  frames: {} view, {} x {} px, every {} samples, into {}/frames ({})\n", rset.view,
                  rset.width, rset.height, rset.frame_every, dir, pipeline->context_description());
@@ -331,9 +384,6 @@ int cmd_run(const RunOptions& o) {
     std::unique_ptr<SeriesWriter> series;
     std::unique_ptr<BondWriter> bonds;
     std::unique_ptr<FluidSeriesWriter> fluid;
-    // A resumed run has taken this many samples (the checkpoint's own included).
-    const std::int64_t resumed_at_step = sim->state().step;
-    const std::int64_t samples_done = saved ? samples_through(s, resumed_at_step) : 0;
     if (in_place) {
       keep_csv_rows(dir + "/series.csv", samples_done);
       if (!fluid_only) keep_csv_rows(dir + "/bonds.csv", samples_done);
@@ -353,7 +403,6 @@ int cmd_run(const RunOptions& o) {
     std::int64_t rows = samples_done;
     // Frames: every render.frame_every-th sample; the theta(t) history goes with them.
     // A resumed run goes on with the numbering of the samples it had taken.
-    auto taken = [&](std::int64_t every) { return samples_done > 0 ? (samples_done - 1) / every + 1 : 0; };
     // (PNG frames: numbered on in place; a new folder starts at frame_000000 for ffmpeg.)
     std::int64_t sample_index = samples_done, frame_index = in_place ? taken(rset.frame_every) : 0,
                  last_frame_step = sim->state().step;
@@ -363,20 +412,16 @@ int cmd_run(const RunOptions& o) {
     // from the interrupted run's series (cut to them above when in place).
     if (pipeline && !fluid_only && samples_done > 0) {
       if (!history_csv.empty()) pending = read_theta_history(history_csv, samples_done);
-      if (pending.empty() && !o.quiet)
+      // (Frames rendered again above have put the first of them in the plot already.)
+      const bool had_history = !pending.empty();
+      pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(std::min(history_plotted, pending.size())));
+      if (!had_history && !o.quiet)
         fmt::print(stderr, "  note: no series.csv with the {} samples before the checkpoint{}{}: the "
                    "theta(t) plot starts at the resume point\n",
                    samples_done, history_csv.empty() ? "" : " at ", history_csv);
     }
     bool render_failed = false, stream_failed = false;
     std::int64_t stream_sample = samples_done, stream_frames = taken(oset.stream_every);
-    FrameInfo base_info;
-    base_info.omega_c = s.omega_c_eq27;
-    base_info.breakup_gap = breakup_threshold(*sim);
-    if (sc.params.fluid.model == "sph") {
-      base_info.particle_spacing = sc.params.fluid.dx;
-      base_info.box = Vec3(sc.params.box.lx, sc.params.box.ly, sc.params.box.lz);
-    }
     // At every sample, on the engine thread: series rows, stream frames (with the exact
     // checkpoint every output.checkpoint_every frames), PNG frames, progress.
     auto on_sample = [&](const Simulation& sm, const ChainSample& cs, const ChainProgress& chain_now) {
@@ -474,7 +519,8 @@ int cmd_run(const RunOptions& o) {
       } catch (const std::exception& e) {
         render_error = e.what();
       }
-      summary["render"] = {{"frames", fstats.frames}, {"view", rset.view}, {"width", rset.width},
+      // Resumed in place: the frames kept from before the interruption count too.
+      summary["render"] = {{"frames", kept_frames + fstats.frames}, {"view", rset.view}, {"width", rset.width},
                            {"height", rset.height}, {"frame_every", rset.frame_every},
                            {"engine_wait_seconds", fstats.wait_seconds}};
     }
@@ -512,8 +558,10 @@ int cmd_run(const RunOptions& o) {
       fmt::print(stderr, "interrupted at step {}; outputs so far are in {}\n", r.steps, dir);
       code = kExitInterrupted;
     }
-    fmt::print("{}: {} steps in {:.2f} s ({:.0f} steps/s)\n", sc.params.name, r.steps, wall,
-               wall > 0 ? static_cast<double>(r.steps) / wall : 0.0);
+    const std::int64_t steps_now = r.steps - resumed_at_step;  // a resumed run did the first ones before
+    fmt::print("{}: {} steps{} in {:.2f} s ({:.0f} steps/s)\n", sc.params.name, r.steps,
+               resumed_at_step > 0 ? fmt::format(" ({} after the resume at step {})", steps_now, resumed_at_step) : "",
+               wall, wall > 0 ? static_cast<double>(steps_now) / wall : 0.0);
     if (fluid_only) {
       const auto f = sim->fluid_summary();
       fmt::print("  fluid: {} particles, max speed {:.4g}, kinetic energy {:.6g}, density error {:.3g}\n",
@@ -545,13 +593,17 @@ int cmd_run(const RunOptions& o) {
     }
     if (pipeline) {
       const double n = std::max<double>(1.0, static_cast<double>(fstats.frames));
-      fmt::print("  frames: {} in {}/frames{} ({:.1f} ms render, {:.1f} ms PNG per frame; the engine waited {:.2f} s for them)\n",
-                 fstats.frames, dir, fstats.dropped ? fmt::format(", {} dropped", fstats.dropped) : "", 1e3 * fstats.render_seconds / n, 1e3 * fstats.write_seconds / n,
+      const std::int64_t frames_in_folder = kept_frames + fstats.frames;
+      // Resumed in place into a shorter run: frames of the interrupted run past its new end go.
+      if (in_place && !interrupted) remove_numbered_frames(dir + "/frames", ".png", frames_in_folder);
+      fmt::print("  frames: {} in {}/frames{}{} ({:.1f} ms render, {:.1f} ms PNG per frame; the engine waited {:.2f} s for them)\n",
+                 frames_in_folder, dir, kept_frames ? fmt::format(", {} kept from before the resume", kept_frames) : "",
+                 fstats.dropped ? fmt::format(", {} dropped", fstats.dropped) : "", 1e3 * fstats.render_seconds / n, 1e3 * fstats.write_seconds / n,
                  fstats.wait_seconds);
-      if (rset.movie && !ffmpeg.empty() && fstats.frames > 0 && code != kExitFailure) {
+      if (rset.movie && !ffmpeg.empty() && frames_in_folder > 0 && code != kExitFailure) {
         try {
-          encode_movie(ffmpeg, dir, rset.fps);
-          fmt::print("  movie: {}/movie.mp4 ({} frames at {} fps)\n", dir, fstats.frames, rset.fps);
+          const std::int64_t in_movie = encode_movie(ffmpeg, dir, rset.fps, frames_in_folder);
+          fmt::print("  movie: {}/movie.mp4 ({} frames at {} fps)\n", dir, in_movie, rset.fps);
         } catch (const std::exception& e) {
           fmt::print(stderr, "error: {}\n", e.what());
           code = kExitFailure;

@@ -175,6 +175,11 @@ void EngineSession::advance(SessionReply& r, Done done) {
   }
 }
 
+namespace {
+// The most steps one command may take: the run length `run` refuses beyond (engine/simulation.cpp).
+constexpr double kMaxSessionSteps = 1e11;
+}  // namespace
+
 SessionReply EngineSession::apply(SessionCommand& command) {
   SessionReply r;
   std::visit(
@@ -185,6 +190,11 @@ SessionReply EngineSession::apply(SessionCommand& command) {
               r.error = "step: the count must be >= 0, got " + std::to_string(c.n);
               return;
             }
+            if (static_cast<double>(c.n) > kMaxSessionSteps) {
+              r.ok = false;
+              r.error = "step: " + std::to_string(c.n) + " steps is more than 1e11, the most a run may take";
+              return;
+            }
             const std::int64_t n = c.n;
             advance(r, [&] { return r.steps_taken >= n; });
           },
@@ -192,6 +202,13 @@ SessionReply EngineSession::apply(SessionCommand& command) {
             if (!std::isfinite(c.t)) {
               r.ok = false;
               r.error = "run-to: the time must be a finite number";
+              return;
+            }
+            // As `run` refuses such a run length: a typo in T would step on for days.
+            if (const double ahead = (c.t - sim_->state().t) / setup_.dt; ahead > kMaxSessionSteps) {
+              r.ok = false;
+              r.error = fmt::format("run-to: T = {} is {:.3g} steps of dt = {} ahead: more than 1e11, the most a "
+                                    "run may take", num(c.t), ahead, num(setup_.dt));
               return;
             }
             const double target = c.t - 0.5 * setup_.dt;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 
 namespace magchain {
 
@@ -67,7 +68,17 @@ void FramePipeline::write_loop() {
   try {
     while (auto item = images_.pop()) {
       const auto t0 = std::chrono::steady_clock::now();
-      write_png(dir_ + "/" + frame_file_name(item->first), item->second);
+      // Written beside and renamed: a run killed mid-write leaves no half PNG under a
+      // frame's name (a resume in place renders the frames it finds missing again).
+      const std::string path = dir_ + "/" + frame_file_name(item->first), part = path + ".part";
+      try {
+        write_png(part, item->second);
+        std::filesystem::rename(part, path);
+      } catch (...) {
+        std::error_code ec;
+        std::filesystem::remove(part, ec);
+        throw;
+      }
       stats_.write_seconds += seconds_since(t0);
       ++stats_.frames;
     }

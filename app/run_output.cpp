@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fmt/core.h>
 #include <stdexcept>
@@ -33,7 +34,9 @@ SeriesWriter::SeriesWriter(const std::string& path, bool append)
 
 namespace {
 // NaN (undefined, e.g. the central angle of a broken chain) is an empty field.
-std::string cell(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : ""; }
+// The shortest text that reads back as the same double: a resumed run's theta(t) plot, read
+// back from here, is then the uninterrupted run's to the bit.
+std::string cell(double x) { return std::isfinite(x) ? fmt::format("{}", x) : ""; }
 
 nlohmann::json number_or_null(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
@@ -177,12 +180,14 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   if (ec) throw std::runtime_error(path + ": cannot rename into place: " + ec.message());
 }
 
-void remove_numbered_frames(const std::string& dir, const std::string& extension) {
+void remove_numbered_frames(const std::string& dir, const std::string& extension, std::int64_t from) {
   namespace fs = std::filesystem;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind("frame_", 0) == 0 && e.path().extension() == extension) fs::remove(e.path(), ec);
+    if (name.rfind("frame_", 0) != 0 || e.path().extension() != extension) continue;
+    if (from > 0 && std::strtoll(name.c_str() + 6, nullptr, 10) < from) continue;
+    fs::remove(e.path(), ec);
   }
 }
 

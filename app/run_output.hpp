@@ -62,7 +62,8 @@ nlohmann::json run_summary(const Simulation& sim, const ChainRunResult& result,
 void write_file_atomically(const std::string& path, const std::string& text);
 
 // Removes the files frame_*<extension> of a folder (the PNG frames of `run`, the VTK
-// frames of `play --vtk`), so that a new run or export is not mixed with an earlier one's.
-void remove_numbered_frames(const std::string& dir, const std::string& extension);
+// frames of `play --vtk`), so that a new run or export is not mixed with an earlier one's;
+// with `from`, only those numbered from it on (a run resumed in place that ends sooner).
+void remove_numbered_frames(const std::string& dir, const std::string& extension, std::int64_t from = 0);
 
 }  // namespace magchain

@@ -97,12 +97,14 @@ TEST_F(StepCli, AScriptedSessionStepsChangesOmegaAndRenders) {
       "step many\n"
       "render bad.png --view nope\n"
       "bogus\n"
+      "run-to 1e30\n"
+      "step 100000000000000\n"
       "status\n"
       "quit\n"
       "step 5\n";
   const Session s = run("quick", script);
   ASSERT_EQ(s.code, 0) << describe(s);
-  ASSERT_EQ(s.replies.size(), 16u) << describe(s) << "\n(one reply per command up to quit)";
+  ASSERT_EQ(s.replies.size(), 18u) << describe(s) << "\n(one reply per command up to quit)";
   const auto& st0 = s.replies[0];
   ASSERT_TRUE(st0["ok"].get<bool>()) << st0;
   const double dt = st0["dt"], w0 = st0["omega"], wc = st0["omega_c_eq27"];
@@ -178,11 +180,14 @@ TEST_F(StepCli, AScriptedSessionStepsChangesOmegaAndRenders) {
   EXPECT_NE(error_of(11).find("\"many\" is not a number of steps"), std::string::npos);
   EXPECT_NE(error_of(12).find("render.view"), std::string::npos);
   EXPECT_NE(error_of(13).find("unknown command \"bogus\""), std::string::npos);
+  // A run length that `run` refuses (more than 1e11 steps) is refused, not stepped for days.
+  EXPECT_NE(error_of(14).find("more than 1e11"), std::string::npos);
+  EXPECT_NE(error_of(15).find("more than 1e11"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "bad.png"));
-  const auto& st1 = s.replies[14];
+  const auto& st1 = s.replies[16];
   EXPECT_EQ(st1["step"], rt["step"]) << "failed commands do not step";
   EXPECT_EQ(st1["omega"], w1);
-  EXPECT_EQ(s.replies[15]["cmd"], "quit");
+  EXPECT_EQ(s.replies[17]["cmd"], "quit");
 }
 
 TEST_F(StepCli, ASavedSessionContinuesWithTheSameBits) {

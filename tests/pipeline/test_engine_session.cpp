@@ -127,7 +127,7 @@ TEST(EngineSession, ACheckpointThroughTheSessionRestoresExactly) {
 TEST(EngineSession, StopInterruptsALongCommandFromAnotherThread) {
   Params p = scenes::paper_chain(7, 1.6, 1000.0);  // millions of steps
   EngineSession s(make_simulation(p));
-  auto future = s.submit(session::RunTo{1e12});
+  auto future = s.submit(session::RunTo{1e9});  // billions of steps (1e11 is the most)
   auto queued = s.submit(session::Step{3});  // waits behind the run-to
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   s.stop();

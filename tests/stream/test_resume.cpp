@@ -195,9 +195,11 @@ stream_fluid = "all"
 TEST_F(Resume, AResumedRunsFramesPlotTheWholeThetaHistory) {
   // A short quick run with a PNG per sample (without the measured steps/s, the one thing
   // that differs between runs); its stream cut in the middle of frame 12, as a crash
-  // leaves it, with the frames gone. Resumed in place from checkpoint frame 10, every
-  // frame it renders (11 on) is the uninterrupted run's, byte for byte: the overlay's
-  // theta(t) plot holds the samples before the checkpoint too.
+  // leaves it. Its renderer had lagged behind: of the frames up to checkpoint frame 10,
+  // 5 is cut short, 6 is missing and 7 left a half-written .part. Resumed in place, the
+  // folder ends with every frame of the uninterrupted run, byte for byte: the missing ones
+  // are rendered again from the stream, and the overlay's theta(t) plot holds the samples
+  // before the checkpoint in all of them.
   const std::string view =
       " -q --frames --frame-every 1 --size 160x120 --set render.overlay.speed=false "
       "--set render.movie=false";
@@ -206,8 +208,18 @@ TEST_F(Resume, AResumedRunsFramesPlotTheWholeThetaHistory) {
   magchain::stream::StateStreamReader ref((dir_ / "ref" / "run.mcs").string());
   const std::size_t rows = ref.frames();
   ASSERT_GE(rows, 20u);
-  fs::create_directories(dir_ / "cut");
+  fs::create_directories(dir_ / "cut" / "frames");
   for (const char* f : {"series.csv", "bonds.csv", "scenario.toml"}) fs::copy_file(dir_ / "ref" / f, dir_ / "cut" / f);
+  auto name = [](std::size_t k) {
+    char n[32];
+    std::snprintf(n, sizeof n, "frame_%06zu.png", k);
+    return std::string(n);
+  };
+  for (std::size_t k : {0, 1, 2, 3, 4, 7, 8, 9, 10})
+    fs::copy_file(dir_ / "ref" / "frames" / name(k), dir_ / "cut" / "frames" / name(k));
+  const std::string five = slurp(dir_ / "ref" / "frames" / name(5));
+  std::ofstream(dir_ / "cut" / "frames" / name(5), std::ios::binary) << five.substr(0, five.size() / 2);
+  std::ofstream(dir_ / "cut" / "frames" / (name(7) + ".part"), std::ios::binary) << five.substr(0, 100);
   const auto& e = ref.entries()[12];
   const std::string bytes = slurp(dir_ / "ref" / "run.mcs");
   std::ofstream(dir_ / "cut" / "run.mcs", std::ios::binary) << bytes.substr(0, e.offset + e.size / 2);
@@ -216,15 +228,14 @@ TEST_F(Resume, AResumedRunsFramesPlotTheWholeThetaHistory) {
   EXPECT_EQ(slurp(dir_ / "cut" / "series.csv"), slurp(dir_ / "ref" / "series.csv"));
   std::size_t compared = 0;
   for (std::size_t k = 0; k < rows; ++k) {
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%06zu.png", k);
-    const fs::path mine = dir_ / "cut" / "frames" / name;
-    EXPECT_EQ(fs::exists(mine), k > 10) << name;
-    if (!fs::exists(mine)) continue;
-    EXPECT_TRUE(slurp(mine) == slurp(dir_ / "ref" / "frames" / name)) << name << " differs from the uninterrupted run's";
+    const fs::path mine = dir_ / "cut" / "frames" / name(k);
+    ASSERT_TRUE(fs::exists(mine)) << name(k);
+    EXPECT_TRUE(slurp(mine) == slurp(dir_ / "ref" / "frames" / name(k))) << name(k) << " differs from the uninterrupted run's";
     ++compared;
   }
-  EXPECT_EQ(compared, rows - 11);
+  EXPECT_EQ(compared, rows);
+  EXPECT_FALSE(fs::exists(dir_ / "cut" / "frames" / (name(7) + ".part")));
+  EXPECT_EQ(json::parse(slurp(dir_ / "cut" / "summary.json"))["render"]["frames"], rows);
 }
 
 TEST_F(Resume, FromACheckpointFileOfAStepSessionIntoANewFolder) {
