@@ -10,7 +10,7 @@ namespace magchain {
 int cmd_keys() {
   const Params defaults;
   for (const auto& s : param_schema()) {
-    fmt::print("{:28} {:8} default {:14} {}{}\n", s.key, kind_name(s.kind),
+    fmt::print("{:28} {:17} default {:14} {}{}\n", s.key, kind_name(s.kind),
                format_value(s.get(defaults)), s.unit.empty() ? "" : "[" + s.unit + "] ",
                format_range(s));
     fmt::print("{:28} {}\n", "", s.doc);
@@ -18,7 +18,7 @@ int cmd_keys() {
   const RenderSettings render_defaults;
   for (const auto& k : render_schema()) {
     const ParamSpec& s = k.spec;
-    fmt::print("{:28} {:8} default {:14} {}{}\n", s.key, kind_name(s.kind),
+    fmt::print("{:28} {:17} default {:14} {}{}\n", s.key, kind_name(s.kind),
                format_value(k.get(render_defaults)), s.unit.empty() ? "" : "[" + s.unit + "] ",
                format_range(s));
     fmt::print("{:28} {}\n", "", s.doc);

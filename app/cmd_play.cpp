@@ -145,6 +145,20 @@ int cmd_play(const PlayOptions& o) {
     fmt::print(stderr, "error: --frame, --time and --from/--to/--from-time/--to-time select frames in different ways: give one\n");
     return kExitBadInput;
   }
+  // Options that would be ignored: a selection without anything to do with the frames, a
+  // look without frames to render.
+  const bool have_look = !o.size.empty() || !o.view.empty() || !o.colormap.empty() || !std::isnan(o.slab) ||
+                         !std::isnan(o.color_max) || o.whole_box || o.no_overlay || !o.overrides.empty();
+  if ((have_frame || have_time || have_range) && o.out.empty() && o.vtk.empty() && !o.follow) {
+    fmt::print(stderr, "error: --frame, --time and --from/--to select the frames to render (--out DIR) or export "
+                       "(--vtk DIR); without either, play prints the header and the whole index (--info)\n");
+    return kExitBadInput;
+  }
+  if (have_look && o.out.empty()) {
+    fmt::print(stderr, "error: --size, --view, --colormap, --slab, --color-max, --whole-box, --no-overlay and --set "
+                       "change how frames are rendered: give --out DIR\n");
+    return kExitBadInput;
+  }
   if (have_time && o.follow) {
     fmt::print(stderr, "error: --time needs the whole stream; with --follow use --from-time/--to-time\n");
     return kExitBadInput;
@@ -166,7 +180,10 @@ int cmd_play(const PlayOptions& o) {
     } catch (const std::exception& e) {
       const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_at).count();
       if (!o.follow || waited > o.timeout || g_play_interrupted) {
-        fmt::print(stderr, "error: {}: {}\n", o.stream, e.what());
+        std::string what = e.what();  // the reader's messages start with the path
+        if (what.rfind(o.stream, 0) != 0) what = o.stream + ": " + what;
+        fmt::print(stderr, "error: {}{}\n", what,
+                   o.follow && !g_play_interrupted ? fmt::format(" (waited {:g} s, --timeout)", o.timeout) : "");
         return g_play_interrupted ? kExitInterrupted : kExitBadInput;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -195,7 +212,7 @@ int cmd_play(const PlayOptions& o) {
     for (auto& v : view_overrides(o)) overrides.push_back(std::move(v));
     sc = parse_scenario(h.scenario, o.stream + " (scenario of the stream)", overrides);
   } catch (const ScenarioError& e) {
-    for (const auto& m : e.messages()) fmt::print(stderr, "error: {}\n", m);
+    for (const auto& m : e.messages()) fmt::print(stderr, "error: {}\n", name_view_option(m, o, o.overrides));
     return kExitBadInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
@@ -361,10 +378,11 @@ int cmd_play(const PlayOptions& o) {
     FramePipelineStats stats;
     if (pipeline) stats = pipeline->finish();
     const std::string range = played ? fmt::format(" ({}..{})", first_played, last_played) : "";
-    if (render) fmt::print("play: {} frames{} rendered into {} ({:.1f} ms render per frame)\n", stats.frames, range, o.out,
+    auto frames = [](std::int64_t n) { return fmt::format("{} frame{}", n, n == 1 ? "" : "s"); };
+    if (render) fmt::print("play: {}{} rendered into {} ({:.1f} ms render per frame)\n", frames(stats.frames), range, o.out,
                            stats.frames ? 1e3 * stats.render_seconds / static_cast<double>(stats.frames) : 0.0);
-    if (vtk) fmt::print("play: {} frames{} exported to {}/frame_NNNNNN.vtp and {}/series.pvd\n", played, range, o.vtk, o.vtk);
-    if (!render && !vtk) fmt::print("play: {} frames{} read{}\n", played, range, r.indexed() ? ", stream closed" : "");
+    if (vtk) fmt::print("play: {}{} exported to {}/frame_NNNNNN.vtp and {}/series.pvd\n", frames(played), range, o.vtk, o.vtk);
+    if (!render && !vtk) fmt::print("play: {}{} read{}\n", frames(played), range, r.indexed() ? ", stream closed" : "");
     if (played == 0 && (have_range || have_frame)) fmt::print(stderr, "warning: no frame in the selected range\n");
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());

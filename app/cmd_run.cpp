@@ -245,11 +245,26 @@ int cmd_run(const RunOptions& o) {
       in_place = fs::equivalent(dir, stream_dir.empty() ? "." : stream_dir, ec) &&
                  fs::path(saved->path).filename() == "run.mcs";
     }
-    if (saved && sim->state().step > sim->setup().steps)
+    if (saved && sim->state().step > sim->setup().steps) {
+      // A run made longer by an earlier resume keeps its first length in the stream's
+      // header; scenario.toml beside the stream holds the length it was last run with.
+      std::string hint;
+      const fs::path last_toml = fs::path(stream_dir.empty() ? "." : stream_dir) / "scenario.toml";
+      if (from_stream && fs::is_regular_file(last_toml)) {
+        try {
+          const TimeParams& t = load_scenario(last_toml.string()).params.time;
+          if (t.rotations > 0 && t.rotations != sc.params.time.rotations)
+            hint = fmt::format(" (it was last run with --set time.rotations={}, {})", t.rotations, last_toml.string());
+          else if (t.duration > 0 && t.duration != sc.params.time.duration)
+            hint = fmt::format(" (it was last run with --set time.duration={}, {})", t.duration, last_toml.string());
+        } catch (const std::exception&) {
+        }
+      }
       throw std::runtime_error("--resume " + saved->path + ": the checkpoint is at step " +
                                std::to_string(sim->state().step) + ", past the run's end (" +
                                std::to_string(sim->setup().steps) +
-                               " steps): give a longer time.duration or time.rotations");
+                               " steps): give a longer time.duration or time.rotations" + hint);
+    }
     if (in_place) {  // the kept frames and the series must be whole; checked before anything is cut
       check_kept_frames(saved->path, saved->frames.size());
       const std::int64_t need = samples_through(sim->setup(), sim->state().step);
@@ -260,7 +275,7 @@ int cmd_run(const RunOptions& o) {
     if (sc.params.output.stream)
       stream_header = in_place ? saved->header : stream::run_stream_header(*sim, sc.effective);
   } catch (const ScenarioError& e) {
-    for (const auto& m : e.messages()) fmt::print(stderr, "error: {}\n", m);
+    for (const auto& m : e.messages()) fmt::print(stderr, "error: {}\n", name_view_option(m, o, o.overrides));
     return kExitBadInput;
   } catch (const ParamException& e) {
     fmt::print(stderr, "error: {}\n", param_error_message(sc.source, o.overrides, e));

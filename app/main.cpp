@@ -96,30 +96,30 @@ int main(int argc, char** argv) {
   theory_cmd->add_option("scenario", theory.scenario, "scenario file or name (default: built-in defaults)");
   theory_cmd->add_option("--set", theory.overrides, "override a scenario key: --set key=value")->take_all()->allow_extra_args(false);
   theory_cmd->add_flag("--csv", theory.csv, "CSV: N,eq21,eq27,eq33,eq34,eq35,eq36 (dimensionless)");
-  theory_cmd->add_option("--n-min", theory.n_min, "smallest N")->check(CLI::Range(2, 10000));
-  theory_cmd->add_option("--n-max", theory.n_max, "largest N")->check(CLI::Range(2, 10000));
+  theory_cmd->add_option("--n-min", theory.n_min, "smallest N")->capture_default_str()->check(CLI::Range(2, 10000));
+  theory_cmd->add_option("--n-max", theory.n_max, "largest N")->capture_default_str()->check(CLI::Range(2, 10000));
   theory_cmd->add_option("--ode", theory.ode,
                          "integrate the straight-chain ODE (Eq. 24) at the scenario's N, omega and "
                          "run length; write t,psi,chi,lag to this CSV")
       ->check(kNotEmpty);
   auto* theory_plot = theory_cmd->add_option("--plot", theory.plot, "draw w_c(N) of every model to this PNG (Fig. 5 style)")
                           ->check(kNotEmpty);
-  theory_cmd->add_option("--plot-size", theory.plot_size, "--plot: image size WxH (default 1280x720)")->needs(theory_plot);
+  theory_cmd->add_option("--plot-size", theory.plot_size, "--plot: image size WxH")->capture_default_str()->needs(theory_plot);
 
   SweepOptions sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "simulated critical frequency w_c(N) by bisection on omega");
   sweep_cmd->add_option("scenario", sweep.scenario, "scenario file or name")->required();
   sweep_cmd->add_option("--set", sweep.overrides, "override a scenario key: --set key=value")->take_all()->allow_extra_args(false);
-  sweep_cmd->add_option("--n", sweep.n_range, "bead counts, A..B or A (default 4..11)");
+  sweep_cmd->add_option("--n", sweep.n_range, "bead counts, A..B or A")->capture_default_str();
   sweep_cmd->add_flag("--csv", sweep.csv, "CSV: N,wc_sim,wc_eq27,...");
-  sweep_cmd->add_option("--tol", sweep.tolerance, "relative bracket width to stop at")->check(CLI::Range(1e-6, 1.0));
-  sweep_cmd->add_option("--rotations", sweep.rotations, "field rotations per trial")->check(CLI::Range(0.5, 1e4));
-  sweep_cmd->add_option("--lo", sweep.lo, "initial bracket low end, multiple of Eq. 27's w_c")->check(kPositive);
-  sweep_cmd->add_option("--hi", sweep.hi, "initial bracket high end, multiple of Eq. 27's w_c")->check(kPositive);
-  sweep_cmd->add_option("--threads", sweep.threads, "worker threads (0: all cores)")->check(CLI::Range(0, 256));
+  sweep_cmd->add_option("--tol", sweep.tolerance, "relative bracket width to stop at")->capture_default_str()->check(CLI::Range(1e-6, 1.0));
+  sweep_cmd->add_option("--rotations", sweep.rotations, "field rotations per trial")->capture_default_str()->check(CLI::Range(0.5, 1e4));
+  sweep_cmd->add_option("--lo", sweep.lo, "initial bracket low end, multiple of Eq. 27's w_c")->capture_default_str()->check(kPositive);
+  sweep_cmd->add_option("--hi", sweep.hi, "initial bracket high end, multiple of Eq. 27's w_c")->capture_default_str()->check(kPositive);
+  sweep_cmd->add_option("--threads", sweep.threads, "worker threads (0: all cores)")->capture_default_str()->check(CLI::Range(0, 256));
   auto* sweep_plot = sweep_cmd->add_option("--plot", sweep.plot, "draw the simulated w_c(N) and Eq. 27 to this PNG (Fig. 5)")
                          ->check(kNotEmpty);
-  sweep_cmd->add_option("--plot-size", sweep.plot_size, "--plot: image size WxH (default 1280x720)")->needs(sweep_plot);
+  sweep_cmd->add_option("--plot-size", sweep.plot_size, "--plot: image size WxH")->capture_default_str()->needs(sweep_plot);
 
   StepOptions step;
   auto* step_cmd = app.add_subcommand("step", "interactive, scriptable session: commands on stdin, one JSON reply line each");
@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
   play_cmd->add_option("--from-time", play.from_time, "range: frames with t >= T")->check(kNotNaN);
   play_cmd->add_option("--to-time", play.to_time, "range: frames with t <= T")->check(kNotNaN);
   play_cmd->add_flag("--follow", play.follow, "keep reading a stream still being written, until its index appears");
-  play_cmd->add_option("--timeout", play.timeout, "--follow: stop after this many seconds without a new frame (at once when the writer is gone)")->check(kPositive);
+  play_cmd->add_option("--timeout", play.timeout, "--follow: stop after this many seconds without a new frame (at once when the writer is gone)")->capture_default_str()->check(kPositive);
   play_cmd->add_flag("--quiet,-q", play.quiet, "--follow: no line per frame");
 
   auto* keys_cmd = app.add_subcommand("keys", "list every scenario key with its default, unit and range");
@@ -171,7 +171,12 @@ int main(int argc, char** argv) {
     else if (*keys_cmd) code = cmd_keys();
     else if (*step_cmd) code = cmd_step(step);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    // fmt's own words for a stream it cannot write, which here is the standard output.
+    const std::string what = e.what();
+    if (what.rfind("cannot write to file", 0) == 0)
+      std::fprintf(stderr, "error: cannot write the standard output%s\n", what.substr(20).c_str());
+    else
+      std::fprintf(stderr, "error: %s\n", what.c_str());
     return kExitFailure;
   }
   // Buffered output that cannot be written (stdout on a full disk) is an error too.

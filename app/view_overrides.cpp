@@ -9,6 +9,8 @@
 #include <regex>
 #include <stdexcept>
 
+#include "app/scenario_loader.hpp"
+
 namespace magchain {
 
 std::string toml_string(const std::string& s) {
@@ -50,6 +52,27 @@ std::vector<std::string> view_overrides(const ViewOptions& o) {
   if (o.whole_box) v.push_back("render.whole_box=true");
   if (o.no_overlay) v.push_back("render.overlay.enabled=false");
   return v;
+}
+
+std::string name_view_option(const std::string& message, const ViewOptions& o,
+                             const std::vector<std::string>& user_overrides) {
+  std::vector<std::pair<std::string, std::string>> options;  // key, option as typed
+  if (!o.size.empty()) {
+    options.emplace_back("render.width", "--size " + o.size);
+    options.emplace_back("render.height", "--size " + o.size);
+  }
+  if (!o.view.empty()) options.emplace_back("render.view", "--view " + o.view);
+  if (!o.colormap.empty()) options.emplace_back("render.colormap", "--colormap " + o.colormap);
+  if (!std::isnan(o.slab)) options.emplace_back("render.slab", fmt::format("--slab {}", o.slab));
+  if (!std::isnan(o.color_max)) options.emplace_back("render.color_max", fmt::format("--color-max {}", o.color_max));
+  for (const auto& [key, option] : options) {
+    const std::string prefix = "--set " + key + ":";
+    if (message.rfind(prefix, 0) != 0) continue;
+    for (const auto& kv : user_overrides)
+      if (override_key(kv) == key) return message;  // the user's own --set
+    return option + ": " + key + ":" + message.substr(prefix.size());
+  }
+  return message;
 }
 
 }  // namespace magchain

@@ -18,4 +18,10 @@ bool parse_wxh(const std::string& text, int& w, int& h);
 
 std::string toml_string(const std::string& s);  // a TOML basic string
 
+// The loader names a bad override "--set KEY: ..."; for a render.* key that a view option
+// set (and the user's own --set did not), the message names that option instead, e.g.
+// "--size 0x720: render.width: must be ...".
+std::string name_view_option(const std::string& message, const ViewOptions& o,
+                             const std::vector<std::string>& user_overrides);
+
 }  // namespace magchain

@@ -433,11 +433,12 @@ void validate_sph(const Params& p, Err&& err) {
     const double margin = 2 * (p.beads.radius + rcut);
     const double across = std::min(p.box.lx, p.box.lz);
     if (p.beads.layout == "straight" && span + margin > across) {
+      // It turns in the x-z plane: both sides must hold it.
       std::ostringstream os;
-      os << "the chain of " << p.beads.count << " beads (length " << span
-         << ") does not fit in the box's x-z plane with a margin of a radius and a cut-off ("
-         << across << " available)";
-      err("box.lx", os.str());
+      os << "the chain of " << p.beads.count << " beads (length " << span << "), with a radius and a cut-off ("
+         << p.beads.radius + rcut << ") to spare at each end, needs box.lx and box.lz of at least "
+         << span + margin << "; the box has lx = " << p.box.lx << ", lz = " << p.box.lz;
+      err(p.box.lx <= p.box.lz ? "box.lx" : "box.lz", os.str());
     }
   }
   const std::pair<const char*, double> sides[] = {

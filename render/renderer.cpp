@@ -551,7 +551,7 @@ void Renderer::draw_overlay(const Snapshot& s, const FrameInfo& info, const View
     const ImVec2 p0(4, h - ph - 4), p1(4 + pw, h - 4);
     dl->AddRectFilled(p0, p1, panel, 3.0f);
     const ImVec2 a0(p0.x + 26, p0.y + 16), a1(p1.x - 8, p1.y - 8);  // axes box
-    dl->AddText(ImVec2(p0.x + 4, p0.y + 2), white, "theta(t) [deg]");
+    dl->AddText(ImVec2(a0.x + 4, p0.y + 2), white, pw < 160 ? "theta [deg]" : "theta(t) [deg]");  // right of the "90"
     dl->AddRect(a0, a1, im_color(160, 160, 160));
     const float ymax = 90.0f;
     auto ypix = [&](float deg) { return a1.y - (a1.y - a0.y) * std::clamp(deg / ymax, 0.0f, 1.0f); };

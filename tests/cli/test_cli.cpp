@@ -770,7 +770,7 @@ TEST_F(CliBadInput, WriteErrorsAreReportedNamingTheFile) {
   }
   const Result keys = run("keys >/dev/full");
   EXPECT_EQ(keys.code, 1) << describe(keys);
-  EXPECT_TRUE(contains(keys.err, "cannot write")) << keys.err;
+  EXPECT_TRUE(contains(keys.err, "cannot write the standard output: No space left on device")) << keys.err;
   const Result ode = run("theory quick --ode /dev/full");
   EXPECT_EQ(ode.code, 1) << describe(ode);
   EXPECT_TRUE(contains(ode.err, "--ode /dev/full: cannot write")) << ode.err;

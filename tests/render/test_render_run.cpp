@@ -147,12 +147,14 @@ TEST_F(RenderRun, BadRenderInputIsRefusedBeforeAnythingIsWritten) {
     std::string args, key;
   };
   const std::vector<Case> cases = {
-      {"--size 0x240", "render.width"},
-      {"--size 320x100000", "render.height"},
+      // The option typed is named, with the key it sets.
+      {"--size 0x240", "--size 0x240: render.width: must be in [16, 16384], got 0"},
+      {"--size 320x100000", "--size 320x100000: render.height:"},
+      {"--size 99999999999x240", "--size 99999999999x240: render.width:"},
       {"--size 320by240", "--size"},
-      {"--view fig9", "render.view"},
-      {"--colormap rainbow", "render.colormap"},
-      {"--set render.colormap=rainbow", "render.colormap"},
+      {"--view fig9", "--view fig9: render.view:"},
+      {"--colormap rainbow", "--colormap rainbow: render.colormap:"},
+      {"--set render.colormap=rainbow", "--set render.colormap:"},
       {"--frame-every 0", "--frame-every"},  // the option typed, with its range
       {"--set render.fps=-1", "render.fps"},
   };

@@ -222,6 +222,18 @@ TEST_F(Play, SeekByTimeAndRangesPickTheRightFrames) {
   EXPECT_EQ(j["frames"][6]["t"].get<double>(), e[6].t);
   EXPECT_EQ(j["frames"][6]["offset"].get<std::uint64_t>(), e[6].offset);
   EXPECT_NE(j["scenario"].get<std::string>().find("omega_ratio"), std::string::npos);
+  // A selection with nothing to render or export, or a look with no frames to render, would
+  // be ignored (--frame 3 --json printed the whole index): refused, saying what it needs.
+  const Result sel = magchain("play run/run.mcs --frame 3 --json");
+  EXPECT_EQ(sel.code, 2) << sel.err;
+  EXPECT_EQ(sel.out, "");
+  EXPECT_NE(sel.err.find("(--out DIR) or export (--vtk DIR)"), std::string::npos) << sel.err;
+  const Result look = magchain("play run/run.mcs --size 100x100 --vtk v");
+  EXPECT_EQ(look.code, 2) << look.err;
+  EXPECT_NE(look.err.find("give --out DIR"), std::string::npos) << look.err;
+  EXPECT_FALSE(fs::exists(dir_ / "v"));
+  const Result one = magchain("play run/run.mcs --frame 3 --vtk one");
+  EXPECT_NE(one.out.find("play: 1 frame (3..3)"), std::string::npos) << one.out;
 }
 
 TEST_F(Play, FollowReadsAStreamThatAnotherProcessIsWriting) {

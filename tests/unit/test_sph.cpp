@@ -445,6 +445,7 @@ TEST(SphFluid, BadSetUpsAreRefusedNamingTheKey) {
   p = scenes::sph_box(3, 3, 3, 1.0 / 3.0, 1.0);
   p.beads.count = 3;  // a chain of length 6 in a box of 3
   EXPECT_EQ(key_of(p).rfind("box.lx: the chain of 3 beads", 0), 0u) << key_of(p);
+  EXPECT_NE(key_of(p).find("needs box.lx and box.lz of at least"), std::string::npos) << key_of(p);  // what fits
   // Stream quanta too fine for any value to fit 2^31 of them: refused up front, not
   // after the run has started writing (cs = 2: velocities need quanta of 9.3e-10 or more).
   p = scenes::sph_box(3, 3, 3, 1.0 / 3.0, 1.0);
