@@ -600,11 +600,11 @@ int cmd_run(const RunOptions& o) {
       fmt::print("  did not break; no steady phase lag within the last rotation\n");
     fmt::print("  outputs: {0}/series.csv{1}, {0}/summary.json\n", dir, fluid_only ? "" : ", " + dir + "/bonds.csv");
     if (stream_out) {
-      fmt::print("  stream: {}/run.mcs ({} frames{}, {:.3g} MB, compression ratio {:.2f}; the engine waited {:.2f} s for it)\n",
+      fmt::print("  stream: {}/run.mcs ({} frames{}, {:.3g} MB, compression ratio {:.2f}{}; the engine waited {:.2f} s for it)\n",
                  dir, sstats.frames, sstats.dropped ? fmt::format(", {} dropped", sstats.dropped) : "",
                  static_cast<double>(sstats.file_bytes) / 1e6,
                  sstats.compressed_bytes ? static_cast<double>(sstats.payload_bytes) / static_cast<double>(sstats.compressed_bytes) : 1.0,
-                 sstats.wait_seconds);
+                 in_place ? " of the frames after the resume" : "", sstats.wait_seconds);
     }
     if (pipeline) {
       const double n = std::max<double>(1.0, static_cast<double>(fstats.frames));
