@@ -17,6 +17,7 @@
 #include "app/frame_pipeline.hpp"
 #include "app/run_output.hpp"
 #include "app/scenario_loader.hpp"
+#include "app/stream_view.hpp"
 #include "app/view_overrides.hpp"
 #include "app/vtk_export.hpp"
 #include "engine/chain_diagnostics.hpp"
@@ -205,14 +206,9 @@ int cmd_play(const PlayOptions& o) {
   // What the frames look like: the stream's [render] section, then --set, then the options.
   Scenario sc;
   try {
-    std::vector<std::string> overrides = o.overrides;
-    for (const auto& s : o.overrides)
-      if (s.rfind("render.", 0) != 0)
-        throw std::runtime_error("--set " + s + ": play changes only render.* keys (the run is recorded)");
-    for (auto& v : view_overrides(o)) overrides.push_back(std::move(v));
-    sc = parse_scenario(h.scenario, o.stream + " (scenario of the stream)", overrides);
+    sc = stream_render_scenario(h, o.stream, o, o.overrides);
   } catch (const ScenarioError& e) {
-    for (const auto& m : e.messages()) fmt::print(stderr, "error: {}\n", name_view_option(m, o, o.overrides));
+    for (const auto& m : e.messages()) fmt::print(stderr, "error: {}\n", m);
     return kExitBadInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
@@ -277,16 +273,8 @@ int cmd_play(const PlayOptions& o) {
       return kExitFailure;
     }
   }
-  FrameInfo base;
-  base.omega_c = h.setup_value("omega_c_eq27", std::numeric_limits<double>::quiet_NaN());
-  base.breakup_gap = h.setup_value("breakup_gap", std::numeric_limits<double>::quiet_NaN());
-  if (h.model == "sph") {
-    base.particle_spacing = h.setup_value("dx", 0);
-    base.box = Vec3(h.setup_value("box.lx", 0), h.setup_value("box.ly", 0), h.setup_value("box.lz", 0));
-  }
-  auto geometry_of = [&](const Snapshot& s) {
-    return analyze_chain(s.beads.x, s.beads.radius, s.field_phase, base.breakup_gap);
-  };
+  const FrameInfo base = stream_frame_info(h);
+  auto geometry_of = [&](const Snapshot& s) { return frame_geometry(s, base); };
 
   std::vector<std::pair<double, std::string>> pvd;
   std::int64_t played = 0, first_played = -1, last_played = -1;

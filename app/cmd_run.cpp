@@ -176,7 +176,8 @@ std::int64_t encode_movie(const std::string& ffmpeg, const std::string& dir, dou
                                std::to_string(frames) + " frames); no movie");
   const std::string tmp = dir + "/movie.tmp.mp4", out = dir + "/movie.mp4";
   std::vector<std::string> args = {ffmpeg, "-y", "-loglevel", "error", "-framerate", fmt::format("{}", fps),
-                                   "-i", dir + "/frames/frame_%06d.png", "-c:v", "libx264", "-preset", "veryfast",
+                                   "-i", dir + "/frames/frame_%06d.png", "-frames:v", std::to_string(frames),
+                                   "-c:v", "libx264", "-preset", "veryfast",
                                    "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", tmp};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -244,6 +245,18 @@ int cmd_run(const RunOptions& o) {
       std::error_code ec;
       in_place = fs::equivalent(dir, stream_dir.empty() ? "." : stream_dir, ec) &&
                  fs::path(saved->path).filename() == "run.mcs";
+    }
+    // In place the PNG frames go on numbered by sample: they must keep the cadence and the
+    // size the run made them with (--out elsewhere starts a new set).
+    if (in_place && sc.render.frames) {
+      const RenderSettings was = parse_scenario(saved->scenario, saved->path + " (its scenario)").render;
+      if (was.frames && (was.frame_every != sc.render.frame_every || was.width != sc.render.width ||
+                         was.height != sc.render.height))
+        throw std::runtime_error(fmt::format(
+            "--resume {}: its PNG frames go on in place, so they keep the run's render.frame_every = {} and size "
+            "{} x {} (asked: {}, {} x {}); give --out DIR to render the rest otherwise",
+            saved->path, was.frame_every, was.width, was.height, sc.render.frame_every, sc.render.width,
+            sc.render.height));
     }
     if (saved && sim->state().step > sim->setup().steps) {
       // A run made longer by an earlier resume keeps its first length in the stream's
@@ -339,22 +352,34 @@ int cmd_run(const RunOptions& o) {
         KeptFrames kf;
         kf.stream = saved->path;
         kf.frame_every = rset.frame_every;
-        kf.stream_every = sc.params.output.stream_every;
+        kf.sample_every = s.sample_every;
+        kf.steps = s.steps;
         kf.kept_stream_frames = static_cast<std::int64_t>(saved->frames.size());
         kf.base = base_info;
+        // A fig2 view of an SPH run needs the fluid, which output.stream_fluid = "none" left
+        // out; --drop-frames numbers frames by what was rendered, not by sample.
+        kf.renderable = !o.drop_frames && !(sc.params.fluid.model == "sph" && rset.view == "fig2" &&
+                                            saved->header.fluid == stream::FluidStorage::None);
         if (sc.params.beads.count > 0 && !history_csv.empty()) kf.history = read_theta_history(history_csv, samples_done);
         try {
           const RerenderResult rr = rerender_frames(*pipeline, kf, missing);
           history_plotted = rr.history_fed;
-          kept_frames -= static_cast<std::int64_t>(rr.rendered + rr.lost.size());
           if (!o.quiet)
-            fmt::print(stderr, "  frames: {} of the {} before the checkpoint were missing or cut short; rendered "
-                       "again from the stream (steps/s not known for them)\n", rr.rendered, kept_frames + rr.rendered +
-                       static_cast<std::int64_t>(rr.lost.size()));
+            fmt::print(stderr, "  frames: {} of the {} before the checkpoint were missing or cut short; {} rendered "
+                       "again from the stream (steps/s not known for them)\n", missing.size(), kept_frames, rr.rendered);
+          kept_frames -= static_cast<std::int64_t>(missing.size());
           if (!rr.lost.empty())
-            fmt::print(stderr, "warning: frames: {} missing frames (the first {}) have no stream frame to render "
-                       "them from (output.stream_every = {}); the movie stops before them\n", rr.lost.size(),
-                       frame_file_name(rr.lost.front()), sc.params.output.stream_every);
+            fmt::print(stderr, "warning: frames: {} missing frames (the first {}) cannot be rendered from the stream "
+                       "({}); the frame numbers have a gap, so no movie is made\n", rr.lost.size(),
+                       frame_file_name(rr.lost.front()),
+                       !kf.renderable && o.drop_frames ? "--drop-frames numbers frames as they were rendered"
+                       : !kf.renderable ? "it stores no fluid, output.stream_fluid = \"none\""
+                                        : "it holds no frame of their sample: output.stream_every");
+          else if (saved->header.fluid != stream::FluidStorage::None && sc.params.fluid.model == "sph" &&
+                   (saved->header.lossy() || (saved->header.fluid == stream::FluidStorage::Slice &&
+                                              rset.slab > saved->header.slice_thickness + 1e-12)))
+            fmt::print(stderr, "warning: frames: the stream stores the fluid {}; the frames rendered again show "
+                       "that, not the run's own particles\n", saved->header.lossy() ? "rounded (lossy)" : "in a slice only");
         } catch (const std::exception& e) {
           fmt::print(stderr, "error: frames: rendering the missing frames again: {}\n", e.what());
           return kExitFailure;
@@ -610,7 +635,8 @@ int cmd_run(const RunOptions& o) {
       const double n = std::max<double>(1.0, static_cast<double>(fstats.frames));
       const std::int64_t frames_in_folder = kept_frames + fstats.frames;
       // Resumed in place into a shorter run: frames of the interrupted run past its new end go.
-      if (in_place && !interrupted) remove_numbered_frames(dir + "/frames", ".png", frames_in_folder);
+      if (in_place && r.completed && render_error.empty() && !render_failed)
+        remove_numbered_frames(dir + "/frames", ".png", frame_index);
       fmt::print("  frames: {} in {}/frames{}{} ({:.1f} ms render, {:.1f} ms PNG per frame; the engine waited {:.2f} s for them)\n",
                  frames_in_folder, dir, kept_frames ? fmt::format(", {} kept from before the resume", kept_frames) : "",
                  fstats.dropped ? fmt::format(", {} dropped", fstats.dropped) : "", 1e3 * fstats.render_seconds / n, 1e3 * fstats.write_seconds / n,

@@ -55,6 +55,15 @@ struct PlayOptions : ViewOptions {
 };
 int cmd_play(const PlayOptions& options);
 
+struct ServeOptions : ViewOptions {
+  std::string stream;
+  std::vector<std::string> overrides;  // render.* keys
+  std::string host = "127.0.0.1";      // this machine only, unless asked
+  int port = 8080;                     // 0: any free port (printed)
+  double timeout = 60;                 // wait this long for the stream to appear [s]
+};
+int cmd_serve(const ServeOptions& options);
+
 struct TheoryOptions {
   std::string scenario;  // empty: defaults
   std::vector<std::string> overrides;

@@ -121,6 +121,15 @@ int main(int argc, char** argv) {
                          ->check(kNotEmpty);
   sweep_cmd->add_option("--plot-size", sweep.plot_size, "--plot: image size WxH")->capture_default_str()->needs(sweep_plot);
 
+  ServeOptions serve;
+  auto* serve_cmd = app.add_subcommand("serve", "a live view: the newest frame of a state stream, over HTTP for a web browser");
+  serve_cmd->add_option("stream", serve.stream, "the stream file, e.g. out/quick/run.mcs (it may still be written)")->required();
+  serve_cmd->add_option("--host", serve.host, "address to listen on (0.0.0.0: every network)")->capture_default_str()->check(kNotEmpty);
+  serve_cmd->add_option("--port", serve.port, "TCP port (0: any free one)")->capture_default_str()->check(CLI::Range(0, 65535));
+  serve_cmd->add_option("--timeout", serve.timeout, "wait this many seconds for the stream to appear")->capture_default_str()->check(kPositive);
+  serve_cmd->add_option("--set", serve.overrides, "override a render.* key: --set render.key=value")->take_all()->allow_extra_args(false);
+  add_view_options(serve_cmd, serve);
+
   StepOptions step;
   auto* step_cmd = app.add_subcommand("step", "interactive, scriptable session: commands on stdin, one JSON reply line each");
   step_cmd->add_option("source", step.source, "scenario file or name, a checkpoint file (save PATH) or a state stream (its last checkpoint)")->required();
@@ -168,6 +177,7 @@ int main(int argc, char** argv) {
     else if (*theory_cmd) code = cmd_theory(theory);
     else if (*sweep_cmd) code = cmd_sweep(sweep);
     else if (*play_cmd) code = cmd_play(play);
+    else if (*serve_cmd) code = cmd_serve(serve);
     else if (*keys_cmd) code = cmd_keys();
     else if (*step_cmd) code = cmd_step(step);
   } catch (const std::exception& e) {

@@ -1,9 +1,11 @@
 #include "app/resume_frames.hpp"
 
+#include <algorithm>
 #include <array>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
 #include "engine/chain_diagnostics.hpp"
@@ -46,18 +48,25 @@ RerenderResult rerender_frames(FramePipeline& pipeline, const KeptFrames& kept,
                                const std::vector<std::int64_t>& missing) {
   RerenderResult res;
   if (missing.empty()) return res;
+  if (!kept.renderable) {
+    res.lost = missing;
+    return res;
+  }
   stream::StateStreamReader reader(kept.stream);
+  // The stream's frames by the step they hold (output.stream_every, or frames dropped).
+  std::map<std::int64_t, std::size_t> by_step;
+  for (std::size_t j = 0; j < reader.frames() && static_cast<std::int64_t>(j) < kept.kept_stream_frames; ++j)
+    by_step.emplace(reader.entries()[j].step, j);
   for (const std::int64_t k : missing) {
     const std::int64_t sample = k * kept.frame_every;
-    const std::int64_t j = sample / kept.stream_every;
-    if (sample % kept.stream_every != 0 || j >= kept.kept_stream_frames ||
-        static_cast<std::size_t>(j) >= reader.frames()) {
+    const auto it = by_step.find(std::min(sample * kept.sample_every, kept.steps));
+    if (it == by_step.end()) {
       res.lost.push_back(k);
       continue;
     }
     FrameJob job;
     job.index = k;
-    job.snapshot = reader.read(static_cast<std::size_t>(j)).snapshot;
+    job.snapshot = reader.read(it->second).snapshot;
     job.info = kept.base;
     const ChainGeometry g = analyze_chain(job.snapshot.beads.x, job.snapshot.beads.radius,
                                           job.snapshot.field_phase, kept.base.breakup_gap);

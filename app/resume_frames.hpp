@@ -19,8 +19,10 @@ std::vector<std::int64_t> missing_frames(const std::string& frames_dir, std::int
 
 struct KeptFrames {
   std::string stream;       // the run's run.mcs, not yet cut
-  std::int64_t frame_every = 1, stream_every = 1;
+  std::int64_t frame_every = 1;         // samples per PNG frame
+  std::int64_t sample_every = 1, steps = 0;  // base steps per sample, and of the run
   std::int64_t kept_stream_frames = 0;  // the stream's frames up to the checkpoint
+  bool renderable = true;   // false: the stream lacks what the view needs (no fluid stored)
   FrameInfo base;           // omega_c, breakup gap, lattice, box
   // (t, theta) of every sample up to the checkpoint (from series.csv; empty when unknown)
   std::vector<std::pair<double, double>> history;
@@ -33,7 +35,9 @@ struct RerenderResult {
 };
 
 // Submits the frames `missing` (ascending) to `pipeline`, each from the stream frame of its
-// sample, with the theta(t) history up to that sample; steps/s are not known (shown as --).
+// sample (found by its step), with the theta(t) history up to that sample; steps/s are not
+// known (shown as --). Frame k shows sample k * frame_every, as a run without
+// --drop-frames numbers them.
 // Throws std::runtime_error when the pipeline stops or a stream frame does not read.
 RerenderResult rerender_frames(FramePipeline& pipeline, const KeptFrames& kept,
                                const std::vector<std::int64_t>& missing);

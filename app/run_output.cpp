@@ -185,7 +185,10 @@ void remove_numbered_frames(const std::string& dir, const std::string& extension
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind("frame_", 0) != 0 || e.path().extension() != extension) continue;
+    // (frame_NNNNNN.png.part: a frame that was being written when its run was killed)
+    const bool part = name.size() > extension.size() + 5 && name.compare(name.size() - 5, 5, ".part") == 0 &&
+                      fs::path(name.substr(0, name.size() - 5)).extension() == extension;
+    if (name.rfind("frame_", 0) != 0 || (e.path().extension() != extension && !part)) continue;
     if (from > 0 && std::strtoll(name.c_str() + 6, nullptr, 10) < from) continue;
     fs::remove(e.path(), ec);
   }

@@ -27,24 +27,29 @@ struct FileCloser {
 
 }  // namespace
 
-void write_png(const std::string& path, const Image& image, int level) {
+std::vector<std::uint8_t> encode_png(const Image& image, int level) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgba.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 4)
-    throw std::runtime_error(path + ": not a valid image to write");
-  std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "wb"));
-  if (!file) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
+    throw std::runtime_error("not a valid image to encode");
+  std::vector<std::uint8_t> bytes;
   std::string error;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, png_fail, nullptr);
-  if (!png) throw std::runtime_error(path + ": libpng: out of memory");
+  if (!png) throw std::runtime_error("libpng: out of memory");
   png_infop info = png_create_info_struct(png);
   std::vector<png_bytep> rows(static_cast<std::size_t>(image.height));
   for (int y = 0; y < image.height; ++y)
     rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(image.pixel(0, y));
   if (!info || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw std::runtime_error(path + ": cannot write the PNG: " + (error.empty() ? "libpng error" : error));
+    throw std::runtime_error("cannot encode the PNG: " + (error.empty() ? std::string("libpng error") : error));
   }
-  png_init_io(png, file.get());
+  png_set_write_fn(
+      png, &bytes,
+      [](png_structp p, png_bytep data, png_size_t n) {
+        auto* out = static_cast<std::vector<std::uint8_t>*>(png_get_io_ptr(p));
+        out->insert(out->end(), data, data + n);
+      },
+      nullptr);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
                PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
@@ -54,7 +59,20 @@ void write_png(const std::string& path, const Image& image, int level) {
   png_write_image(png, rows.data());
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fflush(file.get()) != 0 || std::ferror(file.get()))
+  return bytes;
+}
+
+void write_png(const std::string& path, const Image& image, int level) {
+  std::vector<std::uint8_t> bytes;
+  try {
+    bytes = encode_png(image, level);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "wb"));
+  if (!file) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file.get()) != bytes.size() || std::fflush(file.get()) != 0 ||
+      std::ferror(file.get()))
     throw std::runtime_error(path + ": cannot write the PNG: " + std::strerror(errno));
   std::FILE* f = file.release();
   if (std::fclose(f) != 0) throw std::runtime_error(path + ": cannot write the PNG: " + std::strerror(errno));

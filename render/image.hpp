@@ -22,6 +22,8 @@ struct Image {
   }
 };
 
+// An 8-bit RGBA PNG in memory (what write_png writes). Throws std::runtime_error.
+std::vector<std::uint8_t> encode_png(const Image& image, int compression_level = 1);
 // Writes an 8-bit RGBA PNG. Throws std::runtime_error naming the path.
 void write_png(const std::string& path, const Image& image, int compression_level = 1);
 // Reads any PNG as 8-bit RGBA. Throws std::runtime_error naming the path.

@@ -16,6 +16,7 @@ packages=(
   libbenchmark-dev         # benchmarks
   libosmesa6-dev libpng-dev libzstd-dev libimgui-dev  # renderer, frames, state stream
   fonts-dejavu-core        # the text of theory/sweep --plot charts
+  libcpp-httplib-dev       # magchain serve: the live view over HTTP
   zlib1g-dev zstd          # state stream: CRC-32 of its index; the zstd tool reads streams
   ffmpeg                   # run --movie / render.movie: MP4 from the frames (optional at run time)
 )

@@ -22,8 +22,11 @@ add_executable(magchain_stream_tests ${MAGCHAIN_STREAM_TESTS})
 magchain_precompile(magchain_stream_tests <gtest/gtest.h> <nlohmann/json.hpp>)
 target_compile_definitions(magchain_stream_tests PRIVATE
   MAGCHAIN_BIN="$<TARGET_FILE:magchain>" MAGCHAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# cpp-httplib: the client of the `magchain serve` tests.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB_TESTS REQUIRED IMPORTED_TARGET cpp-httplib)
 target_link_libraries(magchain_stream_tests PRIVATE magchain_app zstd::libzstd_shared GTest::gtest GTest::gtest_main
-  magchain_warnings)
+  PkgConfig::HTTPLIB_TESTS magchain_warnings)
 add_dependencies(magchain_stream_tests magchain)
 gtest_discover_tests(magchain_stream_tests DISCOVERY_TIMEOUT 60)
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 #include "render/chart.hpp"
@@ -68,6 +69,9 @@ double row_of(const Image& img, int x, const std::array<std::uint8_t, 3>& c) {
 }  // namespace
 
 TEST(Chart, MatchesItsReferenceAndGivesTheSameBitsTwice) {
+  // The reference was drawn with DejaVu Sans 2.37 (Debian 12's fonts-dejavu-core).
+  ASSERT_TRUE(std::filesystem::exists("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"))
+      << "fonts-dejavu-core is not installed (scripts/setup.sh installs it); the chart falls back to ImGui's font";
   const Image img = render_chart(sample_chart(), 480, 320);
   EXPECT_EQ(img.width, 480);
   EXPECT_EQ(img.height, 320);

@@ -238,6 +238,52 @@ TEST_F(Resume, AResumedRunsFramesPlotTheWholeThetaHistory) {
   EXPECT_EQ(json::parse(slurp(dir_ / "cut" / "summary.json"))["render"]["frames"], rows);
 }
 
+// With output.stream_every = 2 the stream holds every other sample: a missing frame of an
+// odd sample cannot be made again. The resume says so and goes on; the frames after the
+// checkpoint are all there (an earlier version deleted the last of them, counting the lost
+// frame twice). A resume in place that would change the frames' cadence is refused.
+TEST_F(Resume, FramesTheStreamCannotRenderAgainAreNamedAndTheRestKept) {
+  const std::string view =
+      " --frames --frame-every 1 --size 160x120 --set render.overlay.speed=false --set render.movie=false";
+  ASSERT_EQ(magchain("run quick -q --out ref --set time.rotations=0.25 --set output.checkpoint_every=5 "
+                     "--set output.stream_every=2" + view), 0)
+      << err();
+  magchain::stream::StateStreamReader ref((dir_ / "ref" / "run.mcs").string());
+  const std::size_t pngs = static_cast<std::size_t>(
+      std::distance(fs::directory_iterator(dir_ / "ref" / "frames"), fs::directory_iterator{}));
+  ASSERT_GE(ref.frames(), 14u);
+  ASSERT_GE(pngs, 2 * ref.frames() - 2);
+  auto name = [](std::size_t k) {
+    char n[32];
+    std::snprintf(n, sizeof n, "frame_%06zu.png", k);
+    return std::string(n);
+  };
+  fs::create_directories(dir_ / "cut" / "frames");
+  for (const char* f : {"series.csv", "bonds.csv", "scenario.toml"}) fs::copy_file(dir_ / "ref" / f, dir_ / "cut" / f);
+  for (std::size_t k = 0; k <= 20; ++k)  // stream frame 10 (sample 20) is the last checkpoint kept
+    if (k != 5 && k != 6) fs::copy_file(dir_ / "ref" / "frames" / name(k), dir_ / "cut" / "frames" / name(k));
+  const auto& e = ref.entries()[12];
+  const std::string bytes = slurp(dir_ / "ref" / "run.mcs");
+  std::ofstream(dir_ / "cut" / "run.mcs", std::ios::binary) << bytes.substr(0, e.offset + e.size / 2);
+  EXPECT_EQ(magchain("run --resume cut/run.mcs -q --frame-every 2 --size 160x120"), 2);
+  EXPECT_NE(err().find("keep the run's render.frame_every = 1"), std::string::npos) << err();
+  EXPECT_TRUE(slurp(dir_ / "cut" / "run.mcs") == bytes.substr(0, e.offset + e.size / 2)) << "a refused resume cut";
+  ASSERT_EQ(magchain("run --resume cut/run.mcs" + view), 0) << err();
+  EXPECT_NE(err().find("1 missing frames (the first frame_000005.png) cannot be rendered"), std::string::npos) << err();
+  EXPECT_NE(err().find("output.stream_every"), std::string::npos) << err();
+  for (std::size_t k = 0; k < pngs; ++k) {
+    const fs::path mine = dir_ / "cut" / "frames" / name(k);
+    if (k == 5) {
+      EXPECT_FALSE(fs::exists(mine));
+      continue;
+    }
+    ASSERT_TRUE(fs::exists(mine)) << name(k);
+    EXPECT_TRUE(slurp(mine) == slurp(dir_ / "ref" / "frames" / name(k))) << name(k);
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "cut" / "frames" / name(pngs)));
+  EXPECT_EQ(json::parse(slurp(dir_ / "cut" / "summary.json"))["render"]["frames"], pngs - 1);
+}
+
 TEST_F(Resume, FromACheckpointFileOfAStepSessionIntoANewFolder) {
   // A step session saves at step 5007 (after a frequency change at 5000), then steps on
   // to the end of the run. run --resume of the saved file into a new folder carries the

@@ -1,0 +1,41 @@
+#include "app/stream_view.hpp"
+
+#include <limits>
+#include <stdexcept>
+
+#include "app/view_overrides.hpp"
+
+namespace magchain {
+
+Scenario stream_render_scenario(const stream::StreamHeader& h, const std::string& stream_path,
+                                const ViewOptions& view, const std::vector<std::string>& overrides) {
+  std::vector<std::string> all = overrides;
+  for (const auto& s : overrides)
+    if (s.rfind("render.", 0) != 0)
+      throw std::runtime_error("--set " + s + ": only render.* keys can change (the run is recorded)");
+  for (auto& v : view_overrides(view)) all.push_back(std::move(v));
+  try {
+    return parse_scenario(h.scenario, stream_path + " (scenario of the stream)", all);
+  } catch (const ScenarioError& e) {
+    std::vector<std::string> named;
+    for (const auto& m : e.messages()) named.push_back(name_view_option(m, view, overrides));
+    throw ScenarioError(std::move(named));
+  }
+}
+
+FrameInfo stream_frame_info(const stream::StreamHeader& h) {
+  FrameInfo base;
+  base.omega_c = h.setup_value("omega_c_eq27", std::numeric_limits<double>::quiet_NaN());
+  base.breakup_gap = h.setup_value("breakup_gap", std::numeric_limits<double>::quiet_NaN());
+  if (h.model == "sph") {
+    base.particle_spacing = h.setup_value("dx", 0);
+    base.box = Vec3(h.setup_value("box.lx", 0), h.setup_value("box.ly", 0), h.setup_value("box.lz", 0));
+  }
+  return base;
+}
+
+ChainGeometry frame_geometry(const Snapshot& s, const FrameInfo& info) {
+  return analyze_chain(s.beads.x, s.beads.radius, s.field_phase, info.breakup_gap);
+}
+
+}  // namespace magchain
