@@ -22,15 +22,21 @@ ChartSeries line(std::string label, std::array<std::uint8_t, 3> rgb) {
   return s;
 }
 
-}  // namespace
-
-Chart theory_chart(const std::vector<theory::CriticalFrequencies>& rows, const std::string& subtitle) {
+// w_c against N, on a log axis.
+Chart frequency_axes(std::string title) {
   Chart c;
-  c.title = "Critical frequency of a chain of N beads: " + subtitle;
+  c.title = std::move(title);
   c.x_label = "N (beads)";
   c.y_label = "w_c (dimensionless)";
   c.log_y = true;
   c.integer_x = true;
+  return c;
+}
+
+}  // namespace
+
+Chart theory_chart(const std::vector<theory::CriticalFrequencies>& rows, const std::string& subtitle) {
+  Chart c = frequency_axes("Critical frequency of a chain of N beads: " + subtitle);
   ChartSeries e27 = line("Eq. 27 (lubrication)", kRed), e21 = line("Eq. 21 (drag only)", kGreen),
               e36 = line("Eq. 36 (touching beads)", kOlive), e33 = line("Eq. 33 (Franke et al.)", kBlue),
               e34 = line("Eq. 34 (Gao et al.)", kPurple), e35 = line("Eq. 35 (Petousis et al.)", kBlack);
@@ -49,12 +55,7 @@ Chart theory_chart(const std::vector<theory::CriticalFrequencies>& rows, const s
 }
 
 Chart sweep_chart(const std::vector<CriticalSweepResult>& results, const std::string& subtitle) {
-  Chart c;
-  c.title = "Simulated critical frequency against Eq. 27: " + subtitle;
-  c.x_label = "N (beads)";
-  c.y_label = "w_c (dimensionless)";
-  c.log_y = true;
-  c.integer_x = true;
+  Chart c = frequency_axes("Simulated critical frequency against Eq. 27: " + subtitle);
   ChartSeries theory = line("Eq. 27", kRed);
   ChartSeries sim = line("simulated (bisection bracket)", kBlue);
   sim.line = false;
