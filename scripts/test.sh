@@ -67,6 +67,6 @@ if [ "$sanitize" = 1 ]; then
   # instrumented either.
   LP_NUM_THREADS=0 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
     ctest --test-dir build-tsan --output-on-failure -j "$(nproc)" \
-    -R "^(EngineSession|RenderWorker|FramePipeline|RenderRun|MovingChain|Overlay|StepCli|RunStream|Resume)\.|^Stream\.AStreamIsReadWhileItIsWritten$"
+    -R "^(EngineSession|RenderWorker|FramePipeline|RenderRun|MovingChain|Overlay|StepCli|RunStream|Resume|Serve)\.|^Stream\.AStreamIsReadWhileItIsWritten$"
 fi
 echo "test.sh: all passes done in ${SECONDS} s"
