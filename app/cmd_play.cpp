@@ -173,22 +173,11 @@ int cmd_play(const PlayOptions& o) {
 
   // Open (with --follow, wait for the header of a stream that is being created).
   std::unique_ptr<StateStreamReader> reader;
-  const auto opened_at = std::chrono::steady_clock::now();
-  for (;;) {
-    try {
-      reader = std::make_unique<StateStreamReader>(o.stream);
-      break;
-    } catch (const std::exception& e) {
-      const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_at).count();
-      if (!o.follow || waited > o.timeout || g_play_interrupted) {
-        std::string what = e.what();  // the reader's messages start with the path
-        if (what.rfind(o.stream, 0) != 0) what = o.stream + ": " + what;
-        fmt::print(stderr, "error: {}{}\n", what,
-                   o.follow && !g_play_interrupted ? fmt::format(" (waited {:g} s, --timeout)", o.timeout) : "");
-        return g_play_interrupted ? kExitInterrupted : kExitBadInput;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
+  try {
+    reader = open_stream(o.stream, o.follow, o.timeout, g_play_interrupted);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return g_play_interrupted ? kExitInterrupted : kExitBadInput;
   }
   StateStreamReader& r = *reader;
   const StreamHeader& h = r.header();

@@ -84,21 +84,11 @@ int cmd_serve(const ServeOptions& o) {
 
   // The stream, waited for as `play --follow` does (the run may not have started it yet).
   std::unique_ptr<stream::StateStreamReader> reader;
-  const auto opened_at = std::chrono::steady_clock::now();
-  for (;;) {
-    try {
-      reader = std::make_unique<stream::StateStreamReader>(o.stream);
-      break;
-    } catch (const std::exception& e) {
-      const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_at).count();
-      if (waited > o.timeout || g_serve_stop) {
-        std::string what = e.what();
-        if (what.rfind(o.stream, 0) != 0) what = o.stream + ": " + what;
-        fmt::print(stderr, "error: {} (waited {:g} s, --timeout)\n", what, o.timeout);
-        return kExitBadInput;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
+  try {
+    reader = open_stream(o.stream, true, o.timeout, g_serve_stop);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return kExitBadInput;
   }
   stream::StateStreamReader& r = *reader;
   for (const auto& w : r.warnings()) fmt::print(stderr, "warning: {}: {}\n", o.stream, w);

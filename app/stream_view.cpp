@@ -1,7 +1,11 @@
 #include "app/stream_view.hpp"
 
+#include <fmt/core.h>
+
+#include <chrono>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 
 #include "app/view_overrides.hpp"
 
@@ -32,6 +36,25 @@ FrameInfo stream_frame_info(const stream::StreamHeader& h) {
     base.box = Vec3(h.setup_value("box.lx", 0), h.setup_value("box.ly", 0), h.setup_value("box.lz", 0));
   }
   return base;
+}
+
+std::unique_ptr<stream::StateStreamReader> open_stream(const std::string& path, bool wait, double timeout,
+                                                       const std::atomic<bool>& stop) {
+  const auto opened_at = std::chrono::steady_clock::now();
+  for (;;) {
+    try {
+      return std::make_unique<stream::StateStreamReader>(path);
+    } catch (const std::exception& e) {
+      const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_at).count();
+      if (!wait || waited > timeout || stop) {
+        std::string what = e.what();  // the reader's messages start with the path
+        if (what.rfind(path, 0) != 0) what = path + ": " + what;
+        if (wait && !stop) what += fmt::format(" (waited {:g} s, --timeout)", timeout);
+        throw std::runtime_error(what);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
 }
 
 ChainGeometry frame_geometry(const Snapshot& s, const FrameInfo& info) {

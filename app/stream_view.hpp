@@ -3,12 +3,15 @@
 // frame shows besides its snapshot (from the stream's header), and a frame's chain
 // geometry (central angle, fragments) as the run's diagnostics computed it.
 #pragma once
+#include <atomic>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "app/commands.hpp"
 #include "app/scenario_loader.hpp"
 #include "engine/chain_diagnostics.hpp"
+#include "engine/io/state_stream_reader.hpp"
 #include "engine/io/stream_format.hpp"
 #include "render/renderer.hpp"
 
@@ -20,6 +23,12 @@ Scenario stream_render_scenario(const stream::StreamHeader& h, const std::string
                                 const ViewOptions& view, const std::vector<std::string>& overrides);
 
 FrameInfo stream_frame_info(const stream::StreamHeader& h);
+
+// Opens the stream at path. With `wait` (a run may not have created it yet) it tries again
+// every 50 ms for up to timeout seconds, or until `stop` is set. Throws std::runtime_error
+// whose message starts with the path and, having waited, says how long.
+std::unique_ptr<stream::StateStreamReader> open_stream(const std::string& path, bool wait, double timeout,
+                                                       const std::atomic<bool>& stop);
 
 ChainGeometry frame_geometry(const Snapshot& s, const FrameInfo& info);
 
