@@ -504,8 +504,14 @@ TEST_F(CliKeys, ListsEveryKey) {
   const Result r = run("keys");
   ASSERT_EQ(r.code, 0) << describe(r);
   std::set<std::string> keys;
+  std::set<std::size_t> type_columns;  // where the type starts, after the key's padding
   for (const auto& line : lines_of(r.out))
-    if (!line.empty() && line[0] != ' ') keys.insert(line.substr(0, line.find(' ')));
+    if (!line.empty() && line[0] != ' ' && line.find(' ') != std::string::npos &&
+        line.find("Exactly one") != 0) {
+      keys.insert(line.substr(0, line.find(' ')));
+      type_columns.insert(line.find_first_not_of(' ', line.find(' ')));
+    }
+  EXPECT_EQ(type_columns.size(), 1u) << "the columns line up, the longest key's included\n" << r.out;
   for (const char* key :
        {"name", "beads.count", "beads.positions", "fluid.model", "fluid.viscosity", "field.omega",
         "field.omega_ratio", "lubrication.min_gap", "lubrication.cutoff", "time.rotations",
