@@ -259,6 +259,15 @@ class Loader {
       if (!given_.count(k.spec.key)) pin(sc, k.spec.key, k.get(sc.render));
   }
 
+  // Keys whose value 0 stands for a default derived from other keys take that value, so
+  // that the effective text pins the number (a later build may derive it otherwise).
+  void resolve_derived(Scenario& sc) {
+    auto& cut = sc.params.lubrication.sph_cutoff;
+    if (cut > 0) return;
+    cut = effective_sph_cutoff(sc.params);
+    if (given_.count("lubrication.sph_cutoff")) set_leaf("lubrication.sph_cutoff", toml::value<double>(cut));
+  }
+
   void erase(const std::string& key) {
     const auto dot = key.rfind('.');
     toml::table* t = &root_;
@@ -330,6 +339,7 @@ class Loader {
       for (const auto& e : validate(sc.render)) errors_.push_back(where(e.key) + ": " + e.message);
     }
     if (!errors_.empty()) throw ScenarioError(errors_);
+    resolve_derived(sc);
     complete(sc);
     std::ostringstream os;
     os << root_;

@@ -1,17 +1,16 @@
 // The squeeze force of two SPH spheres approaching each other, over placements of the
 // pair on the lattice and lubrication cut-offs: the SPH force plus the correction over
 // the exact force in the same periodic box, at each probe gap (tests/support/
-// bead_hydrodynamics.hpp does the measuring; the test asserts on its first placement).
+// bead_hydrodynamics.hpp does the measuring; the tests assert on the medians).
 // The table of the README's "Hydrodynamics against exact results".
 //
-//   squeeze_force [--dx-over-a 3] [--box 10,7,7] [--cutoffs 0.125] [--x-steps 4]
+//   squeeze_force [--dx-over-a 3] [--box 10,7,7] [--cutoffs <default for dx>] [--x-steps 4]
 //                 [--stiffness-max <default>] [--curvature] [--threads 0] [--runs]
 //
-// The placements: the pair's centre is shifted along x by k dx/x-steps (k = 0 ..
-// x-steps - 1, a lattice period) and across by four fixed offsets, the test's first.
-// Shifts s and dx - s are mirror images of each other (the two spheres swap places on
-// the lattice), so they give the same forces: the 16 default runs hold 12 distinct
-// placements, and the mean is that of a uniform sampling of the period.
+// The placements are scenes::squeeze_placements' (tests/support/bead_hydrodynamics.hpp).
+// It prints, for each cut-off, the mean, median, lowest and highest ratio at each gap
+// and, last, each cut-off's worst median error: the figure lubrication.sph_cutoff's
+// default (default_sph_cutoff, engine/param_schema.hpp) was fitted by.
 #include "tests/support/bead_hydrodynamics.hpp"
 
 #include <fmt/core.h>
@@ -20,22 +19,27 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench/bench_cli.hpp"
+#include "engine/param_schema.hpp"
 
 using namespace magchain;
 
 int main(int argc, char** argv) {
   CLI::App app{"Squeeze force of two approaching SPH spheres against the exact one in the box"};
   int n = 3, x_steps = 4, threads = 0;
-  std::vector<double> box{10, 7, 7}, cutoffs{0.125};
+  std::vector<double> box{10, 7, 7}, cutoffs;
   bool runs = false, curvature = false;
   double stiffness_max = Params().fluid.no_slip_stiffness_max;
   app.add_option("--dx-over-a", n, "a/dx")->check(CLI::Range(2, 8));
   bench::add_list(app, "--box", box, "box sides in radii", bench::kNonNegative)->expected(3);
-  bench::add_list(app, "--cutoffs", cutoffs, "lubrication.sph_cutoff values", bench::kNonNegative);
+  bench::add_list(app, "--cutoffs", cutoffs,
+                 "lubrication.sph_cutoff values (default: the default one for this dx; 0 = no correction)",
+                 bench::kNonNegative);
   app.add_option("--x-steps", x_steps, "shifts along x per lattice spacing")->check(CLI::Range(1, 16));
   app.add_option("--threads", threads, "OpenMP threads; 0 = all cores")->check(CLI::Range(0, 1024));
   app.add_option("--stiffness-max", stiffness_max,
@@ -45,54 +49,51 @@ int main(int argc, char** argv) {
   app.add_flag("--runs", runs, "print every run's ratios, not only the summary");
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   const double dx = 1.0 / n;
-  const std::vector<double> gaps{1.0, 0.7, 0.5, 0.4, 0.3, 0.25, 0.2, 0.15, 0.1, 0.05, 0.02, 0.01};
-  const Vec3 across[] = {{0, 0.013, 0.021}, {0, 0.1, 0.05}, {0, 0.167, 0.167}, {0, 0.07, 0.12}};
+  const auto& gaps = scenes::squeeze_gaps();
   const Vec3 L(box[0], box[1], box[2]);
+  if (cutoffs.empty()) cutoffs.push_back(default_sph_cutoff(dx, 1.0));
   fmt::print("dx = a/{}, box {} x {} x {}, no-slip limiter {}, curvature term {}; (SPH + "
              "correction) / exact force in the box\n", n, box[0], box[1], box[2], stiffness_max,
              curvature ? "on" : "off");
+  // The beads' motion is prescribed, so the correction does not act back on the SPH
+  // force: the runs are made once and every cut-off is evaluated on them.
+  const auto t0 = std::chrono::steady_clock::now();
+  const scenes::SqueezePlacements got =
+      scenes::squeeze_placements(dx, L, x_steps, threads, [stiffness_max, curvature](Params& p) {
+        p.fluid.no_slip_stiffness_max = stiffness_max;
+        p.fluid.no_slip_curvature = curvature;
+      });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const auto& f : got.failures) fmt::print("{}\n", f);
+  fmt::print("{} runs, {} unstable, {:.0f} s\n", got.runs.size(), got.failures.size(), wall);
+  if (got.runs.empty()) return 1;
+  std::vector<std::pair<double, double>> worst;  // cut-off, worst |median - 1|
   for (double cut : cutoffs) {
-    std::vector<std::vector<double>> ratio(gaps.size());
-    int failed = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (const Vec3& c : across)
-      for (int k = 0; k < x_steps; ++k) {
-        const Vec3 offset = c + Vec3(k * dx / x_steps, 0, 0);
-        std::vector<scenes::SqueezeProbe> got;
-        try {
-          got = scenes::squeeze_probes(dx, L, offset, gaps, threads,
-                                       [cut, stiffness_max, curvature](Params& p) {
-                                         p.lubrication.sph_cutoff = cut;
-                                         p.fluid.no_slip_stiffness_max = stiffness_max;
-                                         p.fluid.no_slip_curvature = curvature;
-                                       });
-        } catch (const std::exception& e) {  // an unstable run: reported, left out
-          fmt::print("cut-off {} offset ({:.3f}, {:.3f}, {:.3f}): {}\n", cut, offset.x(),
-                     offset.y(), offset.z(), e.what());
-          ++failed;
-          continue;
-        }
-        if (runs) {
-          fmt::print("cut-off {} offset ({:.3f}, {:.3f}, {:.3f}):", cut, offset.x(), offset.y(),
-                     offset.z());
-          for (const auto& q : got) fmt::print(" {:.3f}", q.ratio());
-          fmt::print("\n");
-        }
-        for (std::size_t g = 0; g < got.size(); ++g) ratio[g].push_back(got[g].ratio());
-        std::fflush(stdout);
+    if (runs)
+      for (std::size_t r = 0; r < got.runs.size(); ++r) {
+        fmt::print("cut-off {} offset ({:.3f}, {:.3f}, {:.3f}):", cut, got.offsets[r].x(),
+                   got.offsets[r].y(), got.offsets[r].z());
+        for (const auto& q : got.runs[r]) fmt::print(" {:.3f}", q.ratio_with_cutoff(cut));
+        fmt::print("\n");
       }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    fmt::print("cut-off {} a: {} runs, {} unstable, {:.0f} s\n", cut, ratio[0].size(), failed, wall);
+    const std::vector<double> median = got.median_ratios(cut);
+    fmt::print("cut-off {} a = {:.3f} dx\n", cut, cut / dx);
     fmt::print("{:>6} {:>7} {:>7} {:>7} {:>7}\n", "gap/a", "mean", "median", "min", "max");
+    double w = 0;
     for (std::size_t g = 0; g < gaps.size(); ++g) {
-      auto v = ratio[g];
-      if (v.empty()) continue;
+      std::vector<double> v;
+      for (const auto& run : got.runs) v.push_back(run[g].ratio_with_cutoff(cut));
       std::sort(v.begin(), v.end());
       double sum = 0;
       for (double r : v) sum += r;
-      fmt::print("{:>6.2f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f}\n", gaps[g], sum / static_cast<double>(v.size()),
-                 v[v.size() / 2], v.front(), v.back());
+      w = std::max(w, std::abs(median[g] - 1));
+      fmt::print("{:>6.2f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f}\n", gaps[g],
+                 sum / static_cast<double>(v.size()), median[g], v.front(), v.back());
     }
+    worst.emplace_back(cut, w);
   }
+  fmt::print("worst |median - 1| over the gaps 1-0.01 a:");
+  for (const auto& [cut, w] : worst) fmt::print("  {} a: {:.3f}", cut, w);
+  fmt::print("\n");
   return 0;
 }

@@ -25,16 +25,17 @@ double lubrication_g(double s, double eta, double a_a, double a_b) {
 
 LubricationLaw::Resistance LubricationLaw::resistance(double s, double a_a, double a_b) const {
   Resistance r;
-  if (s >= cutoff) return r;
-  const double h = std::max(s, min_gap);
-  r.normal = -lubrication_f(h, eta, a_a, a_b);
-  r.tangential = -lubrication_g(h, eta, a_a, a_b);
-  if (shifted) {
-    r.normal += lubrication_f(cutoff, eta, a_a, a_b);
-    r.tangential += lubrication_g(cutoff, eta, a_a, a_b);
+  const double h = std::max(s, min_gap), tangential_cut = tangential_reach();
+  if (s < cutoff) {
+    r.normal = -lubrication_f(h, eta, a_a, a_b);
+    if (shifted) r.normal += lubrication_f(cutoff, eta, a_a, a_b);
+    r.normal = std::max(r.normal, 0.0);
   }
-  r.normal = std::max(r.normal, 0.0);
-  r.tangential = std::max(r.tangential, 0.0);
+  if (s < tangential_cut) {
+    r.tangential = -lubrication_g(h, eta, a_a, a_b);
+    if (shifted) r.tangential += lubrication_g(tangential_cut, eta, a_a, a_b);
+    r.tangential = std::max(r.tangential, 0.0);
+  }
   return r;
 }
 
@@ -52,7 +53,7 @@ void add_lubrication_forces(const Vec3s& x, const Vec3s& v, double a, const Lubr
       const Vec3 r = x[i] - x[j];
       const double R = r.norm();
       const double s = R - 2 * a;
-      if (s >= law.cutoff) continue;
+      if (s >= law.reach()) continue;
       const Vec3 fij = lubrication_pair_force(law.resistance(s, a, a), r / R, v[i] - v[j]);
       f[i] += fij;
       f[j] -= fij;

@@ -9,21 +9,28 @@
 // (SPEC 1.1). The resistances A = -f, B = -g are clamped at zero, so a cut-off beyond
 // s = a_a (where the logarithms turn negative) never yields a negative resistance.
 #pragma once
+#include <algorithm>
+
 #include "engine/vec.hpp"
 
 namespace magchain {
 
 struct LubricationLaw {
   double eta = 0.2;
-  double cutoff = 1.0;
+  double cutoff = 1.0;  // the normal part acts below this gap
   double min_gap = 1e-3;
   bool shifted = false;
+  // The tangential part acts below this gap; 0 means the normal part's `cutoff`.
+  double tangential_cutoff = 0;
+  double tangential_reach() const { return tangential_cutoff > 0 ? tangential_cutoff : cutoff; }
+  double reach() const { return std::max(cutoff, tangential_reach()); }  // either part acts below
 
   struct Resistance {
     double normal = 0;      // A = -f(s) >= 0
     double tangential = 0;  // B = -g(s) >= 0
   };
-  // Resistances of the pair (radii a_a, a_b) at surface gap s; zero at or beyond the cut-off.
+  // Resistances of the pair (radii a_a, a_b) at surface gap s; each zero at or beyond its
+  // cut-off (and shifted to vanish there if `shifted`).
   Resistance resistance(double s, double a_a, double a_b) const;
 };
 

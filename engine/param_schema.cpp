@@ -218,8 +218,13 @@ std::vector<ParamSpec> make_schema() {
   t.push_back(real("lubrication.min_gap", "a", "gap at which f and g are clamped", 0, true, 1,
                    [](Params& p) -> double& { return p.lubrication.min_gap; }));
   t.push_back(real("lubrication.sph_cutoff", "a",
-                   "sph: the lubrication correction acts below this gap (always shifted)", 0,
-                   true, 10, [](Params& p) -> double& { return p.lubrication.sph_cutoff; }));
+                   "sph: the correction's normal part acts below this gap (always shifted); "
+                   "0 = 1.8 dx^2/a, capped at a",
+                   0, false, 10, [](Params& p) -> double& { return p.lubrication.sph_cutoff; }));
+  t.push_back(real("lubrication.sph_cutoff_tangential", "a",
+                   "sph: the correction's tangential part acts below this gap (always shifted)",
+                   0, true, 10,
+                   [](Params& p) -> double& { return p.lubrication.sph_cutoff_tangential; }));
   t.push_back(boolean("lubrication.shifted", "stokes: shift f, g to vanish at the cut-off",
                       [](Params& p) -> bool& { return p.lubrication.shifted; }));
   t.push_back(text("lubrication.solver",
@@ -545,6 +550,18 @@ void validate_sph(const Params& p, Err&& err) {
 
 }  // namespace
 
+double default_sph_cutoff(double dx, double radius) {
+  // Rounded to 1e-4 a (the fit is not finer than that), so that dx = 1/3 gives 0.2, not
+  // 0.19999999999999998, in the scenario the run pins.
+  const double fitted = std::round(1.8 * dx * dx / radius / radius * 1e4) / 1e4 * radius;
+  return std::min(fitted, radius);
+}
+
+double effective_sph_cutoff(const Params& p) {
+  return p.lubrication.sph_cutoff > 0 ? p.lubrication.sph_cutoff
+                                      : default_sph_cutoff(p.fluid.dx, p.beads.radius);
+}
+
 std::vector<ParamError> validate(const Params& p) {
   std::vector<ParamError> errors;
   auto err = [&](const char* key, std::string msg) { errors.push_back({key, std::move(msg)}); };
@@ -610,8 +627,12 @@ std::vector<ParamError> validate(const Params& p) {
       p.lubrication.min_gap >= p.lubrication.cutoff)
     err("lubrication.min_gap", "must be below lubrication.cutoff");
   if (p.lubrication.enabled && p.fluid.model == "sph" &&
-      p.lubrication.min_gap >= p.lubrication.sph_cutoff)
-    err("lubrication.min_gap", "must be below lubrication.sph_cutoff");
+      p.lubrication.min_gap >= effective_sph_cutoff(p))
+    err("lubrication.min_gap", "must be below lubrication.sph_cutoff (" +
+                                   shortest(effective_sph_cutoff(p)) + " a)");
+  if (p.lubrication.enabled && p.fluid.model == "sph" &&
+      p.lubrication.min_gap >= p.lubrication.sph_cutoff_tangential)
+    err("lubrication.min_gap", "must be below lubrication.sph_cutoff_tangential");
   if (p.repulsion.enabled && p.repulsion.shifted && p.repulsion.cutoff_ranges < 2)
     err("repulsion.cutoff_ranges", "a shifted force needs a cut-off of at least 2 ranges");
   return errors;

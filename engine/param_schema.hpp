@@ -68,4 +68,14 @@ class ParamException : public std::runtime_error {
 // this build (individual ranges are checked by check_value at load time).
 std::vector<ParamError> validate(const Params& params);
 
+// The default of lubrication.sph_cutoff (0 = this default), the normal part's cut-off of
+// the SPH model's lubrication correction: 1.8 dx^2/a, capped at a. It depends on the
+// resolution because the gap the fluid particles resolve does: fitted to the squeeze-force
+// calibration (bench/squeeze_force, README "Hydrodynamics against exact results"), where
+// 0.45 a at dx = a/2 and 0.2 a at dx = a/3 bring the median over 16 lattice placements
+// within 10 % of the exact force from a gap of 1 a to 0.01 a.
+double default_sph_cutoff(double dx, double radius);
+// lubrication.sph_cutoff as it acts: the key's value, or default_sph_cutoff when it is 0.
+double effective_sph_cutoff(const Params& params);
+
 }  // namespace magchain

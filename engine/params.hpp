@@ -91,9 +91,12 @@ struct LubricationParams {
   double cutoff = 1.0;     // active below this surface gap (g of Eq. 31 vanishes at s = a)
   double min_gap = 1e-3;   // the gap is clamped here so the force stays finite
   bool shifted = false;    // subtract f, g at the cut-off so they vanish there (stokes)
-  // sph: the correction for what the fluid particles do not resolve acts below this
-  // gap, always shifted to vanish there (see the README for how it was chosen).
-  double sph_cutoff = 0.125;
+  // sph: the correction for what the fluid particles do not resolve: its normal part acts
+  // below sph_cutoff (0: by the resolution, default_sph_cutoff in param_schema.hpp), its
+  // tangential part below sph_cutoff_tangential, each shifted to vanish there (see the
+  // README for how they were chosen).
+  double sph_cutoff = 0;
+  double sph_cutoff_tangential = 0.125;
   // Inertial dynamics: how the backward-Euler dissipative step is solved.
   std::string solver = "sweep";  // "sweep" (Bian-Ellero pairwise) or "direct" (reference)
   int max_sweeps = 1024;         // sweep: most Gauss-Seidel sweeps per step

@@ -9,8 +9,9 @@
 # sanitizer passes add about 27 min more (README, "Tests and benchmarks"), beyond CI's
 # 20-minute budget; they are run before a change is handed in (the closing notes say so).
 # Left out of the default run (--long runs them): the drag on the held sphere at two more
-# lattice placements (the cell centre and a lattice site, 5-7 min each here); the generic
-# placement's test, at dx = a/3 and a/2, stays in.
+# lattice placements (the cell centre and a lattice site, 5-7 min each here; the generic
+# placement's test, at dx = a/3 and a/2, stays in), and the squeeze force's 16 placements
+# at dx = a/3 (about 11 min; the same at dx = a/2, about 2.5 min, stays in).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 long=0
@@ -22,7 +23,7 @@ for arg in "$@"; do
     *) echo "test.sh: unknown option '$arg' (known: --long, --sanitize)" >&2; exit 2 ;;
   esac
 done
-long_tests='^SphFlow\.DragIsWithinThreePercentWithTheSphereCentred'
+long_tests='^SphFlow\.(DragIsWithinThreePercentWithTheSphereCentred|ApproachingSpheresFollowTheExactSqueezeForceAtAThirdOfTheRadius)'
 exclude=()
 [ "$long" = 1 ] || exclude=(-E "$long_tests")
 bash scripts/setup.sh

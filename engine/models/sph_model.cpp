@@ -40,7 +40,8 @@ SphModel::SphModel(const Params& p, const RunSetup& setup, SimState initial)
       mass_(p.fluid.density * p.fluid.dx * p.fluid.dx * p.fluid.dx),
       threads_(thread_count(p.fluid.threads)),
       rep_{p.repulsion.F, p.repulsion.range, p.repulsion.cutoff_ranges, p.repulsion.shifted},
-      lub_{p.fluid.viscosity, p.lubrication.sph_cutoff, p.lubrication.min_gap, true} {
+      lub_{p.fluid.viscosity, effective_sph_cutoff(p), p.lubrication.min_gap, true,
+           p.lubrication.sph_cutoff_tangential} {
   const double dx = p.fluid.dx;
   no_slip_settings_.eta = p.fluid.viscosity;
   no_slip_settings_.mass = mass_;
@@ -224,7 +225,7 @@ void SphModel::lubricate_beads(double dt) {
       if (beads_[i].prescribed || beads_[j].prescribed) continue;
       const Vec3 r = bead_separation(static_cast<int>(i), static_cast<int>(j));
       const double R = r.norm();
-      if (R - 2 * a >= lub_.cutoff) continue;
+      if (R - 2 * a >= lub_.reach()) continue;
       const auto res = lub_.resistance(R - 2 * a, a, a);
       pairs.push_back({static_cast<int>(i), static_cast<int>(j), r / R, res.normal,
                        res.tangential});
@@ -429,6 +430,9 @@ std::string SphModel::describe() const {
   if (!beads_.empty())
     os << "; " << beads_.size() << " beads of " << beads_[0].members.size()
        << " particles (mass " << beads_[0].mass << "), " << rows_.size() << " no-slip rows";
+  if (beads_.size() > 1 && params_.lubrication.enabled)
+    os << "; lubrication correction below gaps of " << lub_.cutoff << " a (normal), "
+       << lub_.tangential_reach() << " a (tangential)";
   return os.str();
 }
 

@@ -5,8 +5,11 @@
 // (engine/sph/rigid_beads.hpp) with the no-slip rule of engine/sph/no_slip_forces.hpp;
 // bead centres are given relative to the box centre (the straight chain is centred in
 // the box). Between beads act the dipole forces (Eq. 4), the repulsion (Eq. 32) and the
-// lubrication correction (Eqs. 30-31) below lubrication.sph_cutoff, shifted to vanish
-// there, with the gap clamped at lubrication.min_gap; the correction is integrated by
+// lubrication correction (Eqs. 30-31), its normal part below lubrication.sph_cutoff (by
+// default 1.8 dx^2/a: the authors use 0.5 a at every resolution, which at dx = a/3 counts
+// the squeeze force the particles resolve twice; param_schema.hpp) and its tangential
+// part below lubrication.sph_cutoff_tangential (0.125 a, the authors' h_n/4), each
+// shifted to vanish there, with the gap clamped at lubrication.min_gap; integrated by
 // the Bian-Ellero pair sweep (backward Euler, engine/pair_sweep.hpp) after each step.
 //
 // The step, velocity Verlet with a predicted velocity for the viscous term
@@ -73,6 +76,7 @@ class SphModel final : public Simulation {
   std::size_t no_slip_row_count() const { return rows_.size(); }
   // The lubrication correction's resistances for the pair (a, b) at its current gap.
   LubricationLaw::Resistance lubrication_resistance(int a, int b) const;
+  const LubricationLaw& lubrication_law() const { return lub_; }
   Vec3 bead_separation(int a, int b) const;  // minimum image of X_a - X_b
 
   // Exact checkpoint (engine/models/sph_checkpoint.cpp): the particle arrays in their

@@ -343,11 +343,12 @@ TEST_F(Resume, AStateSavedWithoutSomeKeysSaysWhichDefaultsItTakes) {
   magchain::write_checkpoint_file((dir_ / "old.ckpt").string(), f);
   ASSERT_EQ(magchain("run --resume old.ckpt --out r -q --no-frames"), 0) << err();
   const std::string e = err();
-  EXPECT_NE(e.find("old.ckpt: saved by an earlier magchain, its scenario does not name 6 key(s)"),
+  EXPECT_NE(e.find("old.ckpt: saved by an earlier magchain, its scenario does not name 7 key(s)"),
             std::string::npos) << e;
   for (const char* kv : {"fluid.no_slip_beta_max = 10", "fluid.no_slip_min_distance = 0.25",
                          "fluid.no_slip_stiffness_max = 1.75", "fluid.no_slip_curvature = false",
-                         "fluid.no_slip_reference = \"rigid\"", "lubrication.sph_cutoff = 0.125"})
+                         "fluid.no_slip_reference = \"rigid\"", "lubrication.sph_cutoff = 0.2",
+                         "lubrication.sph_cutoff_tangential = 0.125"})
     EXPECT_NE(e.find(kv), std::string::npos) << kv << "\n" << e;
 }
 

@@ -9,8 +9,12 @@
 // a few radii, so the load drifts by a few per cent over tens to hundreds of time units
 // (README, "Hydrodynamics against exact results").
 #pragma once
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <exception>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "engine/hydrodynamic_reference.hpp"
@@ -116,7 +120,16 @@ inline double torque_over_exact(double dx, double L, LoadWindow w,
 // 0.009 a. Throws what the engine throws if the run goes unstable.
 struct SqueezeProbe {
   double gap = 0, sph = 0, correction = 0, exact_free = 0, exact_box = 0;
+  double speed = 0;    // the relative speed of approach
+  LubricationLaw law;  // the run's correction (cut-off lubrication.sph_cutoff, shifted)
   double ratio() const { return (sph + correction) / exact_box; }
+  // The ratio had the correction been cut off at `cutoff` instead: the beads' motion is
+  // prescribed, so the correction does not act back on the SPH force.
+  double ratio_with_cutoff(double cutoff) const {
+    LubricationLaw other = law;
+    other.cutoff = cutoff;
+    return (sph + other.resistance(gap, 1, 1).normal * speed) / exact_box;
+  }
 };
 
 inline std::vector<SqueezeProbe> squeeze_probes(double dx, const Vec3& box, const Vec3& offset,
@@ -142,11 +155,69 @@ inline std::vector<SqueezeProbe> squeeze_probes(double dx, const Vec3& box, cons
     q.gap = s;
     q.sph = 0.5 * (m.beads()[1].hydro_force.x() - m.beads()[0].hydro_force.x());
     q.correction = m.lubrication_resistance(0, 1).normal * 2 * U;
+    q.speed = 2 * U;
+    q.law = m.lubrication_law();
     q.exact_free = reference::approach_force(s, 1, eta, 2 * U);
     q.exact_box = q.exact_free * reference::approach_lambda_periodic(s, 1, box, Vec3(1, 0, 0)) /
                   reference::approach_lambda(s, 1);
     out.push_back(q);
   }
+  return out;
+}
+
+// The squeeze runs over placements of the pair on the lattice: its centre shifted along x
+// by k dx/x_steps (k = 0 .. x_steps - 1, a lattice period) and across by four fixed
+// offsets, the first of which is the single-placement test's. Shifts s and dx - s are
+// mirror images (the spheres swap places on the lattice) and give the same forces, so
+// the 16 runs of x_steps = 4 hold 12 distinct placements sampling the period uniformly.
+// A run that goes unstable or ends early is left out and named in `failures`.
+struct SqueezePlacements {
+  std::vector<Vec3> offsets;
+  std::vector<std::vector<SqueezeProbe>> runs;  // runs[r][g]: placement r at gaps[g]
+  std::vector<std::string> failures;
+  // The median over the placements of each gap's ratio, with the correction cut off at
+  // `cutoff`.
+  std::vector<double> median_ratios(double cutoff) const {
+    std::vector<double> out;
+    for (std::size_t g = 0; !runs.empty() && g < runs.front().size(); ++g) {
+      std::vector<double> v;
+      for (const auto& run : runs) v.push_back(run[g].ratio_with_cutoff(cutoff));
+      std::sort(v.begin(), v.end());
+      const std::size_t m = v.size() / 2;
+      out.push_back(v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]));
+    }
+    return out;
+  }
+};
+
+inline const std::vector<double>& squeeze_gaps() {
+  static const std::vector<double> gaps{1.0, 0.7, 0.5, 0.4, 0.3, 0.25, 0.2, 0.15, 0.1, 0.05, 0.02, 0.01};
+  return gaps;
+}
+
+inline SqueezePlacements squeeze_placements(double dx, const Vec3& box, int x_steps,
+                                            int threads = 0, const ParamsEdit& edit = {}) {
+  const Vec3 across[] = {{0, 0.013, 0.021}, {0, 0.1, 0.05}, {0, 0.167, 0.167}, {0, 0.07, 0.12}};
+  const auto& gaps = squeeze_gaps();
+  SqueezePlacements out;
+  for (const Vec3& c : across)
+    for (int k = 0; k < x_steps; ++k) {
+      const Vec3 offset = c + Vec3(k * dx / x_steps, 0, 0);
+      char where[96];
+      std::snprintf(where, sizeof where, "offset (%.3f, %.3f, %.3f): ", offset.x(), offset.y(),
+                    offset.z());
+      try {
+        auto got = squeeze_probes(dx, box, offset, gaps, threads, edit);
+        if (got.size() != gaps.size()) {
+          out.failures.push_back(where + std::string("the run ended before the last gap"));
+          continue;
+        }
+        out.offsets.push_back(offset);
+        out.runs.push_back(std::move(got));
+      } catch (const std::exception& e) {  // an unstable run
+        out.failures.push_back(where + std::string(e.what()));
+      }
+    }
   return out;
 }
 

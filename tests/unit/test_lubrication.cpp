@@ -68,6 +68,25 @@ TEST(Lubrication, CutoffClampAndShift) {
   EXPECT_GE(wide.resistance(2.5, 1, 1).normal, 0.0);
 }
 
+TEST(Lubrication, TheTangentialPartCanHaveItsOwnCutOff) {
+  // The SPH model's correction: normal part below 0.45 a, tangential below 0.125 a.
+  const LubricationLaw law{0.2, 0.45, 1e-3, true, 0.125};
+  EXPECT_EQ(law.reach(), 0.45);
+  const auto mid = law.resistance(0.3, 1, 1);
+  EXPECT_NEAR(mid.normal, -lubrication_f(0.3, 0.2, 1, 1) + lubrication_f(0.45, 0.2, 1, 1), 1e-12);
+  EXPECT_GT(mid.normal, 0.0);
+  EXPECT_EQ(mid.tangential, 0.0);  // beyond its own cut-off
+  const auto near = law.resistance(0.01, 1, 1);  // each part shifted by its own cut-off
+  EXPECT_NEAR(near.normal, -lubrication_f(0.01, 0.2, 1, 1) + lubrication_f(0.45, 0.2, 1, 1), 1e-12);
+  EXPECT_NEAR(near.tangential, -lubrication_g(0.01, 0.2, 1, 1) + lubrication_g(0.125, 0.2, 1, 1),
+              1e-12);
+  EXPECT_NEAR(law.resistance(0.125 * (1 - 1e-9), 1, 1).tangential, 0.0, 1e-6);  // continuous
+  // Without a tangential cut-off both parts share the normal one.
+  const LubricationLaw shared{0.2, 0.45, 1e-3, true};
+  EXPECT_EQ(shared.tangential_reach(), 0.45);
+  EXPECT_GT(shared.resistance(0.3, 1, 1).tangential, 0.0);
+}
+
 TEST(Lubrication, ForceSplitsIntoNormalAndTangentialParts) {
   const LubricationLaw::Resistance r{3.0, 0.5};
   const Vec3 e(1, 0, 0);

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -330,6 +331,37 @@ TEST(ScenarioRange, SphChainMustFitTheBoxAndBeadsNeedParticles) {
   EXPECT_NO_THROW(mc::parse_scenario(
       "[fluid]\nmodel = \"sph\"\n[beads]\ncount = 0\n[field]\nomega = 0.0\n[time]\nduration = 1.0\n",
       "test.toml"));
+}
+
+TEST(ScenarioLoad, TheSphNormalCutOffFollowsTheResolutionAndIsPinned) {
+  const std::string tail = "[beads]\ncount = 2\n[box]\nlx = 12\nly = 8\nlz = 12\n" + std::string(kMinimal);
+  // Not given: 1.8 dx^2/a, written into the effective scenario as a number.
+  for (const auto& [dx, want] : {std::pair<const char*, double>{"0.5", 0.45}, {"0.3333333333333333", 0.2},
+                                 {"0.25", 0.1125}}) {
+    const mc::Scenario sc = load("[fluid]\nmodel = \"sph\"\ndx = " + std::string(dx) + "\n" + tail);
+    EXPECT_EQ(sc.params.lubrication.sph_cutoff, want) << dx;
+    EXPECT_EQ(mc::effective_sph_cutoff(sc.params), want) << dx;
+    const mc::Scenario again = mc::parse_scenario(sc.effective, "effective.toml");
+    EXPECT_EQ(again.params.lubrication.sph_cutoff, want) << sc.effective;
+    EXPECT_NE(std::find(sc.defaulted.begin(), sc.defaulted.end(),
+                        "lubrication.sph_cutoff = " + mc::format_value(want)),
+              sc.defaulted.end()) << dx;
+  }
+  // Given as 0: the same default, and the effective scenario says the number, not 0.
+  const mc::Scenario zero =
+      load("[fluid]\nmodel = \"sph\"\ndx = 0.5\n[lubrication]\nsph_cutoff = 0\n" + tail);
+  EXPECT_EQ(zero.params.lubrication.sph_cutoff, 0.45);
+  EXPECT_EQ(mc::parse_scenario(zero.effective, "effective.toml").params.lubrication.sph_cutoff, 0.45)
+      << zero.effective;
+  // Given: kept, whatever the resolution.
+  const mc::Scenario given =
+      load("[fluid]\nmodel = \"sph\"\ndx = 0.5\n[lubrication]\nsph_cutoff = 0.125\n" + tail);
+  EXPECT_EQ(given.params.lubrication.sph_cutoff, 0.125);
+  EXPECT_EQ(given.params.lubrication.sph_cutoff_tangential, 0.125);
+  // The minimum gap is checked against the cut-off that acts.
+  const Strings m = errors_of("[fluid]\nmodel = \"sph\"\ndx = 0.25\n[lubrication]\nmin_gap = 0.12\n" + tail);
+  ASSERT_EQ(m.size(), 1u) << joined(m);
+  EXPECT_EQ(m[0], "test.toml:5:11: lubrication.min_gap: must be below lubrication.sph_cutoff (0.1125 a)");
 }
 
 TEST(ScenarioRange, TheNoSlipCurvatureTermNeedsTheRigidReference) {
@@ -772,6 +804,8 @@ TEST(ScenarioSchema, EveryKeyCanBeSetToItsDefault) {
     const std::string kv = spec.key + "=" + mc::format_value(value);
     try {
       const mc::Scenario sc = mc::parse_scenario(base, "test.toml", {kv});
+      // A default derived from other keys (0 = by the resolution) reads back as the number.
+      if (spec.key == "lubrication.sph_cutoff") value = mc::default_sph_cutoff(sc.params.fluid.dx, 1.0);
       EXPECT_TRUE(spec.get(sc.params) == value)
           << "--set " << kv << " read back as " << mc::format_value(spec.get(sc.params));
       ++checked;
