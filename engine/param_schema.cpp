@@ -551,10 +551,11 @@ void validate_sph(const Params& p, Err&& err) {
 }  // namespace
 
 double default_sph_cutoff(double dx, double radius) {
-  // Rounded to 1e-4 a (the fit is not finer than that), so that dx = 1/3 gives 0.2, not
-  // 0.19999999999999998, in the scenario the run pins.
+  // Rounded to 1e-4 a (the fit is not finer than that), so that dx = a/3 gives the double
+  // nearest 0.2 a, not 0.19999999999999998; at least 1e-4 a (a/dx above 134 would round to
+  // 0, and min_gap's check then names the number); at most a and the key's maximum, 10.
   const double fitted = std::round(1.8 * dx * dx / radius / radius * 1e4) / 1e4 * radius;
-  return std::min(fitted, radius);
+  return std::min({std::max(fitted, 1e-4 * radius), radius, 10.0});
 }
 
 double effective_sph_cutoff(const Params& p) {

@@ -167,7 +167,8 @@ inline std::vector<SqueezeProbe> squeeze_probes(double dx, const Vec3& box, cons
 
 // The squeeze runs over placements of the pair on the lattice: its centre shifted along x
 // by k dx/x_steps (k = 0 .. x_steps - 1, a lattice period) and across by four fixed
-// offsets, the first of which is the single-placement test's. Shifts s and dx - s are
+// offsets (the first, (0, 0.013, 0.021), was the single placement of earlier versions'
+// test). Shifts s and dx - s are
 // mirror images (the spheres swap places on the lattice) and give the same forces, so
 // the 16 runs of x_steps = 4 hold 12 distinct placements sampling the period uniformly.
 // A run that goes unstable or ends early is left out and named in `failures`.

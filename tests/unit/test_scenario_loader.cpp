@@ -351,7 +351,7 @@ TEST(ScenarioLoad, TheSphNormalCutOffFollowsTheResolutionAndIsPinned) {
   const mc::Scenario zero =
       load("[fluid]\nmodel = \"sph\"\ndx = 0.5\n[lubrication]\nsph_cutoff = 0\n" + tail);
   EXPECT_EQ(zero.params.lubrication.sph_cutoff, 0.45);
-  EXPECT_EQ(mc::parse_scenario(zero.effective, "effective.toml").params.lubrication.sph_cutoff, 0.45)
+  EXPECT_EQ(toml::parse(zero.effective)["lubrication"]["sph_cutoff"].value<double>(), 0.45)
       << zero.effective;
   // Given: kept, whatever the resolution.
   const mc::Scenario given =

@@ -45,7 +45,8 @@ Params attracting_pair(double duration) {
   p.field.phase = 0.3;
   p.repulsion.enabled = true;
   p.lubrication.enabled = true;
-  p.lubrication.sph_cutoff = 0.7;  // above the 0.6 a gap: the correction acts from the start
+  p.lubrication.sph_cutoff = 0.7;  // above the 0.6 a gap: the correction acts from the start,
+  p.lubrication.sph_cutoff_tangential = 0.7;  // both its parts
   return p;
 }
 
@@ -375,8 +376,9 @@ TEST(SphBeads, TheCurvatureTermOfTheNoSlipRuleMatchesABruteForceReference) {
 // Hydrodynamics against exact Stokes-flow results (long runs)
 // ---------------------------------------------------------------------------------------
 
-// The no-slip rule's defaults and the lubrication cut-off were chosen from these
-// tests (README, "Hydrodynamics against exact results"): the issue asks for 3 % at
+// The no-slip rule's defaults were chosen from these tests, the lubrication correction's
+// normal cut-off from the squeeze-force tests below (README, "Hydrodynamics against exact
+// results"): the issue asks for 3 % at
 // dx = a/3. Measured here: drag 0.984, 1.014 and 0.971 at the three placements (the
 // bead has 124, 136 and 99 particles), 0.927 at dx = a/2; `bead_hydrodynamics` adds
 // a/4 (0.993). With the authors' rule: 0.934 (generic, a/3) and 0.825 (a/2).
