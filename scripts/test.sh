@@ -5,7 +5,8 @@
 #   --sanitize  then rebuilds with AddressSanitizer + UndefinedBehaviorSanitizer and runs
 #               the suite again, and runs the threaded pipeline under ThreadSanitizer
 # CI runs it without options: on this project's 2-core machines (AMD EPYC without
-# AVX-512) the default run takes about 17-19 min from an empty build folder, and the
+# AVX-512) the default run takes about 14-15 min from an empty build folder (871 s from
+# a fresh clone, the squeeze force's 16 placements at dx = a/2 included), and the
 # sanitizer passes add about 27 min more (README, "Tests and benchmarks"), beyond CI's
 # 20-minute budget; they are run before a change is handed in (the closing notes say so).
 # Left out of the default run (--long runs them): the drag on the held sphere at two more
