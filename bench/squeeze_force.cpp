@@ -17,8 +17,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <exception>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -76,19 +74,17 @@ int main(int argc, char** argv) {
         for (const auto& q : got.runs[r]) fmt::print(" {:.3f}", q.ratio_with_cutoff(cut));
         fmt::print("\n");
       }
-    const std::vector<double> median = got.median_ratios(cut);
     fmt::print("cut-off {} a = {:.3f} dx\n", cut, cut / dx);
     fmt::print("{:>6} {:>7} {:>7} {:>7} {:>7}\n", "gap/a", "mean", "median", "min", "max");
     double w = 0;
     for (std::size_t g = 0; g < gaps.size(); ++g) {
-      std::vector<double> v;
-      for (const auto& run : got.runs) v.push_back(run[g].ratio_with_cutoff(cut));
-      std::sort(v.begin(), v.end());
+      const std::vector<double> v = got.sorted_ratios(g, cut);
+      const double median = scenes::SqueezePlacements::median_of_sorted(v);
       double sum = 0;
       for (double r : v) sum += r;
-      w = std::max(w, std::abs(median[g] - 1));
+      w = std::max(w, std::abs(median - 1));
       fmt::print("{:>6.2f} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f}\n", gaps[g],
-                 sum / static_cast<double>(v.size()), median[g], v.front(), v.back());
+                 sum / static_cast<double>(v.size()), median, v.front(), v.back());
     }
     worst.emplace_back(cut, w);
   }

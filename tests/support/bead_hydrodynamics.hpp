@@ -168,25 +168,30 @@ inline std::vector<SqueezeProbe> squeeze_probes(double dx, const Vec3& box, cons
 // The squeeze runs over placements of the pair on the lattice: its centre shifted along x
 // by k dx/x_steps (k = 0 .. x_steps - 1, a lattice period) and across by four fixed
 // offsets (the first, (0, 0.013, 0.021), was the single placement of earlier versions'
-// test). Shifts s and dx - s are
-// mirror images (the spheres swap places on the lattice) and give the same forces, so
-// the 16 runs of x_steps = 4 hold 12 distinct placements sampling the period uniformly.
+// test). Shifts s and dx - s are mirror images (the spheres swap places on the lattice)
+// and give the same forces, so the 16 runs of x_steps = 4 hold 12 distinct placements
+// sampling the period uniformly.
 // A run that goes unstable or ends early is left out and named in `failures`.
 struct SqueezePlacements {
   std::vector<Vec3> offsets;
   std::vector<std::vector<SqueezeProbe>> runs;  // runs[r][g]: placement r at gaps[g]
   std::vector<std::string> failures;
-  // The median over the placements of each gap's ratio, with the correction cut off at
-  // `cutoff`.
+  // Every placement's ratio at gaps[g], with the correction cut off at `cutoff`, ascending.
+  std::vector<double> sorted_ratios(std::size_t g, double cutoff) const {
+    std::vector<double> v;
+    for (const auto& run : runs) v.push_back(run[g].ratio_with_cutoff(cutoff));
+    std::sort(v.begin(), v.end());
+    return v;
+  }
+  static double median_of_sorted(const std::vector<double>& v) {
+    const std::size_t m = v.size() / 2;
+    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+  }
+  // The median over the placements of each gap's ratio.
   std::vector<double> median_ratios(double cutoff) const {
     std::vector<double> out;
-    for (std::size_t g = 0; !runs.empty() && g < runs.front().size(); ++g) {
-      std::vector<double> v;
-      for (const auto& run : runs) v.push_back(run[g].ratio_with_cutoff(cutoff));
-      std::sort(v.begin(), v.end());
-      const std::size_t m = v.size() / 2;
-      out.push_back(v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]));
-    }
+    for (std::size_t g = 0; !runs.empty() && g < runs.front().size(); ++g)
+      out.push_back(median_of_sorted(sorted_ratios(g, cutoff)));
     return out;
   }
 };
