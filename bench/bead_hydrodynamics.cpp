@@ -3,15 +3,16 @@
 // against exact results" (tests/support/bead_hydrodynamics.hpp does the measuring; the
 // tests assert on a subset of it).
 //
-//   bead_hydrodynamics [--dx-over-a 2,3,4] [--placements generic,cell,site]
+//   bead_hydrodynamics [--dx-over-a 2,3,4] [--placements generic,cell,site,face,quarter]
 //                      [--rule default|curvature|authors] [--drag-window 100,300]
 //                      [--torque-window 78.54,157.08] [--box 8] [--threads 0]
+//                      [--min-distance D] [--only drag|torque]
 //
 // The torque's default window is the second quarter turn of the sphere (why:
 // tests/support/bead_hydrodynamics.hpp, quarter_turn_window).
 #include "tests/support/bead_hydrodynamics.hpp"
 
-#include <fmt/core.h>
+#include <fmt/format.h>
 
 #include <chrono>
 #include <cstdio>
@@ -30,13 +31,16 @@ int main(int argc, char** argv) {
   std::string rule = "default";
   const scenes::LoadWindow quarter = scenes::quarter_turn_window();
   std::vector<double> drag_window{100, 300}, torque_window{quarter.from, quarter.to};
-  double box = 8;
+  double box = 8, min_distance = -1;
   int threads = 0;
+  std::string only;
   bench::add_list(app, "--dx-over-a", resolutions, "a/dx of each run", bench::kCount);
-  bench::add_list(app, "--placements", placements,
-                  "sphere centre: generic (the tests'), cell (the centre of a lattice cell), "
-                  "site (on a lattice site), face (the centre of a cell's face)",
-                  CLI::IsMember({"generic", "cell", "site", "face"}));
+  bench::add_list(
+      app, "--placements", placements,
+      "sphere centre: generic (the tests'), cell (the centre of a lattice cell), "
+      "site (on a lattice site), face (the centre of a cell's face), quarter (dx/4 along each "
+      "axis from a cell's centre)",
+      CLI::IsMember({"generic", "cell", "site", "face", "quarter"}));
   app.add_option("--rule", rule,
                  "no-slip rule: default (this program's), curvature (the default with "
                  "fluid.no_slip_curvature) or authors (SPEC 1.6)")
@@ -49,6 +53,11 @@ int main(int argc, char** argv) {
       ->expected(2);
   app.add_option("--box", box, "side of the periodic cube, in radii")->check(CLI::Range(4.0, 40.0));
   app.add_option("--threads", threads, "OpenMP threads; 0 = all cores")->check(CLI::Range(0, 1024));
+  app.add_option("--min-distance", min_distance,
+                 "fluid.no_slip_min_distance (the bound of d_f, in dx) instead of the rule's")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--only", only, "measure only the drag or only the torque")
+      ->check(CLI::IsMember({"drag", "torque"}));
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   if (drag_window[0] >= drag_window[1] || torque_window[0] >= torque_window[1]) {
     fmt::print(stderr, "--drag-window, --torque-window: from must be below to\n");
@@ -63,10 +72,18 @@ int main(int argc, char** argv) {
     };
   }
   if (rule == "curvature") edit = [](Params& p) { p.fluid.no_slip_curvature = true; };
-  fmt::print("box {}^3, phi = {:.5f}, rule {}; drag averaged over t = {:g}-{:g}, torque over "
-             "{:g}-{:g}\n",
-             box, 4.0 / 3.0 * M_PI / (box * box * box), rule, drag_window[0], drag_window[1],
-             torque_window[0], torque_window[1]);
+  if (min_distance >= 0) {
+    edit = [rule_edit = edit, min_distance](Params& p) {
+      if (rule_edit) rule_edit(p);
+      p.fluid.no_slip_min_distance = min_distance;
+    };
+  }
+  fmt::print(
+      "box {}^3, phi = {:.5f}, rule {}{}; drag averaged over t = {:g}-{:g}, torque over "
+      "{:g}-{:g}\n",
+      box, 4.0 / 3.0 * M_PI / (box * box * box), rule,
+      min_distance >= 0 ? fmt::format(", d_min {:g} dx", min_distance) : "", drag_window[0],
+      drag_window[1], torque_window[0], torque_window[1]);
   fmt::print("{:>6} {:>9} {:>10} {:>10} {:>9}\n", "a/dx", "placement", "drag/K", "torque",
              "wall s");
   try {
@@ -77,14 +94,20 @@ int main(int argc, char** argv) {
         if (name == "cell") c = Vec3(0, 0, 0);
         if (name == "site") c = Vec3(dx, dx, dx) / 2;
         if (name == "face") c = Vec3(dx / 2, 0, 0);
+        if (name == "quarter") c = Vec3(dx, dx, dx) / 4;
         const auto t0 = std::chrono::steady_clock::now();
-        const double drag =
-            scenes::drag_over_hasimoto(dx, box, {drag_window[0], drag_window[1]}, c, threads, edit);
-        const double torque = scenes::torque_over_exact(
-            dx, box, {torque_window[0], torque_window[1]}, c, threads, edit);
+        std::string drag = "-", torque = "-";
+        if (only != "torque")
+          drag = fmt::format(
+              "{:.4f}", scenes::drag_over_hasimoto(dx, box, {drag_window[0], drag_window[1]}, c,
+                                                   threads, edit));
+        if (only != "drag")
+          torque = fmt::format(
+              "{:.4f}", scenes::torque_over_exact(dx, box, {torque_window[0], torque_window[1]}, c,
+                                                  threads, edit));
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        fmt::print("{:>6} {:>9} {:>10.4f} {:>10.4f} {:>9.1f}\n", n, name, drag, torque, wall);
+        fmt::print("{:>6} {:>9} {:>10} {:>10} {:>9.1f}\n", n, name, drag, torque, wall);
         std::fflush(stdout);
       }
     }
