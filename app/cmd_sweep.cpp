@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
+#include <mutex>
 #include <thread>
 
 #include "app/commands.hpp"
@@ -75,6 +77,18 @@ int cmd_sweep(const SweepOptions& o) {
   opt.hi = o.hi;
   opt.tolerance = o.tolerance;
   opt.rotations = o.rotations;
+  // A trial of an SPH sweep can run for many minutes: each one is reported on stderr as
+  // it ends (stdout keeps only the table or the CSV).
+  std::mutex report;
+  const auto start = std::chrono::steady_clock::now();
+  opt.on_trial = [&](const SweepTrial& t) {
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::lock_guard<std::mutex> lock(report);
+    fmt::print(stderr, "sweep: N = {}, trial {}: omega/w_c(Eq. 27) = {:.6f} {} ({:.1f} s)\n",
+               t.N, t.trial, t.ratio, t.broke ? "breaks" : "follows", s);
+    std::fflush(stderr);
+  };
   std::vector<int> ns;
   for (int n = n_lo; n <= n_hi; ++n) ns.push_back(n);
   std::vector<CriticalSweepResult> results(ns.size());

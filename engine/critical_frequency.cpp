@@ -37,7 +37,9 @@ CriticalSweepResult find_critical_frequency(const Params& base, int N,
   try {
     auto breaks = [&](double ratio) {
       ++r.trials;
-      return chain_breaks(base, N, ratio, o.rotations);
+      const bool broke = chain_breaks(base, N, ratio, o.rotations);
+      if (o.on_trial) o.on_trial({N, r.trials, ratio, broke});
+      return broke;
     };
     int widen = 0;
     while (breaks(lo)) {

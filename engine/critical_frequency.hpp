@@ -10,11 +10,22 @@
 
 namespace magchain {
 
+// One finished trial of a bisection, for progress reports.
+struct SweepTrial {
+  int N = 0;
+  int trial = 0;     // 1, 2, ... within this N
+  double ratio = 0;  // omega / w_c(Eq. 27)
+  bool broke = false;
+};
+
 struct CriticalSweepOptions {
   double lo = 0.5, hi = 2.0;  // initial bracket, as multiples of Eq. 27's w_c
   double tolerance = 0.01;    // stop when (hi - lo)/lo is below this
   double rotations = 4;       // run length of one trial
   int max_expansions = 6;     // bracket widenings (x2 / /2) when it does not bracket
+  // Called after each trial, from the thread that ran it (so it must be thread-safe when
+  // several bead counts are swept at once); empty = no reports.
+  std::function<void(const SweepTrial&)> on_trial;
 };
 
 struct CriticalSweepResult {

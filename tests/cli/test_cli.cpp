@@ -537,6 +537,17 @@ TEST_F(CliSweep, SingleBeadCount) {
   EXPECT_GT(ratio, 0.5) << lines[1];
   EXPECT_LT(ratio, 2.0) << lines[1];
   EXPECT_TRUE(listing(cwd_).empty()) << "a sweep writes no files";
+  // Each trial is reported on stderr as it ends; the bracket's ends are trials that
+  // followed (lo) and broke (hi).
+  ASSERT_GE(cells.size(), 7u) << lines[1];
+  const auto reports = lines_of(r.err);
+  ASSERT_EQ(reports.size(), static_cast<std::size_t>(std::stoi(cells[6]))) << r.err;
+  for (std::size_t k = 0; k < reports.size(); ++k) {
+    const std::string head = "sweep: N = 5, trial " + std::to_string(k + 1) + ": omega/w_c(Eq. 27) = ";
+    EXPECT_EQ(reports[k].rfind(head, 0), 0u) << reports[k];
+  }
+  EXPECT_TRUE(contains(r.err, "= " + cells[4] + " follows (")) << r.err;
+  EXPECT_TRUE(contains(r.err, "= " + cells[5] + " breaks (")) << r.err;
 }
 
 // --plot draws the simulated w_c(N) with its brackets over Eq. 27; a bad --plot is refused
