@@ -4,9 +4,10 @@
 #   --long      also the long validations left out of the default run (below)
 #   --sanitize  then rebuilds with AddressSanitizer + UndefinedBehaviorSanitizer and runs
 #               the suite again, and runs the threaded pipeline under ThreadSanitizer
-# CI runs it without options: on this project's 2-core machines (AMD EPYC without
-# AVX-512) the default run takes about 14-15 min from an empty build folder (871 s from
-# a fresh clone, the squeeze force's 16 placements at dx = a/2 included), and the
+# CI runs it without options: on this project's 2-core machines the default run takes
+# about 14-15 min from an empty build folder on an AMD EPYC without AVX-512 (871 s from
+# a fresh clone, the squeeze force's 16 placements at dx = a/2 included) and 7 min on
+# one of family 26 with AVX-512 (425 s from a fresh clone, its packages installed by it), and the
 # sanitizer passes add about 27 min more (README, "Tests and benchmarks"), beyond CI's
 # 20-minute budget; they are run before a change is handed in (the closing notes say so).
 # Left out of the default run (--long runs them): the drag on the held sphere at two more
