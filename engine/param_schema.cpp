@@ -219,7 +219,7 @@ std::vector<ParamSpec> make_schema() {
                    [](Params& p) -> double& { return p.lubrication.min_gap; }));
   t.push_back(real("lubrication.sph_cutoff", "a",
                    "sph: the correction's normal part acts below this gap (always shifted); "
-                   "0 = 1.8 dx^2/a, capped at a",
+                   "0 = max(1.8 dx^2/a, 0.625 dx), capped at a",
                    0, false, 10, [](Params& p) -> double& { return p.lubrication.sph_cutoff; }));
   t.push_back(real("lubrication.sph_cutoff_tangential", "a",
                    "sph: the correction's tangential part acts below this gap (always shifted)",
@@ -551,10 +551,12 @@ void validate_sph(const Params& p, Err&& err) {
 }  // namespace
 
 double default_sph_cutoff(double dx, double radius) {
-  // Rounded to 1e-4 a (the fit is not finer than that), so that dx = a/3 gives the double
-  // nearest 0.2 a, not 0.19999999999999998; at least 1e-4 a (a/dx above 134 would round to
-  // 0, and min_gap's check then names the number); at most a and the key's maximum, 10.
-  const double fitted = std::round(1.8 * dx * dx / radius / radius * 1e4) / 1e4 * radius;
+  // max(1.8 dx^2/a, 0.625 dx) (param_schema.hpp), rounded to 1e-4 a (the fit is not finer
+  // than that), so that dx = a/3 gives the double nearest 0.2083 a; at least 1e-4 a (a/dx
+  // above 12 500 would round to 0, and min_gap's check then names the number); at most a and
+  // the key's maximum, 10.
+  const double h = dx / radius;
+  const double fitted = std::round(std::max(1.8 * h * h, 0.625 * h) * 1e4) / 1e4 * radius;
   return std::min({std::max(fitted, 1e-4 * radius), radius, 10.0});
 }
 

@@ -69,11 +69,14 @@ class ParamException : public std::runtime_error {
 std::vector<ParamError> validate(const Params& params);
 
 // The default of lubrication.sph_cutoff (0 = this default), the normal part's cut-off of
-// the SPH model's lubrication correction: 1.8 dx^2/a, capped at a. It depends on the
-// resolution because the gap the fluid particles resolve does: fitted to the squeeze-force
-// calibration (bench/squeeze_force, README "Hydrodynamics against exact results"), where
-// 0.45 a at dx = a/2 and 0.2 a at dx = a/3 bring the median over 16 lattice placements
-// within 10 % of the exact force from a gap of 1 a to 0.01 a.
+// the SPH model's lubrication correction: max(1.8 dx^2/a, 0.625 dx), capped at a. It
+// depends on the resolution because the gap the fluid particles resolve does: fitted to
+// the squeeze-force calibration (bench/squeeze_force, README "Hydrodynamics against exact
+// results"), where the median over 16 lattice placements is within 10 % of the exact force
+// from a gap of 1 a to 0.01 a for cut-offs of 0.45-0.5 a at dx = a/2, 0.175-0.21 a at a/3
+// and 0.155-0.165 a at a/4. The quadratic term gives 0.45 a at a/2; from a/2.88 down the
+// linear one, 0.2083 a at a/3 and 0.1563 a at a/4 (the gap that is not resolved there is
+// about 0.6 dx, a layer of particles; coarser, it grows faster than dx).
 double default_sph_cutoff(double dx, double radius);
 // lubrication.sph_cutoff as it acts: the key's value, or default_sph_cutoff when it is 0.
 double effective_sph_cutoff(const Params& params);

@@ -13,7 +13,8 @@
 # Left out of the default run (--long runs them): the drag on the held sphere at two more
 # lattice placements (the cell centre and a lattice site, 5-7 min each here; the generic
 # placement's test, at dx = a/3 and a/2, stays in), and the squeeze force's 16 placements
-# at dx = a/3 (about 11 min; the same at dx = a/2, about 2.5 min, stays in).
+# at dx = a/3 and a/4 (about 11 min for a/3 without AVX-512; 2.6 and 6 min with it; the
+# same at dx = a/2, about 2.5 min, stays in).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 long=0
@@ -25,7 +26,7 @@ for arg in "$@"; do
     *) echo "test.sh: unknown option '$arg' (known: --long, --sanitize)" >&2; exit 2 ;;
   esac
 done
-long_tests='^SphFlow\.(DragIsWithinThreePercentWithTheSphereCentred|ApproachingSpheresFollowTheExactSqueezeForceAtAThirdOfTheRadius)'
+long_tests='^SphFlow\.(DragIsWithinThreePercentWithTheSphereCentred|ApproachingSpheresFollowTheExactSqueezeForceAtA(Third|Quarter)OfTheRadius)'
 exclude=()
 [ "$long" = 1 ] || exclude=(-E "$long_tests")
 bash scripts/setup.sh

@@ -6,10 +6,10 @@
 // bead centres are given relative to the box centre (the straight chain is centred in
 // the box). Between beads act the dipole forces (Eq. 4), the repulsion (Eq. 32) and the
 // lubrication correction (Eqs. 30-31), its normal part below lubrication.sph_cutoff (by
-// default 1.8 dx^2/a: the authors use 0.5 a at every resolution, which at dx = a/3 counts
-// the squeeze force the particles resolve twice; param_schema.hpp) and its tangential
-// part below lubrication.sph_cutoff_tangential (0.125 a, the authors' h_n/4), each
-// shifted to vanish there, with the gap clamped at lubrication.min_gap; integrated by
+// default max(1.8 dx^2/a, 0.625 dx): the authors use 0.5 a at every resolution, which at
+// dx = a/3 counts the squeeze force the particles resolve twice; param_schema.hpp) and its
+// tangential part below lubrication.sph_cutoff_tangential (0.125 a, the authors' h_n/4),
+// each shifted to vanish there, with the gap clamped at lubrication.min_gap; integrated by
 // the Bian-Ellero pair sweep (backward Euler, engine/pair_sweep.hpp) after each step.
 //
 // The step, velocity Verlet with a predicted velocity for the viscous term

@@ -347,7 +347,7 @@ TEST_F(Resume, AStateSavedWithoutSomeKeysSaysWhichDefaultsItTakes) {
             std::string::npos) << e;
   for (const char* kv : {"fluid.no_slip_beta_max = 10", "fluid.no_slip_min_distance = 0.25",
                          "fluid.no_slip_stiffness_max = 1.75", "fluid.no_slip_curvature = false",
-                         "fluid.no_slip_reference = \"rigid\"", "lubrication.sph_cutoff = 0.2",
+                         "fluid.no_slip_reference = \"rigid\"", "lubrication.sph_cutoff = 0.2083",
                          "lubrication.sph_cutoff_tangential = 0.125"})
     EXPECT_NE(e.find(kv), std::string::npos) << kv << "\n" << e;
 }

@@ -335,9 +335,10 @@ TEST(ScenarioRange, SphChainMustFitTheBoxAndBeadsNeedParticles) {
 
 TEST(ScenarioLoad, TheSphNormalCutOffFollowsTheResolutionAndIsPinned) {
   const std::string tail = "[beads]\ncount = 2\n[box]\nlx = 12\nly = 8\nlz = 12\n" + std::string(kMinimal);
-  // Not given: 1.8 dx^2/a, written into the effective scenario as a number.
-  for (const auto& [dx, want] : {std::pair<const char*, double>{"0.5", 0.45}, {"0.3333333333333333", 0.2},
-                                 {"0.25", 0.1125}}) {
+  // Not given: max(1.8 dx^2/a, 0.625 dx) to 1e-4 a, written into the effective scenario as
+  // a number.
+  for (const auto& [dx, want] : {std::pair<const char*, double>{"0.5", 0.45}, {"0.3333333333333333", 0.2083},
+                                 {"0.25", 0.1563}}) {
     const mc::Scenario sc = load("[fluid]\nmodel = \"sph\"\ndx = " + std::string(dx) + "\n" + tail);
     EXPECT_EQ(sc.params.lubrication.sph_cutoff, want) << dx;
     EXPECT_EQ(mc::effective_sph_cutoff(sc.params), want) << dx;
@@ -359,9 +360,9 @@ TEST(ScenarioLoad, TheSphNormalCutOffFollowsTheResolutionAndIsPinned) {
   EXPECT_EQ(given.params.lubrication.sph_cutoff, 0.125);
   EXPECT_EQ(given.params.lubrication.sph_cutoff_tangential, 0.125);
   // The minimum gap is checked against the cut-off that acts.
-  const Strings m = errors_of("[fluid]\nmodel = \"sph\"\ndx = 0.25\n[lubrication]\nmin_gap = 0.12\n" + tail);
+  const Strings m = errors_of("[fluid]\nmodel = \"sph\"\ndx = 0.25\n[lubrication]\nmin_gap = 0.16\nsph_cutoff_tangential = 0.2\n" + tail);
   ASSERT_EQ(m.size(), 1u) << joined(m);
-  EXPECT_EQ(m[0], "test.toml:5:11: lubrication.min_gap: must be below lubrication.sph_cutoff (0.1125 a)");
+  EXPECT_EQ(m[0], "test.toml:5:11: lubrication.min_gap: must be below lubrication.sph_cutoff (0.1563 a)");
 }
 
 TEST(ScenarioRange, TheNoSlipCurvatureTermNeedsTheRigidReference) {
