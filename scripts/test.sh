@@ -7,13 +7,13 @@
 # CI runs it without options: on this project's 2-core machines the default run takes
 # about 14-15 min from an empty build folder on an AMD EPYC without AVX-512 (871 s from
 # a fresh clone, the squeeze force's 16 placements at dx = a/2 included) and 7 min on
-# one of family 26 with AVX-512 (425 s from a fresh clone, its packages installed by it), and the
-# sanitizer passes add about 27 min more (README, "Tests and benchmarks"), beyond CI's
+# one of family 26 with AVX-512 (425 s from a fresh clone, its packages installed by
+# it), and the sanitizer passes add about 27 min more (README, "Tests and benchmarks"), beyond CI's
 # 20-minute budget; they are run before a change is handed in (the closing notes say so).
 # Left out of the default run (--long runs them): the drag on the held sphere at two more
 # lattice placements (the cell centre and a lattice site, 5-7 min each here; the generic
 # placement's test, at dx = a/3 and a/2, stays in), and the squeeze force's 16 placements
-# at dx = a/3 and a/4 (about 11 min for a/3 without AVX-512; 2.6 and 6 min with it; the
+# at dx = a/3 and a/4 (about 11 min for a/3 without AVX-512; 2.6 and 7.5 min with it; the
 # same at dx = a/2, about 2.5 min, stays in).
 set -euo pipefail
 cd "$(dirname "$0")/.."
