@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -427,9 +428,19 @@ std::string SphModel::describe() const {
      << ", dt limits: acoustic " << dt_acoustic_ << ", viscous " << dt_viscous_ << ", force "
      << dt_force_ << "; " << threads_ << " threads, cells " << list_->cells(0) << "x"
      << list_->cells(1) << "x" << list_->cells(2) << ", skin " << list_->skin();
-  if (!beads_.empty())
-    os << "; " << beads_.size() << " beads of " << beads_[0].members.size()
-       << " particles (mass " << beads_[0].mass << "), " << rows_.size() << " no-slip rows";
+  if (!beads_.empty()) {
+    // Where each centre sits on the lattice decides its particle count (README, "Beads
+    // from the lattice"), so the range is given when the beads differ.
+    auto [lo, hi] = std::minmax_element(
+        beads_.begin(), beads_.end(), [](const sph::RigidBead& a, const sph::RigidBead& b) {
+          return a.members.size() < b.members.size();
+        });
+    os << "; " << beads_.size() << " beads of " << lo->members.size();
+    if (hi->members.size() != lo->members.size()) os << "-" << hi->members.size();
+    os << " particles (mass " << lo->mass;
+    if (hi->members.size() != lo->members.size()) os << "-" << hi->mass;
+    os << "), " << rows_.size() << " no-slip rows";
+  }
   if (beads_.size() > 1 && params_.lubrication.enabled)
     os << "; lubrication correction below gaps of " << lub_.cutoff << " a (normal), "
        << lub_.tangential_reach() << " a (tangential)";
