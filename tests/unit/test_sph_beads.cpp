@@ -422,6 +422,18 @@ TEST(SphFlow, TorqueOnARotatingSphereIsWithinThreePercentAtAThirdOfTheRadius) {
   EXPECT_GT(r3, r2 + 0.1);  // converges with resolution
 }
 
+// The sphere centred in a lattice cell (136 particles at dx = a/3), where a chain's beads
+// fall in the a/3 runs of the sweep's and Fig. 3's scenarios (their centres are within
+// 0.05 dx of cell centres): measured 1.011. The lattice site (0.939), the face centre
+// (0.926) and (dx/4, dx/4, dx/4) from a cell centre (0.949) are not within 3 % (README,
+// "Hydrodynamics against exact results").
+TEST(SphFlow, TorqueIsWithinThreePercentWithTheSphereCentredInALatticeCell) {
+  const double cell =
+      scenes::torque_over_exact(1.0 / 3.0, 8, scenes::quarter_turn_window(), Vec3(0, 0, 0));
+  std::printf("torque / 8 pi eta a^3 Omega (1 + phi), dx = a/3, centre of a cell: %.4f\n", cell);
+  EXPECT_NEAR(cell, 1.0, 0.03);
+}
+
 // Two spheres approaching at relative speed 0.02 from a gap of 1.2 a (box 10 x 7 x 7): the
 // SPH force plus the lubrication correction (its normal part below lubrication.sph_cutoff,
 // shifted) against the exact squeeze force in the same periodic box (the two-sphere
