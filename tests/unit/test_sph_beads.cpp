@@ -422,9 +422,9 @@ TEST(SphFlow, TorqueOnARotatingSphereIsWithinThreePercentAtAThirdOfTheRadius) {
   EXPECT_GT(r3, r2 + 0.1);  // converges with resolution
 }
 
-// The sphere centred in a lattice cell (136 particles at dx = a/3), where a chain's beads
-// fall in the a/3 runs of the sweep's and Fig. 3's scenarios (their centres are within
-// 0.05 dx of cell centres): measured 1.011. The lattice site (0.939), the face centre
+// The sphere centred in a lattice cell (136 particles at dx = a/3), where a straight
+// chain's beads start in the a/3 runs of the sweep's and Fig. 3's scenarios (within 0.05 dx
+// of cell centres; as the chain turns they pass through every placement): measured 1.011. The lattice site (0.939), the face centre
 // (0.926) and (dx/4, dx/4, dx/4) from a cell centre (0.949) are not within 3 % (README,
 // "Hydrodynamics against exact results").
 TEST(SphFlow, TorqueIsWithinThreePercentWithTheSphereCentredInALatticeCell) {
