@@ -424,9 +424,10 @@ TEST(SphFlow, TorqueOnARotatingSphereIsWithinThreePercentAtAThirdOfTheRadius) {
 
 // The sphere centred in a lattice cell (136 particles at dx = a/3), where a straight
 // chain's beads start in the a/3 runs of the sweep's and Fig. 3's scenarios (within 0.05 dx
-// of cell centres; as the chain turns they pass through every placement): measured 1.011. The lattice site (0.939), the face centre
-// (0.926) and (dx/4, dx/4, dx/4) from a cell centre (0.949) are not within 3 % (README,
-// "Hydrodynamics against exact results").
+// of cell centres; as it turns, the beads off its centre pass through other placements).
+// Measured 1.011. The lattice site (0.939), the face centre (0.926) and (dx/4, dx/4, dx/4)
+// from a cell centre (0.949) are not within 3 % (README, "Hydrodynamics against exact
+// results").
 TEST(SphFlow, TorqueIsWithinThreePercentWithTheSphereCentredInALatticeCell) {
   const double cell =
       scenes::torque_over_exact(1.0 / 3.0, 8, scenes::quarter_turn_window(), Vec3(0, 0, 0));
