@@ -6,7 +6,11 @@
 //   bead_hydrodynamics [--dx-over-a 2,3,4] [--placements generic,cell,site,face,quarter]
 //                      [--rule default|curvature|authors] [--drag-window 100,300]
 //                      [--torque-window 78.54,157.08] [--box 8] [--threads 0]
-//                      [--min-distance D] [--only drag|torque]
+//                      [--min-distance D] [--only drag|torque] [--flow 1,1.2,1.4,1.7,2,2.5]
+//
+// --flow: the turning sphere's flow fitted to a rotlet in shells between the given radii
+// (tests/support/bead_hydrodynamics.hpp, turning_sphere_loads), printed below each torque:
+// whether the fluid itself turns as much as the torque read-out says.
 //
 // The torque's default window is the second quarter turn of the sphere (why:
 // tests/support/bead_hydrodynamics.hpp, quarter_turn_window).
@@ -14,6 +18,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -34,6 +39,7 @@ int main(int argc, char** argv) {
   double box = 8, min_distance = -1;
   int threads = 0;
   std::string only;
+  std::vector<double> flow_edges;
   bench::add_list(app, "--dx-over-a", resolutions, "a/dx of each run", bench::kCount);
   bench::add_list(
       app, "--placements", placements,
@@ -58,9 +64,17 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--only", only, "measure only the drag or only the torque")
       ->check(CLI::IsMember({"drag", "torque"}));
+  bench::add_list(app, "--flow", flow_edges,
+                  "shell radii (in a, ascending) for the rotlet fit of the turning sphere's flow",
+                  bench::kNonNegative);
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   if (drag_window[0] >= drag_window[1] || torque_window[0] >= torque_window[1]) {
     fmt::print(stderr, "--drag-window, --torque-window: from must be below to\n");
+    return 2;
+  }
+  if (flow_edges.size() == 1 || !std::is_sorted(flow_edges.begin(), flow_edges.end()) ||
+      std::adjacent_find(flow_edges.begin(), flow_edges.end()) != flow_edges.end()) {
+    fmt::print(stderr, "--flow: give at least two shell radii, strictly ascending\n");
     return 2;
   }
   scenes::ParamsEdit edit;
@@ -101,13 +115,21 @@ int main(int argc, char** argv) {
           drag = fmt::format(
               "{:.4f}", scenes::drag_over_hasimoto(dx, box, {drag_window[0], drag_window[1]}, c,
                                                    threads, edit));
-        if (only != "drag")
-          torque = fmt::format(
-              "{:.4f}", scenes::torque_over_exact(dx, box, {torque_window[0], torque_window[1]}, c,
-                                                  threads, edit));
+        std::vector<scenes::RotletShell> shells;
+        if (only != "drag") {
+          const auto loads = scenes::turning_sphere_loads(
+              dx, box, {torque_window[0], torque_window[1]}, c, threads, edit, flow_edges);
+          torque = fmt::format("{:.4f}", loads.torque);
+          shells = loads.shells;
+        }
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         fmt::print("{:>6} {:>9} {:>10} {:>10} {:>9.1f}\n", n, name, drag, torque, wall);
+        if (!shells.empty()) {
+          fmt::print("{:>17}", "rotlet A/W a^3:");
+          for (const auto& sh : shells) fmt::print("  [{:g}, {:g}) {:.4f}", sh.r0, sh.r1, sh.amplitude);
+          fmt::print("\n");
+        }
         std::fflush(stdout);
       }
     }

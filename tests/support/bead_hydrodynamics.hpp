@@ -86,11 +86,29 @@ inline LoadWindow quarter_turn_window() {
   return {quarter, 2 * quarter};
 }
 
+// The fluid's flow around the turning sphere, fitted in shells of radius [r0, r1) to the
+// rotlet of the torque T, u = T/(8 pi eta) y x r / r^3 (unbounded fluid): amplitude A
+// from u.(y x r) = A |y x r|^2 / r^3 by least squares over the fluid particles, reported
+// as A / (Omega a^3) (1 for a no-slip sphere in unbounded fluid, the torque over 8 pi eta
+// a^3 Omega in general). Away from the surface and from the images (about 1.4-2 a in the
+// cube of side 8 a) it says how much the fluid itself turns, whatever the bead's force
+// read-out; the periodic images lower it further out.
+struct RotletShell {
+  double r0 = 0, r1 = 0, amplitude = 0;
+};
+
+struct TurningSphereLoads {
+  double torque = 0;                // window mean, over 8 pi eta a^3 Omega (1 + phi)
+  std::vector<RotletShell> shells;  // window mean of the fit, every 10th step
+};
+
 // A sphere turning at Omega = kTurnRate about y in a periodic cube of side L: the window
-// average of the torque over 8 pi eta a^3 Omega (1 + phi).
-inline double torque_over_exact(double dx, double L, LoadWindow w,
-                                const Vec3& centre = kGenericPlacement, int threads = 0,
-                                const ParamsEdit& edit = {}) {
+// average of the torque over 8 pi eta a^3 Omega (1 + phi), and the flow fitted in the
+// shells between consecutive `shell_edges` (in radii; none: the torque alone).
+inline TurningSphereLoads turning_sphere_loads(double dx, double L, LoadWindow w,
+                                               const Vec3& centre, int threads,
+                                               const ParamsEdit& edit,
+                                               const std::vector<double>& shell_edges) {
   const double W = kTurnRate, eta = 0.2;
   const double phi = 4.0 / 3.0 * M_PI / (L * L * L);
   const double exact = 8 * M_PI * eta * W * reference::rotating_sphere_periodic_factor(phi);
@@ -100,6 +118,9 @@ inline double torque_over_exact(double dx, double L, LoadWindow w,
   auto sim = make_simulation(p);
   auto& m = dynamic_cast<SphModel&>(*sim);
   m.prescribe_bead(0, Vec3::Zero(), Vec3(0, W, 0), false);
+  const std::size_t nshell = shell_edges.size() > 1 ? shell_edges.size() - 1 : 0;
+  std::vector<double> num(nshell, 0.0), den(nshell, 0.0);
+  const Vec3 X = Vec3(p.box.lx, p.box.ly, p.box.lz) / 2 + centre;  // the sphere's centre
   double sum = 0;
   long count = 0;
   while (sim->state().step < sim->setup().steps) {
@@ -107,8 +128,33 @@ inline double torque_over_exact(double dx, double L, LoadWindow w,
     if (sim->state().t < w.from) continue;
     sum += -m.beads()[0].hydro_torque.y() / exact;
     ++count;
+    if (nshell == 0 || sim->state().step % 10 != 0) continue;
+    const auto& q = m.particles();
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      if (q.bead[i] >= 0) continue;
+      Vec3 r(q.x[i] - X.x(), q.y[i] - X.y(), q.z[i] - X.z());
+      for (int k = 0; k < 3; ++k) r[k] -= L * std::round(r[k] / L);
+      const double R = r.norm();
+      const auto it = std::upper_bound(shell_edges.begin(), shell_edges.end(), R);
+      if (it == shell_edges.begin() || it == shell_edges.end()) continue;
+      const std::size_t k = static_cast<std::size_t>(it - shell_edges.begin()) - 1;
+      const Vec3 t = Vec3(0, 1, 0).cross(r);
+      const double g = t.squaredNorm() / (R * R * R);
+      num[k] += Vec3(q.vx[i], q.vy[i], q.vz[i]).dot(t) * g;
+      den[k] += g * g;
+    }
   }
-  return sum / static_cast<double>(count);
+  TurningSphereLoads out;
+  out.torque = sum / static_cast<double>(count);
+  for (std::size_t k = 0; k < nshell; ++k)
+    out.shells.push_back({shell_edges[k], shell_edges[k + 1], den[k] > 0 ? num[k] / den[k] / W : 0});
+  return out;
+}
+
+inline double torque_over_exact(double dx, double L, LoadWindow w,
+                                const Vec3& centre = kGenericPlacement, int threads = 0,
+                                const ParamsEdit& edit = {}) {
+  return turning_sphere_loads(dx, L, w, centre, threads, edit, {}).torque;
 }
 
 // Two spheres approaching along x, each at U = 0.01 (relative speed 0.02, Re = 0.05),

@@ -412,14 +412,23 @@ TEST(SphFlow, DragIsWithinThreePercentWithTheSphereCentredOnALatticeSite) {
 // over five placements 0.926-1.011: this placement and the cell centre are within 3 %
 // (README). Over t = 30-150, which starts in the first quarter turn's dip and ends
 // mid-period, the same runs read 0.795 and 0.963.
+// The torque read off the bead's particles (Eq. 29) is also the torque the fluid carries:
+// the flow between 1.4 a and 1.7 a, fitted to a rotlet, has the amplitude the torque says
+// (measured over the five placements at a/3: 0.999-1.009 of it, while the torques range
+// over 0.926-1.011; at a/4, four placements, 1.013-1.018), so a placement's deficit is in
+// how much the fluid turns, not in the read-out.
 TEST(SphFlow, TorqueOnARotatingSphereIsWithinThreePercentAtAThirdOfTheRadius) {
   const scenes::LoadWindow w = scenes::quarter_turn_window();
   const double r2 = scenes::torque_over_exact(0.5, 8, w);
-  const double r3 = scenes::torque_over_exact(1.0 / 3.0, 8, w);
+  const auto a3 = scenes::turning_sphere_loads(1.0 / 3.0, 8, w, scenes::kGenericPlacement, 0, {},
+                                               {1.4, 1.7});
+  const double r3 = a3.torque, flow = a3.shells.at(0).amplitude;
   std::printf("torque / 8 pi eta a^3 Omega (1 + phi), mean over t = %.2f-%.2f: dx = a/2: %.4f, "
-              "a/3: %.4f\n", w.from, w.to, r2, r3);
+              "a/3: %.4f; a/3, the flow at 1.4-1.7 a as a rotlet: %.4f\n", w.from, w.to, r2,
+              r3, flow);
   EXPECT_NEAR(r3, 1.0, 0.03);
   EXPECT_GT(r3, r2 + 0.1);  // converges with resolution
+  EXPECT_NEAR(flow / r3, 1.0, 0.02);
 }
 
 // The sphere centred in a lattice cell (136 particles at dx = a/3), where a straight
