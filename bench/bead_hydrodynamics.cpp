@@ -127,7 +127,8 @@ int main(int argc, char** argv) {
         fmt::print("{:>6} {:>9} {:>10} {:>10} {:>9.1f}\n", n, name, drag, torque, wall);
         if (!shells.empty()) {
           fmt::print("{:>17}", "rotlet A/W a^3:");
-          for (const auto& sh : shells) fmt::print("  [{:g}, {:g}) {:.4f}", sh.r0, sh.r1, sh.amplitude);
+          for (const auto& sh : shells)
+            fmt::print("  [{:g}, {:g}) {:.4f}", sh.r0, sh.r1, sh.amplitude);
           fmt::print("\n");
         }
         std::fflush(stdout);

@@ -431,10 +431,10 @@ std::string SphModel::describe() const {
   if (!beads_.empty()) {
     // Where each centre sits on the lattice decides its particle count (README, "Beads
     // from the lattice"), so the range is given when the beads differ.
-    auto [lo, hi] = std::minmax_element(
-        beads_.begin(), beads_.end(), [](const sph::RigidBead& a, const sph::RigidBead& b) {
-          return a.members.size() < b.members.size();
-        });
+    auto [lo, hi] = std::minmax_element(beads_.begin(), beads_.end(),
+                                        [](const sph::RigidBead& a, const sph::RigidBead& b) {
+                                          return a.members.size() < b.members.size();
+                                        });
     os << "; " << beads_.size() << " beads of " << lo->members.size();
     if (hi->members.size() != lo->members.size()) os << "-" << hi->members.size();
     os << " particles (mass " << lo->mass;

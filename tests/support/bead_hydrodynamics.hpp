@@ -147,7 +147,8 @@ inline TurningSphereLoads turning_sphere_loads(double dx, double L, LoadWindow w
   TurningSphereLoads out;
   out.torque = sum / static_cast<double>(count);
   for (std::size_t k = 0; k < nshell; ++k)
-    out.shells.push_back({shell_edges[k], shell_edges[k + 1], den[k] > 0 ? num[k] / den[k] / W : 0});
+    out.shells.push_back(
+        {shell_edges[k], shell_edges[k + 1], den[k] > 0 ? num[k] / den[k] / W : 0});
   return out;
 }
 

@@ -420,12 +420,13 @@ TEST(SphFlow, DragIsWithinThreePercentWithTheSphereCentredOnALatticeSite) {
 TEST(SphFlow, TorqueOnARotatingSphereIsWithinThreePercentAtAThirdOfTheRadius) {
   const scenes::LoadWindow w = scenes::quarter_turn_window();
   const double r2 = scenes::torque_over_exact(0.5, 8, w);
-  const auto a3 = scenes::turning_sphere_loads(1.0 / 3.0, 8, w, scenes::kGenericPlacement, 0, {},
-                                               {1.4, 1.7});
+  const auto a3 =
+      scenes::turning_sphere_loads(1.0 / 3.0, 8, w, scenes::kGenericPlacement, 0, {}, {1.4, 1.7});
   const double r3 = a3.torque, flow = a3.shells.at(0).amplitude;
-  std::printf("torque / 8 pi eta a^3 Omega (1 + phi), mean over t = %.2f-%.2f: dx = a/2: %.4f, "
-              "a/3: %.4f; a/3, the flow at 1.4-1.7 a as a rotlet: %.4f\n", w.from, w.to, r2,
-              r3, flow);
+  std::printf(
+      "torque / 8 pi eta a^3 Omega (1 + phi), mean over t = %.2f-%.2f: dx = a/2: %.4f, "
+      "a/3: %.4f; a/3, the flow at 1.4-1.7 a as a rotlet: %.4f\n",
+      w.from, w.to, r2, r3, flow);
   EXPECT_NEAR(r3, 1.0, 0.03);
   EXPECT_GT(r3, r2 + 0.1);  // converges with resolution
   EXPECT_NEAR(flow / r3, 1.0, 0.02);
