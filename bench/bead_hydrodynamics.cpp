@@ -7,10 +7,14 @@
 //                      [--rule default|curvature|authors] [--drag-window 100,300]
 //                      [--torque-window 78.54,157.08] [--box 8] [--threads 0]
 //                      [--min-distance D] [--only drag|torque] [--flow 1,1.2,1.4,1.7,2,2.5]
+//                      [--stream U]
 //
 // --flow: the turning sphere's flow fitted to a rotlet in shells between the given radii
 // (tests/support/bead_hydrodynamics.hpp, turning_sphere_loads), printed below each torque:
 // whether the fluid itself turns as much as the torque read-out says.
+// --stream U: the turning sphere with the fluid driven past it at U along x (as in the
+// drag's set-up), so that fresh fluid particles pass its surface; in Stokes flow the
+// torque does not change.
 //
 // The torque's default window is the second quarter turn of the sphere (why:
 // tests/support/bead_hydrodynamics.hpp, quarter_turn_window).
@@ -40,6 +44,7 @@ int main(int argc, char** argv) {
   int threads = 0;
   std::string only;
   std::vector<double> flow_edges;
+  double stream = 0;
   bench::add_list(app, "--dx-over-a", resolutions, "a/dx of each run", bench::kCount);
   bench::add_list(
       app, "--placements", placements,
@@ -67,6 +72,9 @@ int main(int argc, char** argv) {
   bench::add_list(app, "--flow", flow_edges,
                   "shell radii (in a, ascending) for the rotlet fit of the turning sphere's flow",
                   bench::kNonNegative);
+  app.add_option("--stream", stream,
+                 "drive the fluid past the turning sphere at this speed along x (torque only)")
+      ->check(CLI::Range(0.0, 0.1));
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   if (drag_window[0] >= drag_window[1] || torque_window[0] >= torque_window[1]) {
     fmt::print(stderr, "--drag-window, --torque-window: from must be below to\n");
@@ -117,8 +125,14 @@ int main(int argc, char** argv) {
                                                    threads, edit));
         std::vector<scenes::RotletShell> shells;
         if (only != "drag") {
+          scenes::ParamsEdit torque_edit = edit;
+          if (stream > 0)
+            torque_edit = [&edit, stream, box](Params& p) {
+              if (edit) edit(p);
+              scenes::drive_fluid_past_sphere(p, stream, box, p.fluid.viscosity);
+            };
           const auto loads = scenes::turning_sphere_loads(
-              dx, box, {torque_window[0], torque_window[1]}, c, threads, edit, flow_edges);
+              dx, box, {torque_window[0], torque_window[1]}, c, threads, torque_edit, flow_edges);
           torque = fmt::format("{:.4f}", loads.torque);
           shells = loads.shells;
         }

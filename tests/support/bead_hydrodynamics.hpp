@@ -36,6 +36,17 @@ inline const Vec3 kGenericPlacement(0.01, 0.02, -0.015);
 // A change to the scene's parameters before it is built (e.g. another no-slip rule).
 using ParamsEdit = std::function<void(Params&)>;
 
+// The fluid of a periodic cube of side L (viscosity eta, one sphere of radius 1 at rest)
+// started at velocity U along x and driven by the uniform body force that holds that
+// mean against the sphere's Hasimoto drag.
+inline void drive_fluid_past_sphere(Params& p, double U, double L, double eta) {
+  const double phi = 4.0 / 3.0 * M_PI / (L * L * L);
+  p.flow.initial = "uniform";
+  p.flow.velocity = U;
+  p.flow.body_force = "constant";
+  p.flow.force = 6 * M_PI * eta * U * reference::hasimoto_K(phi) / (L * L * L * (1 - phi));
+}
+
 // A sphere held at rest in a periodic cube of side L, the fluid driven past it by a
 // uniform body force and started at the expected mean velocity U = 0.02 (Re = 0.1), so
 // that only the flow around the sphere has to develop (the box's own relaxation time,
@@ -51,10 +62,7 @@ inline double drag_over_hasimoto(double dx, double L, LoadWindow w,
   Params p = sph_beads(L, L, L, dx, w.to, {centre});
   p.fluid.threads = threads;
   if (edit) edit(p);
-  p.flow.initial = "uniform";
-  p.flow.velocity = U;
-  p.flow.body_force = "constant";
-  p.flow.force = 6 * M_PI * eta * U * K / (L * L * L * (1 - phi));
+  drive_fluid_past_sphere(p, U, L, eta);
   auto sim = make_simulation(p);
   auto& m = dynamic_cast<SphModel&>(*sim);
   m.prescribe_bead(0, Vec3::Zero(), Vec3::Zero(), true);
