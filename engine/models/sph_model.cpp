@@ -435,10 +435,11 @@ std::string SphModel::describe() const {
                                         [](const sph::RigidBead& a, const sph::RigidBead& b) {
                                           return a.members.size() < b.members.size();
                                         });
+    const bool differ = hi->members.size() != lo->members.size();
     os << "; " << beads_.size() << " beads of " << lo->members.size();
-    if (hi->members.size() != lo->members.size()) os << "-" << hi->members.size();
+    if (differ) os << "-" << hi->members.size();
     os << " particles (mass " << lo->mass;
-    if (hi->members.size() != lo->members.size()) os << "-" << hi->mass;
+    if (differ) os << "-" << hi->mass;
     os << "), " << rows_.size() << " no-slip rows";
   }
   if (beads_.size() > 1 && params_.lubrication.enabled)

@@ -20,6 +20,7 @@
 #include "engine/hydrodynamic_reference.hpp"
 #include "engine/models/sph_model.hpp"
 #include "engine/param_schema.hpp"
+#include "engine/sph/periodic_box.hpp"
 #include "tests/support/sph_scenes.hpp"
 
 namespace magchain::scenes {
@@ -129,6 +130,7 @@ inline TurningSphereLoads turning_sphere_loads(double dx, double L, LoadWindow w
   const std::size_t nshell = shell_edges.size() > 1 ? shell_edges.size() - 1 : 0;
   std::vector<double> num(nshell, 0.0), den(nshell, 0.0);
   const Vec3 X = Vec3(p.box.lx, p.box.ly, p.box.lz) / 2 + centre;  // the sphere's centre
+  const sph::PeriodicBox box(Vec3(p.box.lx, p.box.ly, p.box.lz));
   double sum = 0;
   long count = 0;
   while (sim->state().step < sim->setup().steps) {
@@ -140,8 +142,9 @@ inline TurningSphereLoads turning_sphere_loads(double dx, double L, LoadWindow w
     const auto& q = m.particles();
     for (std::size_t i = 0; i < q.size(); ++i) {
       if (q.bead[i] >= 0) continue;
-      Vec3 r(q.x[i] - X.x(), q.y[i] - X.y(), q.z[i] - X.z());
-      for (int k = 0; k < 3; ++k) r[k] -= L * std::round(r[k] / L);
+      const Vec3 r(sph::PeriodicBox::image(q.x[i] - X.x(), box.L[0], box.inv[0]),
+                   sph::PeriodicBox::image(q.y[i] - X.y(), box.L[1], box.inv[1]),
+                   sph::PeriodicBox::image(q.z[i] - X.z(), box.L[2], box.inv[2]));
       const double R = r.norm();
       const auto it = std::upper_bound(shell_edges.begin(), shell_edges.end(), R);
       if (it == shell_edges.begin() || it == shell_edges.end()) continue;
