@@ -7,7 +7,7 @@
 //                      [--rule default|curvature|authors] [--drag-window 100,300]
 //                      [--torque-window 78.54,157.08] [--box 8] [--threads 0]
 //                      [--min-distance D] [--only drag|torque] [--flow 1,1.2,1.4,1.7,2,2.5]
-//                      [--stream U]
+//                      [--stream U] [--bead-particles lattice|shells|cell_pattern]
 //
 // --flow: the turning sphere's flow fitted to a rotlet in shells between the given radii
 // (tests/support/bead_hydrodynamics.hpp, turning_sphere_loads), printed below each torque:
@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   std::string only;
   std::vector<double> flow_edges;
   double stream = 0;
+  std::string bead_particles = "lattice";
   bench::add_list(app, "--dx-over-a", resolutions, "a/dx of each run", bench::kCount);
   bench::add_list(
       app, "--placements", placements,
@@ -75,6 +76,9 @@ int main(int argc, char** argv) {
   app.add_option("--stream", stream,
                  "drive the fluid past the turning sphere at this speed along x (torque only)")
       ->check(CLI::Range(0.0, 0.1));
+  app.add_option("--bead-particles", bead_particles,
+                 "fluid.bead_particles (the bead's construction)")
+      ->check(CLI::IsMember({"lattice", "shells", "cell_pattern"}));
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   if (drag_window[0] >= drag_window[1] || torque_window[0] >= torque_window[1]) {
     fmt::print(stderr, "--drag-window, --torque-window: from must be below to\n");
@@ -98,6 +102,12 @@ int main(int argc, char** argv) {
     edit = [rule_edit = edit, min_distance](Params& p) {
       if (rule_edit) rule_edit(p);
       p.fluid.no_slip_min_distance = min_distance;
+    };
+  }
+  if (bead_particles != "lattice") {
+    edit = [rule_edit = edit, bead_particles](Params& p) {
+      if (rule_edit) rule_edit(p);
+      p.fluid.bead_particles = bead_particles;
     };
   }
   fmt::print(

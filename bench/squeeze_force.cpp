@@ -6,6 +6,7 @@
 //
 //   squeeze_force [--dx-over-a 3] [--box 10,7,7] [--cutoffs <default for dx>] [--x-steps 4]
 //                 [--stiffness-max <default>] [--curvature] [--threads 0] [--runs]
+//                 [--bead-particles lattice|shells|cell_pattern]
 //
 // The placements are scenes::squeeze_placements' (tests/support/bead_hydrodynamics.hpp).
 // It prints, for each cut-off, the mean, median, lowest and highest ratio at each gap
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   int n = 3, x_steps = 4, threads = 0;
   std::vector<double> box{10, 7, 7}, cutoffs;
   bool runs = false, curvature = false;
+  std::string bead_particles = "lattice";
   double stiffness_max = Params().fluid.no_slip_stiffness_max;
   app.add_option("--dx-over-a", n, "a/dx")->check(CLI::Range(2, 8));
   bench::add_list(app, "--box", box, "box sides in radii", bench::kNonNegative)->expected(3);
@@ -44,22 +46,27 @@ int main(int argc, char** argv) {
                  "fluid.no_slip_stiffness_max (the no-slip stability limiter; 0 = off)")
       ->check(CLI::Range(0.0, 2.0));
   app.add_flag("--curvature", curvature, "fluid.no_slip_curvature = true (the second-order term)");
+  app.add_option("--bead-particles", bead_particles,
+                 "fluid.bead_particles (the beads' construction)")
+      ->check(CLI::IsMember({"lattice", "shells", "cell_pattern"}));
   app.add_flag("--runs", runs, "print every run's ratios, not only the summary");
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   const double dx = 1.0 / n;
   const auto& gaps = scenes::squeeze_gaps();
   const Vec3 L(box[0], box[1], box[2]);
   if (cutoffs.empty()) cutoffs.push_back(default_sph_cutoff(dx, 1.0));
-  fmt::print("dx = a/{}, box {} x {} x {}, no-slip limiter {}, curvature term {}; (SPH + "
-             "correction) / exact force in the box\n", n, box[0], box[1], box[2], stiffness_max,
-             curvature ? "on" : "off");
+  fmt::print(
+      "dx = a/{}, box {} x {} x {}, no-slip limiter {}, curvature term {}, bead "
+      "particles {}; (SPH + correction) / exact force in the box\n",
+      n, box[0], box[1], box[2], stiffness_max, curvature ? "on" : "off", bead_particles);
   // The beads' motion is prescribed, so the correction does not act back on the SPH
   // force: the runs are made once and every cut-off is evaluated on them.
   const auto t0 = std::chrono::steady_clock::now();
-  const scenes::SqueezePlacements got =
-      scenes::squeeze_placements(dx, L, x_steps, threads, [stiffness_max, curvature](Params& p) {
+  const scenes::SqueezePlacements got = scenes::squeeze_placements(
+      dx, L, x_steps, threads, [stiffness_max, curvature, bead_particles](Params& p) {
         p.fluid.no_slip_stiffness_max = stiffness_max;
         p.fluid.no_slip_curvature = curvature;
+        p.fluid.bead_particles = bead_particles;
       });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& f : got.failures) fmt::print("{}\n", f);

@@ -43,8 +43,9 @@ struct FluidParams {
   double no_slip_beta_max = 10;  // cap of the extrapolation factor (Bian et al. 2012: 1.5)
   double no_slip_stiffness_max = 1.75;  // limiter: dt lambda_max/m of a fluid particle; 0 = off
   bool no_slip_curvature = false;  // second-order (sphere-curvature) extrapolation; "rigid" only
-  // Particles of a bead: "lattice" (the lattice sites inside the sphere) or "shells"
-  // (concentric shells at radii a - (k - 1/2) dx, as the authors' code, SPEC 1.6).
+  // Particles of a bead: "lattice" (the lattice sites inside the sphere), "shells"
+  // (concentric shells at radii a - (k - 1/2) dx, as the authors' code, SPEC 1.6) or
+  // "cell_pattern" (the sites of a lattice centred in a cell: the same in every bead).
   std::string bead_particles = "lattice";
 };
 

@@ -12,7 +12,8 @@
 # 20-minute budget; they are run before a change is handed in (the closing notes say so).
 # Left out of the default run (--long runs them): the drag on the held sphere at two more
 # lattice placements (the cell centre and a lattice site, 5-7 min each here; the generic
-# placement's test, at dx = a/3 and a/2, stays in), and the squeeze force's 16 placements
+# placement's test, at dx = a/3 and a/2, stays in), the torque on cell-pattern beads (an
+# option, not the default; two placements, about 35 s here), and the squeeze force's 16 placements
 # at dx = a/3 and a/4 (about 11 min for a/3 without AVX-512; 2.6 and 7.5 min with it; the
 # same at dx = a/2, about 2.5 min, stays in).
 set -euo pipefail
@@ -26,7 +27,7 @@ for arg in "$@"; do
     *) echo "test.sh: unknown option '$arg' (known: --long, --sanitize)" >&2; exit 2 ;;
   esac
 done
-long_tests='^SphFlow\.(DragIsWithinThreePercentWithTheSphereCentred|ApproachingSpheresFollowTheExactSqueezeForceAtA(Third|Quarter)OfTheRadius)'
+long_tests='^SphFlow\.(DragIsWithinThreePercentWithTheSphereCentred|TorqueWithCellPatternBeads|ApproachingSpheresFollowTheExactSqueezeForceAtA(Third|Quarter)OfTheRadius)'
 exclude=()
 [ "$long" = 1 ] || exclude=(-E "$long_tests")
 bash scripts/setup.sh

@@ -117,15 +117,16 @@ SphModel::SphModel(const Params& p, const RunSetup& setup, SimState initial)
     for (auto& c : centres) c += mid;
     try {
       beads_ = sph::make_rigid_beads(particles_, box_, centres, state_.beads.radius, mass_,
-                                     p.fluid.bead_particles == "shells"
-                                         ? sph::BeadParticles::Shells
+                                     p.fluid.bead_particles == "shells" ? sph::BeadParticles::Shells
+                                     : p.fluid.bead_particles == "cell_pattern"
+                                         ? sph::BeadParticles::CellPattern
                                          : sph::BeadParticles::Lattice,
                                      dx);
     } catch (const std::invalid_argument& e) {
       throw ParamException("beads", e.what());
     }
     for (auto& B : beads_) B.update_omega();
-    dispx_.assign(particles_.size(), 0.0);  // the shells change the particle count
+    dispx_.assign(particles_.size(), 0.0);  // shells and patterns change the count
     dispy_.assign(particles_.size(), 0.0);
     dispz_.assign(particles_.size(), 0.0);
     // Fluid at the bead particles' sites is gone; whatever initial flow was there too.

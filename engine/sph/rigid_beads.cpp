@@ -36,29 +36,45 @@ std::vector<Vec3> shell_points(double r, double dx) {
   return pts;
 }
 
-// Replaces the lattice particles inside each sphere by shells of particles at radii
-// a - (k - 1/2) dx, k = 1, 2, ... (SPEC 1.6: the authors' construction, 119 per bead at
-// dx = a/3 there, 110 here with one particle per dx^2 of shell). The fluid particles keep
-// their order; the shells follow, bead by bead, and the ids are renumbered (creation
-// order).
-void replace_by_shells(Particles& p, const PeriodicBox& box, const Vec3s& centres, double radius,
-                       double dx) {
+// The sites of a cubic lattice of spacing dx centred in one of its cells (points at
+// (i + 1/2, j + 1/2, k + 1/2) dx) strictly inside a sphere of radius r about the origin.
+// At a whole r/dx no such point lies on the sphere (a sum of three odd squares is 3 mod
+// 8, 4 (r/dx)^2 is 0 or 4 mod 8), so the set does not depend on round-off.
+std::vector<Vec3> cell_pattern_points(double r, double dx) {
+  std::vector<Vec3> pts;
+  const int n = static_cast<int>(std::ceil(r / dx)) + 1;
+  for (int i = -n; i < n; ++i)
+    for (int j = -n; j < n; ++j)
+      for (int k = -n; k < n; ++k) {
+        const Vec3 s = dx * Vec3(i + 0.5, j + 0.5, k + 0.5);
+        if (s.squaredNorm() < r * r) pts.push_back(s);
+      }
+  return pts;
+}
+
+// Replaces the lattice particles inside each sphere by the bead's own points (offsets
+// from its centre): shells of particles at radii a - (k - 1/2) dx, k = 1, 2, ... (SPEC
+// 1.6: the authors' construction, 119 per bead at dx = a/3 there, 110 here with one
+// particle per dx^2 of shell), or the cell-centred lattice pattern. The fluid particles
+// keep their order; the beads' points follow, bead by bead, and the ids are renumbered
+// (creation order).
+void replace_by_points(Particles& p, const PeriodicBox& box, const Vec3s& centres,
+                       const std::vector<Vec3>& points) {
   std::vector<std::int32_t> keep;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.bead[i] < 0) keep.push_back(static_cast<std::int32_t>(i));
   p.permute(keep);
   for (std::size_t b = 0; b < centres.size(); ++b)
-    for (double r = radius - 0.5 * dx; r > 0; r -= dx)
-      for (const Vec3& s : shell_points(r, dx)) {
-        const Vec3 x = centres[b] + s;
-        p.x.push_back(box.wrap(x.x(), 0));
-        p.y.push_back(box.wrap(x.y(), 1));
-        p.z.push_back(box.wrap(x.z(), 2));
-        for (auto* v : {&p.vx, &p.vy, &p.vz, &p.ax, &p.ay, &p.az, &p.d, &p.p, &p.bx, &p.by, &p.bz})
-          v->push_back(0.0);
-        p.bead.push_back(static_cast<std::int32_t>(b));
-        p.id.push_back(0);
-      }
+    for (const Vec3& s : points) {
+      const Vec3 x = centres[b] + s;
+      p.x.push_back(box.wrap(x.x(), 0));
+      p.y.push_back(box.wrap(x.y(), 1));
+      p.z.push_back(box.wrap(x.z(), 2));
+      for (auto* v : {&p.vx, &p.vy, &p.vz, &p.ax, &p.ay, &p.az, &p.d, &p.p, &p.bx, &p.by, &p.bz})
+        v->push_back(0.0);
+      p.bead.push_back(static_cast<std::int32_t>(b));
+      p.id.push_back(0);
+    }
   for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = static_cast<std::int32_t>(i);
 }
 
@@ -67,6 +83,8 @@ void replace_by_shells(Particles& p, const PeriodicBox& box, const Vec3s& centre
 std::vector<RigidBead> make_rigid_beads(Particles& p, const PeriodicBox& box, const Vec3s& centres,
                                         double radius, double particle_mass, BeadParticles kind,
                                         double dx) {
+  if (kind != BeadParticles::Lattice && !(dx > 0))
+    throw std::invalid_argument("shell and pattern beads need the lattice spacing dx > 0");
   std::vector<RigidBead> beads(centres.size());
   // The lattice particles strictly inside each sphere, in particle (creation) order.
   for (std::size_t b = 0; b < centres.size(); ++b) {
@@ -86,7 +104,14 @@ std::vector<RigidBead> make_rigid_beads(Particles& p, const PeriodicBox& box, co
     if (!any)
       throw std::invalid_argument("bead " + std::to_string(b) + " holds no lattice particle");
   }
-  if (kind == BeadParticles::Shells) replace_by_shells(p, box, centres, radius, dx);
+  if (kind == BeadParticles::Shells) {
+    std::vector<Vec3> points;
+    for (double r = radius - 0.5 * dx; r > 0; r -= dx)
+      for (const Vec3& s : shell_points(r, dx)) points.push_back(s);
+    replace_by_points(p, box, centres, points);
+  }
+  if (kind == BeadParticles::CellPattern)
+    replace_by_points(p, box, centres, cell_pattern_points(radius, dx));
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.bead[i] >= 0) beads[p.bead[i]].members.push_back(static_cast<std::int32_t>(i));
 

@@ -1,9 +1,11 @@
 // Rigid beads made of frozen SPH particles (paper Sec. III A, SPEC 1.2).
 //
 // Construction: the lattice particles inside each bead's sphere (|x - X| < a) become
-// that bead's particles (about 120 at dx = a/3), or (fluid.bead_particles = "shells")
-// they are replaced by concentric shells at radii a - (k - 1/2) dx, the authors'
-// construction (SPEC 1.6). Mass and inertia come from those
+// that bead's particles (about 120 at dx = a/3), or they are replaced by concentric
+// shells at radii a - (k - 1/2) dx (fluid.bead_particles = "shells", the authors'
+// construction, SPEC 1.6) or by the sites of a lattice centred in one of its cells
+// ("cell_pattern": the same particles in every bead, wherever it sits; README, "Beads
+// from the lattice", says what each measures). Mass and inertia come from those
 // particles (each of mass rho0 dx^3), as the issue asks: M = n m, the inertia tensor
 // about their centre of mass. The authors' code (SPEC 1.6) instead snaps bead centres
 // to lattice sites and uses M = rho0 4/3 pi a^3, I = 0.4 M a^2; we keep the sphere
@@ -53,11 +55,12 @@ struct RigidBead {
   void update_omega();  // Omega from L and the current orientation
 };
 
-enum class BeadParticles { Lattice, Shells };
+enum class BeadParticles { Lattice, Shells, CellPattern };
 
 // Turns the particles inside each sphere (centres `centres`, radius a) into bead
 // particles (Lattice), or replaces them by concentric shells of particles at radii
-// a - (k - 1/2) dx (Shells: the particle count changes), and builds the rigid beads.
+// a - (k - 1/2) dx (Shells) or by the cell-centred lattice pattern of spacing dx inside
+// the sphere (CellPattern; both change the particle count), and builds the rigid beads.
 // Throws std::invalid_argument when a sphere holds no lattice particle or two spheres
 // claim the same particle.
 std::vector<RigidBead> make_rigid_beads(Particles& p, const PeriodicBox& box, const Vec3s& centres,

@@ -7,10 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "engine/hydrodynamic_reference.hpp"
@@ -130,6 +130,47 @@ TEST(SphBeads, ShellBeadsReplaceTheLatticeSitesInsideTheSphere) {
   std::sort(ids.begin(), ids.end());
   for (std::size_t i = 0; i < ids.size(); ++i) ASSERT_EQ(ids[i], static_cast<std::int32_t>(i));
 }
+
+// fluid.bead_particles = "cell_pattern": every bead gets the same particles wherever it
+// sits, the sites of a lattice centred in one of its cells strictly inside the sphere
+// (offsets (i + 1/2, j + 1/2, k + 1/2) dx; 32, 136 and 280 at dx = a/2, a/3, a/4, none on
+// the sphere itself), in place of the lattice sites inside it.
+TEST(SphBeads, CellPatternBeadsHaveTheSameParticlesAtEveryPlacement) {
+  const Vec3 L(6, 6, 6);
+  const std::pair<int, std::size_t> expected[] = {{2, 32}, {3, 136}, {4, 280}};
+  for (const auto& [n, count] : expected) {
+    const double dx = 1.0 / n;
+    for (const Vec3& c : Vec3s{Vec3(0.1, -0.05, 0.02), Vec3(dx, dx, dx) / 2, Vec3(dx / 2, 0, 0)}) {
+      Params p = scenes::sph_beads(6, 6, 6, dx, 1.0, {c});
+      p.fluid.bead_particles = "cell_pattern";
+      auto sim = make_simulation(p);
+      const SphModel& m = as_sph(*sim);
+      const auto& q = m.particles();
+      const Vec3 X = c + Vec3(3, 3, 3);
+      std::size_t beads = 0;
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        const Vec3 r = image(pos(q, i) - X, L);
+        if (q.bead[i] < 0) {
+          EXPECT_GE(r.norm(), 1.0) << i;  // no fluid particle left inside the sphere
+          continue;
+        }
+        ++beads;
+        EXPECT_LT(r.norm(), 1.0 - 1e-3) << i;
+        for (int k = 0; k < 3; ++k) {  // on the cell-centred pattern about the bead's centre
+          const double h = r[k] / dx - 0.5;
+          ASSERT_NEAR(h, std::nearbyint(h), 1e-9) << "a/" << n << " particle " << i;
+        }
+      }
+      ASSERT_EQ(beads, count) << "a/" << n << " centre " << c.transpose();
+      const auto& B = m.beads().at(0);
+      EXPECT_DOUBLE_EQ(B.mass, static_cast<double>(count) * m.particle_mass());
+      EXPECT_LT((B.com - X).norm(), 1e-12);  // the pattern is symmetric about its centre
+      for (int k = 0; k < 3; ++k)            // and cubic: isotropic inertia
+        EXPECT_NEAR(B.inertia_body(k, k), B.inertia_body(0, 0), 1e-12);
+    }
+  }
+}
+
 TEST(SphBeads, OverlappingOrEmptyBeadsAreRefused) {
   Params p = scenes::sph_beads(8, 6, 6, 1.0 / 3.0, 1.0, {Vec3(-0.5, 0, 0), Vec3(0.5, 0, 0)});
   try {
@@ -443,6 +484,26 @@ TEST(SphFlow, TorqueIsWithinThreePercentWithTheSphereCentredInALatticeCell) {
       scenes::torque_over_exact(1.0 / 3.0, 8, scenes::quarter_turn_window(), Vec3(0, 0, 0));
   std::printf("torque / 8 pi eta a^3 Omega (1 + phi), dx = a/3, centre of a cell: %.4f\n", cell);
   EXPECT_NEAR(cell, 1.0, 0.03);
+}
+
+// With fluid.bead_particles = "cell_pattern" every bead has the particles a lattice bead
+// has at the centre of a cell, wherever it sits, and the torque no longer depends on the
+// placement: measured at dx = a/3 1.009-1.017 over the five placements of the README's
+// table (lattice beads: 0.926-1.011), at a/4 0.979-0.980 over three (0.935-0.983). Here
+// the two placements where lattice beads are furthest off (face 0.926, site 0.939).
+// Not the default: the squeeze force of two such beads is 12-39 % above the exact one
+// (README, "Beads from the lattice").
+TEST(SphFlow, TorqueWithCellPatternBeadsIsWithinThreePercentOnASiteAndAFace) {
+  const double dx = 1.0 / 3.0;
+  const scenes::ParamsEdit pattern = [](Params& p) { p.fluid.bead_particles = "cell_pattern"; };
+  for (const Vec3& c : Vec3s{Vec3(dx, dx, dx) / 2, Vec3(dx / 2, 0, 0)}) {
+    const double t = scenes::torque_over_exact(dx, 8, scenes::quarter_turn_window(), c, 0, pattern);
+    std::printf(
+        "torque / 8 pi eta a^3 Omega (1 + phi), dx = a/3, cell-pattern bead at "
+        "(%.4f, %.4f, %.4f) from a cell centre: %.4f\n",
+        c.x(), c.y(), c.z(), t);
+    EXPECT_NEAR(t, 1.0, 0.03);
+  }
 }
 
 // Two spheres approaching at relative speed 0.02 from a gap of 1.2 a (box 10 x 7 x 7): the
