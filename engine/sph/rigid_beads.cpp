@@ -60,6 +60,8 @@ std::vector<Vec3> cell_pattern_points(double r, double dx) {
 // (creation order).
 void replace_by_points(Particles& p, const PeriodicBox& box, const Vec3s& centres,
                        const std::vector<Vec3>& points) {
+  if (points.empty())
+    throw std::invalid_argument("the beads hold no particle of their shells or pattern at this dx");
   std::vector<std::int32_t> keep;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.bead[i] < 0) keep.push_back(static_cast<std::int32_t>(i));
