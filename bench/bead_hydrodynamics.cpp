@@ -7,7 +7,7 @@
 //                      [--rule default|curvature|authors] [--drag-window 100,300]
 //                      [--torque-window 78.54,157.08] [--box 8] [--threads 0]
 //                      [--min-distance D] [--only drag|torque] [--flow 1,1.2,1.4,1.7,2,2.5]
-//                      [--stream U] [--bead-particles lattice|shells|cell_pattern]
+//                      [--stream U] [--bead-particles lattice|shells|cell_pattern|quarter_pattern]
 //
 // --flow: the turning sphere's flow fitted to a rotlet in shells between the given radii
 // (tests/support/bead_hydrodynamics.hpp, turning_sphere_loads), printed below each torque:
@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 0.1));
   app.add_option("--bead-particles", bead_particles,
                  "fluid.bead_particles (the bead's construction)")
-      ->check(CLI::IsMember({"lattice", "shells", "cell_pattern"}));
+      ->check(CLI::IsMember({"lattice", "shells", "cell_pattern", "quarter_pattern"}));
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   if (drag_window[0] >= drag_window[1] || torque_window[0] >= torque_window[1]) {
     fmt::print(stderr, "--drag-window, --torque-window: from must be below to\n");

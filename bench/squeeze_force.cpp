@@ -6,7 +6,7 @@
 //
 //   squeeze_force [--dx-over-a 3] [--box 10,7,7] [--cutoffs <default for dx>] [--x-steps 4]
 //                 [--stiffness-max <default>] [--curvature] [--threads 0] [--runs]
-//                 [--bead-particles lattice|shells|cell_pattern]
+//                 [--bead-particles lattice|shells|cell_pattern|quarter_pattern]
 //
 // The placements are scenes::squeeze_placements' (tests/support/bead_hydrodynamics.hpp).
 // It prints, for each cut-off, the mean, median, lowest and highest ratio at each gap
@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   app.add_flag("--curvature", curvature, "fluid.no_slip_curvature = true (the second-order term)");
   app.add_option("--bead-particles", bead_particles,
                  "fluid.bead_particles (the beads' construction)")
-      ->check(CLI::IsMember({"lattice", "shells", "cell_pattern"}));
+      ->check(CLI::IsMember({"lattice", "shells", "cell_pattern", "quarter_pattern"}));
   app.add_flag("--runs", runs, "print every run's ratios, not only the summary");
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   const double dx = 1.0 / n;

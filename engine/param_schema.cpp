@@ -154,9 +154,10 @@ std::vector<ParamSpec> make_schema() {
                    [](Params& p) -> std::string& { return p.fluid.no_slip_reference; }));
   t.push_back(text("fluid.bead_particles",
                    "SPH bead particles: the lattice sites inside the sphere, concentric "
-                   "shells at radii a - (k - 1/2) dx, or the sites of a lattice centred in "
-                   "a cell (the same particles in every bead)",
-                   {"lattice", "shells", "cell_pattern"},
+                   "shells at radii a - (k - 1/2) dx, or the sites of a lattice offset from "
+                   "the centre by (1/2, 1/2, 1/2) or (1/4, 1/4, 1/4) dx (the same particles "
+                   "in every bead)",
+                   {"lattice", "shells", "cell_pattern", "quarter_pattern"},
                    [](Params& p) -> std::string& { return p.fluid.bead_particles; }));
   t.push_back(text("fluid.dynamics", "bead dynamics of the stokes model",
                    {"overdamped", "inertial"},

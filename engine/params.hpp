@@ -45,7 +45,8 @@ struct FluidParams {
   bool no_slip_curvature = false;  // second-order (sphere-curvature) extrapolation; "rigid" only
   // Particles of a bead: "lattice" (the lattice sites inside the sphere), "shells"
   // (concentric shells at radii a - (k - 1/2) dx, as the authors' code, SPEC 1.6) or
-  // "cell_pattern" (the sites of a lattice centred in a cell: the same in every bead).
+  // "cell_pattern" / "quarter_pattern" (the sites inside the sphere of a lattice offset
+  // from its centre by (1/2, 1/2, 1/2) or (1/4, 1/4, 1/4) dx: the same in every bead).
   std::string bead_particles = "lattice";
 };
 

@@ -12,8 +12,9 @@
 # 20-minute budget; they are run before a change is handed in (the closing notes say so).
 # Left out of the default run (--long runs them): the drag on the held sphere at two more
 # lattice placements (the cell centre and a lattice site, 5-7 min each here; the generic
-# placement's test, at dx = a/3 and a/2, stays in), the torque on cell-pattern beads (an
-# option, not the default; two placements, about 35 s here), and the squeeze force's 16 placements
+# placement's test, at dx = a/3 and a/2, stays in), quarter-pattern beads with the
+# curvature term (options, not the default: torque and drag at two placements, about
+# 100 s here, and the squeeze force, about 2 min), and the squeeze force's 16 placements
 # at dx = a/3 and a/4 (about 11 min for a/3 without AVX-512; 2.6 and 7.5 min with it; the
 # same at dx = a/2, about 2.5 min, stays in).
 set -euo pipefail
@@ -27,7 +28,7 @@ for arg in "$@"; do
     *) echo "test.sh: unknown option '$arg' (known: --long, --sanitize)" >&2; exit 2 ;;
   esac
 done
-long_tests='^SphFlow\.(DragIsWithinThreePercentWithTheSphereCentred|TorqueWithCellPatternBeads|ApproachingSpheresFollowTheExactSqueezeForceAtA(Third|Quarter)OfTheRadius)'
+long_tests='^SphFlow\.(DragIsWithinThreePercentWithTheSphereCentred|QuarterPatternBeadsWithTheCurvatureTerm|ApproachingSpheresFollowTheExactSqueezeForceAtA(Third|Quarter)OfTheRadius|ApproachingQuarterPatternBeads)'
 exclude=()
 [ "$long" = 1 ] || exclude=(-E "$long_tests")
 bash scripts/setup.sh

@@ -116,12 +116,13 @@ SphModel::SphModel(const Params& p, const RunSetup& setup, SimState initial)
     Vec3s centres = state_.beads.x;
     for (auto& c : centres) c += mid;
     try {
-      beads_ = sph::make_rigid_beads(particles_, box_, centres, state_.beads.radius, mass_,
-                                     p.fluid.bead_particles == "shells" ? sph::BeadParticles::Shells
-                                     : p.fluid.bead_particles == "cell_pattern"
-                                         ? sph::BeadParticles::CellPattern
-                                         : sph::BeadParticles::Lattice,
-                                     dx);
+      beads_ = sph::make_rigid_beads(
+          particles_, box_, centres, state_.beads.radius, mass_,
+          p.fluid.bead_particles == "shells"            ? sph::BeadParticles::Shells
+          : p.fluid.bead_particles == "cell_pattern"    ? sph::BeadParticles::CellPattern
+          : p.fluid.bead_particles == "quarter_pattern" ? sph::BeadParticles::QuarterPattern
+                                                        : sph::BeadParticles::Lattice,
+          dx);
     } catch (const std::invalid_argument& e) {
       throw ParamException("beads", e.what());
     }

@@ -36,17 +36,18 @@ std::vector<Vec3> shell_points(double r, double dx) {
   return pts;
 }
 
-// The sites of a cubic lattice of spacing dx centred in one of its cells (points at
-// (i + 1/2, j + 1/2, k + 1/2) dx) strictly inside a sphere of radius r about the origin.
-// At a whole r/dx no such point lies on the sphere (a sum of three odd squares is 3 mod
-// 8, 4 (r/dx)^2 is 0 or 4 mod 8), so the set does not depend on round-off.
-std::vector<Vec3> cell_pattern_points(double r, double dx) {
+// The sites of a cubic lattice of spacing dx offset by (o, o, o) dx from the origin
+// (points at (i + o, j + o, k + o) dx) strictly inside a sphere of radius r about it.
+// For o = 1/2 and 1/4 and a whole r/dx no such point lies on the sphere (in units of
+// dx/2 or dx/4 the coordinates are odd and a sum of three odd squares is 3 mod 8, while
+// (2 r/dx)^2 and (4 r/dx)^2 are 0 or 4 mod 8), so the set does not depend on round-off.
+std::vector<Vec3> pattern_points(double r, double dx, double o) {
   std::vector<Vec3> pts;
   const int n = static_cast<int>(std::ceil(r / dx)) + 1;
   for (int i = -n; i < n; ++i)
     for (int j = -n; j < n; ++j)
       for (int k = -n; k < n; ++k) {
-        const Vec3 s = dx * Vec3(i + 0.5, j + 0.5, k + 0.5);
+        const Vec3 s = dx * Vec3(i + o, j + o, k + o);
         if (s.squaredNorm() < r * r) pts.push_back(s);
       }
   return pts;
@@ -55,7 +56,7 @@ std::vector<Vec3> cell_pattern_points(double r, double dx) {
 // Replaces the lattice particles inside each sphere by the bead's own points (offsets
 // from its centre): shells of particles at radii a - (k - 1/2) dx, k = 1, 2, ... (SPEC
 // 1.6: the authors' construction, 119 per bead at dx = a/3 there, 110 here with one
-// particle per dx^2 of shell), or the cell-centred lattice pattern. The fluid particles
+// particle per dx^2 of shell), or a lattice pattern. The fluid particles
 // keep their order; the beads' points follow, bead by bead, and the ids are renumbered
 // (creation order).
 void replace_by_points(Particles& p, const PeriodicBox& box, const Vec3s& centres,
@@ -113,7 +114,9 @@ std::vector<RigidBead> make_rigid_beads(Particles& p, const PeriodicBox& box, co
     replace_by_points(p, box, centres, points);
   }
   if (kind == BeadParticles::CellPattern)
-    replace_by_points(p, box, centres, cell_pattern_points(radius, dx));
+    replace_by_points(p, box, centres, pattern_points(radius, dx, 0.5));
+  if (kind == BeadParticles::QuarterPattern)
+    replace_by_points(p, box, centres, pattern_points(radius, dx, 0.25));
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.bead[i] >= 0) beads[p.bead[i]].members.push_back(static_cast<std::int32_t>(i));
 

@@ -3,15 +3,17 @@
 // Construction: the lattice particles inside each bead's sphere (|x - X| < a) become
 // that bead's particles (about 120 at dx = a/3), or they are replaced by concentric
 // shells at radii a - (k - 1/2) dx (fluid.bead_particles = "shells", the authors'
-// construction, SPEC 1.6) or by the sites of a lattice centred in one of its cells
-// ("cell_pattern": the same particles in every bead, wherever it sits; README, "Beads
-// from the lattice", says what each measures). Mass and inertia come from those
-// particles (each of mass rho0 dx^3), as the issue asks: M = n m, the inertia tensor
-// about their centre of mass. The authors' code (SPEC 1.6) instead snaps bead centres
-// to lattice sites and uses M = rho0 4/3 pi a^3, I = 0.4 M a^2; we keep the sphere
-// centres where the scenario puts them (snapping would move a chain's beads, spaced by
-// 2a + 0.005 a, into contact), so the particles' centre of mass sits a small offset
-// from the sphere centre and the body is integrated about its centre of mass.
+// construction, SPEC 1.6) or by the sites strictly inside the sphere of a lattice
+// offset from its centre by (o, o, o) dx: the same particles in every bead, wherever it
+// sits ("cell_pattern", o = 1/2; "quarter_pattern", o = 1/4, about the sphere's volume
+// of sites). README, "Beads from the lattice", says what each measures. Mass and
+// inertia come from those particles (each of mass rho0 dx^3), as the issue asks:
+// M = n m, the inertia tensor about their centre of mass. The authors' code (SPEC 1.6)
+// instead snaps bead centres to lattice sites and uses M = rho0 4/3 pi a^3,
+// I = 0.4 M a^2; we keep the sphere centres where the scenario puts them (snapping would
+// move a chain's beads, spaced by 2a + 0.005 a, into contact), so the particles' centre
+// of mass sits a small offset from the sphere centre and the body is integrated about
+// its centre of mass.
 //
 // Motion: velocity-Verlet halves for the linear momentum M V and the angular momentum
 // L (world frame) of each bead; the orientation advances by the exact rotation of
@@ -55,12 +57,12 @@ struct RigidBead {
   void update_omega();  // Omega from L and the current orientation
 };
 
-enum class BeadParticles { Lattice, Shells, CellPattern };
+enum class BeadParticles { Lattice, Shells, CellPattern, QuarterPattern };
 
 // Turns the particles inside each sphere (centres `centres`, radius a) into bead
 // particles (Lattice), or replaces them by concentric shells of particles at radii
-// a - (k - 1/2) dx (Shells) or by the cell-centred lattice pattern of spacing dx inside
-// the sphere (CellPattern; both change the particle count), and builds the rigid beads.
+// a - (k - 1/2) dx (Shells) or by a lattice pattern of spacing dx inside the sphere
+// (CellPattern, QuarterPattern; these change the particle count), and builds the beads.
 // Throws std::invalid_argument when a sphere holds no lattice particle or two spheres
 // claim the same particle.
 std::vector<RigidBead> make_rigid_beads(Particles& p, const PeriodicBox& box, const Vec3s& centres,

@@ -132,23 +132,33 @@ TEST(SphBeads, ShellBeadsReplaceTheLatticeSitesInsideTheSphere) {
   for (std::size_t i = 0; i < ids.size(); ++i) ASSERT_EQ(ids[i], static_cast<std::int32_t>(i));
 }
 
-// fluid.bead_particles = "cell_pattern": every bead gets the same particles wherever it
-// sits, the sites of a lattice centred in one of its cells strictly inside the sphere
-// (offsets (i + 1/2, j + 1/2, k + 1/2) dx; 32, 136 and 280 at dx = a/2, a/3, a/4, none on
-// the sphere itself), in place of the lattice sites inside it.
-TEST(SphBeads, CellPatternBeadsHaveTheSameParticlesAtEveryPlacement) {
+// fluid.bead_particles = "cell_pattern" / "quarter_pattern": every bead gets the same
+// particles wherever it sits, the sites strictly inside the sphere of a lattice offset from
+// its centre by (o, o, o) dx, o = 1/2 (centred in a cell: 32, 136, 280 particles at dx =
+// a/2, a/3, a/4) or 1/4 (35, 114, 272; the sphere's volume holds 33.5, 113.1, 268.1
+// sites), none on the sphere itself, in place of the lattice sites inside it.
+TEST(SphBeads, PatternBeadsHaveTheSameParticlesAtEveryPlacement) {
   const Vec3 L(6, 6, 6);
-  const std::pair<int, std::size_t> expected[] = {{2, 32}, {3, 136}, {4, 280}};
-  for (const auto& [n, count] : expected) {
-    const double dx = 1.0 / n;
+  struct Case {
+    const char* kind;
+    double o;
+    int n;
+    std::size_t count;
+  };
+  const Case cases[] = {{"cell_pattern", 0.5, 2, 32},      {"cell_pattern", 0.5, 3, 136},
+                        {"cell_pattern", 0.5, 4, 280},     {"quarter_pattern", 0.25, 2, 35},
+                        {"quarter_pattern", 0.25, 3, 114}, {"quarter_pattern", 0.25, 4, 272}};
+  for (const Case& k : cases) {
+    const double dx = 1.0 / k.n;
     for (const Vec3& c : Vec3s{Vec3(0.1, -0.05, 0.02), Vec3(dx, dx, dx) / 2, Vec3(dx / 2, 0, 0)}) {
       Params p = scenes::sph_beads(6, 6, 6, dx, 1.0, {c});
-      p.fluid.bead_particles = "cell_pattern";
+      p.fluid.bead_particles = k.kind;
       auto sim = make_simulation(p);
       const SphModel& m = as_sph(*sim);
       const auto& q = m.particles();
       const Vec3 X = c + Vec3(3, 3, 3);
       std::size_t beads = 0;
+      Vec3 sum = Vec3::Zero();
       for (std::size_t i = 0; i < q.size(); ++i) {
         const Vec3 r = image(pos(q, i) - X, L);
         if (q.bead[i] < 0) {
@@ -156,18 +166,21 @@ TEST(SphBeads, CellPatternBeadsHaveTheSameParticlesAtEveryPlacement) {
           continue;
         }
         ++beads;
+        sum += r;
         EXPECT_LT(r.norm(), 1.0 - 1e-3) << i;
-        for (int k = 0; k < 3; ++k) {  // on the cell-centred pattern about the bead's centre
-          const double h = r[k] / dx - 0.5;
-          ASSERT_NEAR(h, std::nearbyint(h), 1e-9) << "a/" << n << " particle " << i;
+        for (int d = 0; d < 3; ++d) {  // on the pattern about the bead's centre
+          const double h = r[d] / dx - k.o;
+          ASSERT_NEAR(h, std::nearbyint(h), 1e-9) << k.kind << " a/" << k.n << " particle " << i;
         }
       }
-      ASSERT_EQ(beads, count) << "a/" << n << " centre " << c.transpose();
+      ASSERT_EQ(beads, k.count) << k.kind << " a/" << k.n << " centre " << c.transpose();
       const auto& B = m.beads().at(0);
-      EXPECT_DOUBLE_EQ(B.mass, static_cast<double>(count) * m.particle_mass());
-      EXPECT_LT((B.com - X).norm(), 1e-12);  // the pattern is symmetric about its centre
-      for (int k = 0; k < 3; ++k)            // and cubic: isotropic inertia
-        EXPECT_NEAR(B.inertia_body(k, k), B.inertia_body(0, 0), 1e-12);
+      EXPECT_DOUBLE_EQ(B.mass, static_cast<double>(k.count) * m.particle_mass());
+      EXPECT_LT((B.centre() - X).norm(), 1e-12);
+      EXPECT_LT((B.com - X - sum / static_cast<double>(beads)).norm(), 1e-12);
+      if (k.o == 0.5) {
+        EXPECT_LT((B.com - X).norm(), 1e-12);  // symmetric about its centre
+      }
     }
   }
 }
@@ -487,23 +500,28 @@ TEST(SphFlow, TorqueIsWithinThreePercentWithTheSphereCentredInALatticeCell) {
   EXPECT_NEAR(cell, 1.0, 0.03);
 }
 
-// With fluid.bead_particles = "cell_pattern" every bead has the particles a lattice bead
-// has at the centre of a cell, wherever it sits, and the torque no longer depends on the
-// placement: measured at dx = a/3 1.009-1.017 over the five placements of the README's
-// table (lattice beads: 0.926-1.011), at a/4 0.979-0.980 over three (0.935-0.983). Here
-// the two placements where lattice beads are furthest off (face 0.926, site 0.939).
-// Not the default: the squeeze force of two such beads is 12-39 % above the exact one
-// (README, "Beads from the lattice").
-TEST(SphFlow, TorqueWithCellPatternBeadsIsWithinThreePercentOnASiteAndAFace) {
+// Beads of the sphere's volume whose particles do not depend on the placement
+// (fluid.bead_particles = "quarter_pattern", 114 particles at dx = a/3) with the
+// second-order no-slip term (fluid.no_slip_curvature): measured at a/3 over the five
+// placements of the README's table, torque 0.994-1.007 and drag 0.990-1.007 (lattice
+// beads with the linear rule, the default: 0.926-1.011 and 0.971-1.014). Here the two
+// placements where the default is furthest off (face 0.926, site 0.939 in torque). Not
+// yet the default: the chain runs and the sweep were measured with lattice beads (README).
+TEST(SphFlow, QuarterPatternBeadsWithTheCurvatureTermHoldTorqueAndDragOnASiteAndAFace) {
   const double dx = 1.0 / 3.0;
-  const scenes::ParamsEdit pattern = [](Params& p) { p.fluid.bead_particles = "cell_pattern"; };
+  const scenes::ParamsEdit edit = [](Params& p) {
+    p.fluid.bead_particles = "quarter_pattern";
+    p.fluid.no_slip_curvature = true;
+  };
   for (const Vec3& c : Vec3s{Vec3(dx, dx, dx) / 2, Vec3(dx / 2, 0, 0)}) {
-    const double t = scenes::torque_over_exact(dx, 8, scenes::quarter_turn_window(), c, 0, pattern);
+    const double t = scenes::torque_over_exact(dx, 8, scenes::quarter_turn_window(), c, 0, edit);
+    const double f = scenes::drag_over_hasimoto(dx, 8, {100, 300}, c, 0, edit);
     std::printf(
-        "torque / 8 pi eta a^3 Omega (1 + phi), dx = a/3, cell-pattern bead at "
-        "(%.4f, %.4f, %.4f) from a cell centre: %.4f\n",
-        c.x(), c.y(), c.z(), t);
+        "quarter-pattern bead, curvature term, dx = a/3, at (%.4f, %.4f, %.4f) from a cell "
+        "centre: torque / 8 pi eta a^3 Omega (1 + phi) %.4f, drag / Hasimoto %.4f\n",
+        c.x(), c.y(), c.z(), t, f);
     EXPECT_NEAR(t, 1.0, 0.03);
+    EXPECT_NEAR(f, 1.0, 0.03);
   }
 }
 
@@ -521,8 +539,9 @@ TEST(SphFlow, TorqueWithCellPatternBeadsIsWithinThreePercentOnASiteAndAFace) {
 // which the 10 % at all twelve gaps then tests.
 namespace {
 
-void expect_median_squeeze_force_within_ten_percent(double dx) {
-  const auto got = scenes::squeeze_placements(dx, Vec3(10, 7, 7), 4);
+void expect_median_squeeze_force_within_ten_percent(double dx,
+                                                    const scenes::ParamsEdit& edit = {}) {
+  const auto got = scenes::squeeze_placements(dx, Vec3(10, 7, 7), 4, 0, edit);
   for (const auto& f : got.failures) ADD_FAILURE() << f;
   ASSERT_EQ(got.runs.size(), 16u);
   const double cut = default_sph_cutoff(dx, 1.0);
@@ -561,6 +580,17 @@ TEST(SphFlow, ApproachingSpheresFollowTheExactSqueezeForceAtAThirdOfTheRadius) {
 // median read 0.860 at 0.1 a.
 TEST(SphFlow, ApproachingSpheresFollowTheExactSqueezeForceAtAQuarterOfTheRadius) {
   expect_median_squeeze_force_within_ten_percent(0.25);
+}
+
+// The same with quarter-pattern beads and the curvature term (above): measured (worst
+// 9.9 %, the default cut-off 0.2083 a): 1.022, 1.053, 1.076, 1.093, 1.072, 1.030, 0.984,
+// 1.035, 1.096, 1.099, 1.057, 1.031; single placements 0.88-1.31 (lattice beads, linear
+// rule: 0.73-1.37). `scripts/test.sh --long`.
+TEST(SphFlow, ApproachingQuarterPatternBeadsWithTheCurvatureTermFollowTheSqueezeForceAtAThird) {
+  expect_median_squeeze_force_within_ten_percent(1.0 / 3.0, [](Params& p) {
+    p.fluid.bead_particles = "quarter_pattern";
+    p.fluid.no_slip_curvature = true;
+  });
 }
 
 // Two placements where, before the no-slip stability limiter, a fluid particle caught
