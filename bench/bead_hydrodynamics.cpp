@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "bench/bench_cli.hpp"
+#include "engine/param_schema.hpp"
 
 using namespace magchain;
 
@@ -78,7 +79,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 0.1));
   app.add_option("--bead-particles", bead_particles,
                  "fluid.bead_particles (the bead's construction)")
-      ->check(CLI::IsMember({"lattice", "shells", "cell_pattern", "quarter_pattern"}));
+      ->check(CLI::IsMember(find_param("fluid.bead_particles")->choices));
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   if (drag_window[0] >= drag_window[1] || torque_window[0] >= torque_window[1]) {
     fmt::print(stderr, "--drag-window, --torque-window: from must be below to\n");

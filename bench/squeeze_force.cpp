@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   app.add_flag("--curvature", curvature, "fluid.no_slip_curvature = true (the second-order term)");
   app.add_option("--bead-particles", bead_particles,
                  "fluid.bead_particles (the beads' construction)")
-      ->check(CLI::IsMember({"lattice", "shells", "cell_pattern", "quarter_pattern"}));
+      ->check(CLI::IsMember(find_param("fluid.bead_particles")->choices));
   app.add_flag("--runs", runs, "print every run's ratios, not only the summary");
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   const double dx = 1.0 / n;

@@ -53,6 +53,17 @@ std::vector<Vec3> pattern_points(double r, double dx, double o) {
   return pts;
 }
 
+// A bead's own points (offsets from its centre) for the constructions that replace the
+// lattice sites inside the sphere.
+std::vector<Vec3> bead_points(BeadParticles kind, double radius, double dx) {
+  if (kind == BeadParticles::CellPattern) return pattern_points(radius, dx, 0.5);
+  if (kind == BeadParticles::QuarterPattern) return pattern_points(radius, dx, 0.25);
+  std::vector<Vec3> points;  // Shells
+  for (double r = radius - 0.5 * dx; r > 0; r -= dx)
+    for (const Vec3& s : shell_points(r, dx)) points.push_back(s);
+  return points;
+}
+
 // Replaces the lattice particles inside each sphere by the bead's own points (offsets
 // from its centre): shells of particles at radii a - (k - 1/2) dx, k = 1, 2, ... (SPEC
 // 1.6: the authors' construction, 119 per bead at dx = a/3 there, 110 here with one
@@ -107,16 +118,8 @@ std::vector<RigidBead> make_rigid_beads(Particles& p, const PeriodicBox& box, co
     if (!any)
       throw std::invalid_argument("bead " + std::to_string(b) + " holds no lattice particle");
   }
-  if (kind == BeadParticles::Shells) {
-    std::vector<Vec3> points;
-    for (double r = radius - 0.5 * dx; r > 0; r -= dx)
-      for (const Vec3& s : shell_points(r, dx)) points.push_back(s);
-    replace_by_points(p, box, centres, points);
-  }
-  if (kind == BeadParticles::CellPattern)
-    replace_by_points(p, box, centres, pattern_points(radius, dx, 0.5));
-  if (kind == BeadParticles::QuarterPattern)
-    replace_by_points(p, box, centres, pattern_points(radius, dx, 0.25));
+  if (kind != BeadParticles::Lattice)
+    replace_by_points(p, box, centres, bead_points(kind, radius, dx));
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.bead[i] >= 0) beads[p.bead[i]].members.push_back(static_cast<std::int32_t>(i));
 
