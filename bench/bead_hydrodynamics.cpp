@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   std::string only;
   std::vector<double> flow_edges;
   double stream = 0;
-  std::string bead_particles = "lattice";
+  std::string bead_particles = Params().fluid.bead_particles;
   bench::add_list(app, "--dx-over-a", resolutions, "a/dx of each run", bench::kCount);
   bench::add_list(
       app, "--placements", placements,
@@ -55,9 +55,10 @@ int main(int argc, char** argv) {
       "axis from a cell's centre)",
       CLI::IsMember({"generic", "cell", "site", "face", "quarter"}));
   app.add_option("--rule", rule,
-                 "no-slip rule: default (this program's), curvature (the default with "
-                 "fluid.no_slip_curvature) or authors (SPEC 1.6)")
-      ->check(CLI::IsMember({"default", "curvature", "authors"}));
+                 "no-slip rule: default (this program's, with the curvature term), linear "
+                 "(the default without it: fluid.no_slip_curvature = false) or authors "
+                 "(SPEC 1.6)")
+      ->check(CLI::IsMember({"default", "linear", "authors"}));
   bench::add_list(app, "--drag-window", drag_window, "drag averaged over t in [from, to]",
                   bench::kNonNegative)
       ->expected(2);
@@ -94,29 +95,29 @@ int main(int argc, char** argv) {
   if (rule == "authors") {
     edit = [](Params& p) {
       p.fluid.no_slip_reference = "surface";
+      p.fluid.no_slip_curvature = false;
       p.fluid.no_slip_min_distance = 0;
       p.fluid.no_slip_beta_max = 1.5;
     };
   }
-  if (rule == "curvature") edit = [](Params& p) { p.fluid.no_slip_curvature = true; };
+  if (rule == "linear") edit = [](Params& p) { p.fluid.no_slip_curvature = false; };
   if (min_distance >= 0) {
     edit = [rule_edit = edit, min_distance](Params& p) {
       if (rule_edit) rule_edit(p);
       p.fluid.no_slip_min_distance = min_distance;
     };
   }
-  if (bead_particles != "lattice") {
-    edit = [rule_edit = edit, bead_particles](Params& p) {
-      if (rule_edit) rule_edit(p);
-      p.fluid.bead_particles = bead_particles;
-    };
-  }
+  edit = [rule_edit = edit, bead_particles](Params& p) {
+    if (rule_edit) rule_edit(p);
+    p.fluid.bead_particles = bead_particles;
+  };
   fmt::print(
-      "box {}^3, phi = {:.5f}, rule {}{}; drag averaged over t = {:g}-{:g}, torque over "
+      "box {}^3, phi = {:.5f}, rule {}{}, bead particles {}; drag averaged over t = {:g}-{:g}, "
+      "torque over "
       "{:g}-{:g}\n",
       box, 4.0 / 3.0 * M_PI / (box * box * box), rule,
-      min_distance >= 0 ? fmt::format(", d_min {:g} dx", min_distance) : "", drag_window[0],
-      drag_window[1], torque_window[0], torque_window[1]);
+      min_distance >= 0 ? fmt::format(", d_min {:g} dx", min_distance) : "", bead_particles,
+      drag_window[0], drag_window[1], torque_window[0], torque_window[1]);
   fmt::print("{:>6} {:>9} {:>10} {:>10} {:>9}\n", "a/dx", "placement", "drag/K", "torque",
              "wall s");
   try {

@@ -32,8 +32,8 @@ int main(int argc, char** argv) {
   CLI::App app{"Squeeze force of two approaching SPH spheres against the exact one in the box"};
   int n = 3, x_steps = 4, threads = 0;
   std::vector<double> box{10, 7, 7}, cutoffs;
-  bool runs = false, curvature = false;
-  std::string bead_particles = "lattice";
+  bool runs = false, curvature = Params().fluid.no_slip_curvature;
+  std::string bead_particles = Params().fluid.bead_particles;
   double stiffness_max = Params().fluid.no_slip_stiffness_max;
   app.add_option("--dx-over-a", n, "a/dx")->check(CLI::Range(2, 8));
   bench::add_list(app, "--box", box, "box sides in radii", bench::kNonNegative)->expected(3);
@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
   app.add_option("--stiffness-max", stiffness_max,
                  "fluid.no_slip_stiffness_max (the no-slip stability limiter; 0 = off)")
       ->check(CLI::Range(0.0, 2.0));
-  app.add_flag("--curvature", curvature, "fluid.no_slip_curvature = true (the second-order term)");
+  app.add_flag("--curvature,!--linear", curvature,
+               "fluid.no_slip_curvature: the second-order term (the default) or the linear rule");
   app.add_option("--bead-particles", bead_particles,
                  "fluid.bead_particles (the beads' construction)")
       ->check(CLI::IsMember(find_param("fluid.bead_particles")->choices));

@@ -221,7 +221,7 @@ std::vector<ParamSpec> make_schema() {
                    [](Params& p) -> double& { return p.lubrication.min_gap; }));
   t.push_back(real("lubrication.sph_cutoff", "a",
                    "sph: the correction's normal part acts below this gap (always shifted); "
-                   "0 = max(1.8 dx^2/a, 0.625 dx), capped at a",
+                   "0 = 0.625 dx, capped at a",
                    0, false, 10, [](Params& p) -> double& { return p.lubrication.sph_cutoff; }));
   t.push_back(real("lubrication.sph_cutoff_tangential", "a",
                    "sph: the correction's tangential part acts below this gap (always shifted)",
@@ -426,7 +426,10 @@ void validate_sph(const Params& p, Err&& err) {
   if (p.fluid.no_slip_curvature && p.fluid.no_slip_reference != "rigid")
     err("fluid.no_slip_curvature",
         "the curvature term extrapolates the velocity relative to the rigid motion: it needs "
-        "fluid.no_slip_reference = \"rigid\" (got \"" + p.fluid.no_slip_reference + "\")");
+        "fluid.no_slip_reference = \"rigid\" (got \"" +
+            p.fluid.no_slip_reference +
+            "\"; the authors' rule has no curvature term: set fluid.no_slip_curvature = false "
+            "with it)");
   if (p.beads.count > 0) {
     // A bead is a rigid set of lattice particles: it needs a few lattice spacings across.
     if (p.beads.radius < 1.5 * dx) {
@@ -553,12 +556,12 @@ void validate_sph(const Params& p, Err&& err) {
 }  // namespace
 
 double default_sph_cutoff(double dx, double radius) {
-  // max(1.8 dx^2/a, 0.625 dx) (param_schema.hpp), rounded to 1e-4 a (the fit is not finer
-  // than that), so that dx = a/3 gives the double nearest 0.2083 a; at least 1e-4 a (a/dx
-  // above 12 500 would round to 0, and min_gap's check then names the number); at most a and
-  // the key's maximum, 10.
+  // 0.625 dx (param_schema.hpp), rounded to 1e-4 a (the fit is not finer than that), so
+  // that dx = a/3 gives the double nearest 0.2083 a; at least 1e-4 a (a/dx above 12 500
+  // would round to 0, and min_gap's check then names the number); at most a and the key's
+  // maximum, 10.
   const double h = dx / radius;
-  const double fitted = std::round(std::max(1.8 * h * h, 0.625 * h) * 1e4) / 1e4 * radius;
+  const double fitted = std::round(0.625 * h * 1e4) / 1e4 * radius;
   return std::min({std::max(fitted, 1e-4 * radius), radius, 10.0});
 }
 

@@ -69,14 +69,15 @@ class ParamException : public std::runtime_error {
 std::vector<ParamError> validate(const Params& params);
 
 // The default of lubrication.sph_cutoff (0 = this default), the normal part's cut-off of
-// the SPH model's lubrication correction: max(1.8 dx^2/a, 0.625 dx), capped at a. It
-// depends on the resolution because the gap the fluid particles resolve does: fitted to
-// the squeeze-force calibration (bench/squeeze_force, README "Hydrodynamics against exact
-// results"), where the median over 16 lattice placements is within 10 % of the exact force
-// from a gap of 1 a to 0.01 a for cut-offs of 0.45-0.5 a at dx = a/2, 0.175-0.21 a at a/3
-// and 0.155-0.165 a at a/4. The quadratic term gives 0.45 a at a/2; from a/2.88 down the
-// linear one, 0.2083 a at a/3 and 0.1563 a at a/4 (the gap that is not resolved there is
-// about 0.6 dx, a layer of particles; coarser, it grows faster than dx).
+// the SPH model's lubrication correction: 0.625 dx, capped at a. It depends on the
+// resolution because the gap the fluid particles resolve does (about 0.6 dx, a layer of
+// particles): fitted to the squeeze-force calibration with the default beads
+// (bench/squeeze_force, README "Hydrodynamics against exact results"), where the worst
+// median over 16 placements is within 10 % of the exact force from a gap of 1 a to 0.01 a
+// for cut-offs of 0.275-0.375 a at dx = a/2, 0.175 a and 0.2083 a at a/3 (the two run) and
+// 0.125-0.175 a at a/4 (the rule gives 0.3125 a, 0.2083 a and 0.1563 a). Lattice beads with the
+// linear rule (the defaults before) needed 0.45-0.5 a at a/2 (max(1.8 dx^2/a, 0.625 dx) was their
+// rule); set the key for them.
 double default_sph_cutoff(double dx, double radius);
 // lubrication.sph_cutoff as it acts: the key's value, or default_sph_cutoff when it is 0.
 double effective_sph_cutoff(const Params& params);

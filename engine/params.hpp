@@ -42,12 +42,15 @@ struct FluidParams {
   double no_slip_min_distance = 0.25;  // d_f >= this * dx in the factor 1 + d_c/d_f; 0 = none
   double no_slip_beta_max = 10;  // cap of the extrapolation factor (Bian et al. 2012: 1.5)
   double no_slip_stiffness_max = 1.75;  // limiter: dt lambda_max/m of a fluid particle; 0 = off
-  bool no_slip_curvature = false;  // second-order (sphere-curvature) extrapolation; "rigid" only
+  bool no_slip_curvature = true;  // second-order (sphere-curvature) extrapolation; "rigid" only
   // Particles of a bead: "lattice" (the lattice sites inside the sphere), "shells"
   // (concentric shells at radii a - (k - 1/2) dx, as the authors' code, SPEC 1.6) or
   // "cell_pattern" / "quarter_pattern" (the sites inside the sphere of a lattice offset
   // from its centre by (1/2, 1/2, 1/2) or (1/4, 1/4, 1/4) dx: the same in every bead).
-  std::string bead_particles = "lattice";
+  // The default, with no_slip_curvature, is the pair that holds torque, drag and squeeze
+  // force at every placement measured, and differs from "the lattice particles inside the
+  // sphere" on purpose (engine/sph/rigid_beads.hpp, README "Beads from the lattice").
+  std::string bead_particles = "quarter_pattern";
 };
 
 struct BoxParams {  // periodic box [0, Lx) x [0, Ly) x [0, Lz) (sph)

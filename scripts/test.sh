@@ -10,13 +10,13 @@
 # one of family 26 with AVX-512 (425 s from a fresh clone, its packages installed by
 # it), and the sanitizer passes add about 27 min more (README, "Tests and benchmarks"), beyond CI's
 # 20-minute budget; they are run before a change is handed in (the closing notes say so).
-# Left out of the default run (--long runs them): the drag on the held sphere at two more
-# lattice placements (the cell centre and a lattice site, 5-7 min each here; the generic
-# placement's test, at dx = a/3 and a/2, stays in), quarter-pattern beads with the
-# curvature term (options, not the default: torque and drag at two placements, about
-# 100 s here, and the squeeze force, about 2 min), and the squeeze force's 16 placements
-# at dx = a/3 and a/4 (about 11 min for a/3 without AVX-512; 2.6 and 7.5 min with it; the
-# same at dx = a/2, about 2.5 min, stays in).
+# Left out of the default run (--long runs them): the drag on the held sphere centred in a
+# lattice cell, torque and drag on a lattice site and a face centre (about 100 s with
+# AVX-512; the generic placement's tests, at dx = a/3 and a/2, stay in), the option of
+# lattice beads with the linear rule (the defaults before 2026-12-21: torque and drag at
+# the tests' placement, and the squeeze force at a/3, about 2.6 min), and the squeeze
+# force's 16 placements at dx = a/3 and a/4 (about 2 and 8 min with AVX-512, several times
+# that without; the same at dx = a/2, about 1 min, stays in).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 long=0
@@ -28,7 +28,7 @@ for arg in "$@"; do
     *) echo "test.sh: unknown option '$arg' (known: --long, --sanitize)" >&2; exit 2 ;;
   esac
 done
-long_tests='^SphFlow\.(DragIsWithinThreePercentWithTheSphereCentred|QuarterPatternBeadsWithTheCurvatureTerm|ApproachingSpheresFollowTheExactSqueezeForceAtA(Third|Quarter)OfTheRadius|ApproachingQuarterPatternBeads)'
+long_tests='^SphFlow\.(DragIsWithinThreePercentWithTheSphereCentred|TorqueAndDragHoldOnALatticeSite|LatticeBeadsWithTheLinearRule|ApproachingSpheresFollowTheExactSqueezeForceAtA(Third|Quarter)OfTheRadius|ApproachingLatticeBeads)'
 exclude=()
 [ "$long" = 1 ] || exclude=(-E "$long_tests")
 bash scripts/setup.sh

@@ -6,7 +6,7 @@
 // bead centres are given relative to the box centre (the straight chain is centred in
 // the box). Between beads act the dipole forces (Eq. 4), the repulsion (Eq. 32) and the
 // lubrication correction (Eqs. 30-31), its normal part below lubrication.sph_cutoff (by
-// default max(1.8 dx^2/a, 0.625 dx): the authors use 0.5 a at every resolution, which at
+// default 0.625 dx: the authors use 0.5 a at every resolution, which at
 // dx = a/3 counts the squeeze force the particles resolve twice; param_schema.hpp) and its
 // tangential part below lubrication.sph_cutoff_tangential (0.125 a, the authors' h_n/4),
 // each shifted to vanish there, with the gap clamped at lubrication.min_gap; integrated by

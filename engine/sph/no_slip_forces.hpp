@@ -17,9 +17,9 @@
 // every bead particle deeper than d_f/2 at the capped velocity, so the surface slips;
 // bounding d_f from below (d_min = dx/4) keeps beta finite at the surface instead. The
 // two references agree for a bead that only translates.
-// Curvature (option, rigid reference only): next to a no-slip sphere the tangential
-// relative velocity w_t at a distance s from the surface obeys, from the Stokes
-// equations with w = 0 on the surface, w_t'' = -(2/a) w_t' + (tangential pressure
+// Curvature (fluid.no_slip_curvature, on by default; rigid reference only): next to a no-slip
+// sphere the tangential relative velocity w_t at a distance s from the surface obeys, from the
+// Stokes equations with w = 0 on the surface, w_t'' = -(2/a) w_t' + (tangential pressure
 // gradient)/eta: w_t = w1 s (1 - s/a + ...) when that gradient vanishes (a turning sphere:
 // w = Omega x r (a^3/r^3 - 1) = -3 Omega x n s (1 - s/a + 4 s^2/3a^2)). The linear rule
 // reads w1 as w_f/d_f and continues w_t into the bead as -w1 d_c; to second order w1 =
@@ -28,7 +28,9 @@
 // w_f = v_f - u(x_f); the normal part (O(s^2) at the surface) keeps the linear rule. The
 // pressure-gradient term (for a translating sphere it adds half as much again, w_t'' =
 // -(3/a) w_t') is left out (not tried: it needs the tangential pressure gradient at the
-// surface, to be taken from the particles' pressures).
+// surface, to be taken from the particles' pressures). With the default beads
+// (quarter_pattern) it brings the torque at dx = a/3 from 0.937-0.945 to 0.994-1.007 of
+// 8 pi eta a^3 Omega; the authors' code has no such term (SPEC 1.6).
 // In that pair c also takes f's pressure (so a bead exerts no spurious pressure of its
 // own frozen density) and keeps its own number density.
 // Pairs of two particles of the same bead are skipped (their forces cancel within the

@@ -1,12 +1,19 @@
 // Rigid beads made of frozen SPH particles (paper Sec. III A, SPEC 1.2).
 //
-// Construction: the lattice particles inside each bead's sphere (|x - X| < a) become
-// that bead's particles (about 120 at dx = a/3), or they are replaced by concentric
-// shells at radii a - (k - 1/2) dx (fluid.bead_particles = "shells", the authors'
-// construction, SPEC 1.6) or by the sites strictly inside the sphere of a lattice
-// offset from its centre by (o, o, o) dx: the same particles in every bead, wherever it
-// sits ("cell_pattern", o = 1/2; "quarter_pattern", o = 1/4, about the sphere's volume
-// of sites). README, "Beads from the lattice", says what each measures. Mass and
+// Construction: the lattice particles inside each bead's sphere (|x - X| < a) are taken
+// out of the fluid. By default ("quarter_pattern") they are replaced by the sites
+// strictly inside the sphere of a lattice of the same spacing offset from the bead's
+// centre by (1/4, 1/4, 1/4) dx: the same particles in every bead wherever it sits (35,
+// 114 and 272 at dx = a/2, a/3, a/4, within 1-4 % of the sphere's volume in sites).
+// That differs on purpose from the issue's "the particles inside each bead sphere
+// become the bead" ("lattice": they stay as they are, 99-136 at a/3 by placement): with
+// the lattice's own sites the torque on a turning bead at dx = a/3 spread over 0.926-1.011
+// of 8 pi eta a^3 Omega with where the centre fell in a cell, outside the 3 % asked for;
+// the pattern, with the no-slip rule's curvature term, holds 0.994-1.007 at the same five
+// placements, drag 0.990-1.007 and the squeeze force within 10 % (README, "Beads from the
+// lattice"). The other constructions stay as options: "lattice", concentric shells at
+// radii a - (k - 1/2) dx ("shells", the authors' construction, SPEC 1.6) and the pattern
+// with o = 1/2 ("cell_pattern", 20 % more sites than the volume). Mass and
 // inertia come from those particles (each of mass rho0 dx^3), as the issue asks:
 // M = n m, the inertia tensor about their centre of mass. The authors' code (SPEC 1.6)
 // instead snaps bead centres to lattice sites and uses M = rho0 4/3 pi a^3,

@@ -346,7 +346,7 @@ TEST_F(Resume, AStateSavedWithoutSomeKeysSaysWhichDefaultsItTakes) {
   EXPECT_NE(e.find("old.ckpt: saved by an earlier magchain, its scenario does not name 7 key(s)"),
             std::string::npos) << e;
   for (const char* kv : {"fluid.no_slip_beta_max = 10", "fluid.no_slip_min_distance = 0.25",
-                         "fluid.no_slip_stiffness_max = 1.75", "fluid.no_slip_curvature = false",
+                         "fluid.no_slip_stiffness_max = 1.75", "fluid.no_slip_curvature = true",
                          "fluid.no_slip_reference = \"rigid\"", "lubrication.sph_cutoff = 0.2083",
                          "lubrication.sph_cutoff_tangential = 0.125"})
     EXPECT_NE(e.find(kv), std::string::npos) << kv << "\n" << e;

@@ -335,9 +335,9 @@ TEST(ScenarioRange, SphChainMustFitTheBoxAndBeadsNeedParticles) {
 
 TEST(ScenarioLoad, TheSphNormalCutOffFollowsTheResolutionAndIsPinned) {
   const std::string tail = "[beads]\ncount = 2\n[box]\nlx = 12\nly = 8\nlz = 12\n" + std::string(kMinimal);
-  // Not given: max(1.8 dx^2/a, 0.625 dx) to 1e-4 a, written into the effective scenario as
-  // a number.
-  for (const auto& [dx, want] : {std::pair<const char*, double>{"0.5", 0.45}, {"0.3333333333333333", 0.2083},
+  // Not given: 0.625 dx to 1e-4 a, written into the effective scenario as a number.
+  for (const auto& [dx, want] : {std::pair<const char*, double>{"0.5", 0.3125},
+                                 {"0.3333333333333333", 0.2083},
                                  {"0.25", 0.1563}}) {
     const mc::Scenario sc = load("[fluid]\nmodel = \"sph\"\ndx = " + std::string(dx) + "\n" + tail);
     EXPECT_EQ(sc.params.lubrication.sph_cutoff, want) << dx;
@@ -351,8 +351,8 @@ TEST(ScenarioLoad, TheSphNormalCutOffFollowsTheResolutionAndIsPinned) {
   // Given as 0: the same default, and the effective scenario says the number, not 0.
   const mc::Scenario zero =
       load("[fluid]\nmodel = \"sph\"\ndx = 0.5\n[lubrication]\nsph_cutoff = 0\n" + tail);
-  EXPECT_EQ(zero.params.lubrication.sph_cutoff, 0.45);
-  EXPECT_EQ(toml::parse(zero.effective)["lubrication"]["sph_cutoff"].value<double>(), 0.45)
+  EXPECT_EQ(zero.params.lubrication.sph_cutoff, 0.3125);
+  EXPECT_EQ(toml::parse(zero.effective)["lubrication"]["sph_cutoff"].value<double>(), 0.3125)
       << zero.effective;
   // Given: kept, whatever the resolution.
   const mc::Scenario given =
@@ -374,6 +374,17 @@ TEST(ScenarioRange, TheNoSlipCurvatureTermNeedsTheRigidReference) {
       << m[0];
   EXPECT_NO_THROW(mc::parse_scenario("[fluid]\nmodel = \"sph\"\nno_slip_curvature = true\n" + tail,
                                      "test.toml"));
+  // The term is on by default: the authors' reference alone is refused with what to set.
+  const Strings alone =
+      errors_of("[fluid]\nmodel = \"sph\"\nno_slip_reference = \"surface\"\n" + tail);
+  ASSERT_EQ(alone.size(), 1u) << joined(alone);
+  EXPECT_NE(alone[0].find("fluid.no_slip_curvature: the curvature term"), std::string::npos)
+      << alone[0];
+  EXPECT_NE(alone[0].find("set fluid.no_slip_curvature = false"), std::string::npos) << alone[0];
+  EXPECT_NO_THROW(mc::parse_scenario(
+      "[fluid]\nmodel = \"sph\"\nno_slip_reference = \"surface\"\nno_slip_curvature = false\n" +
+          tail,
+      "test.toml"));
 }
 
 // ---------------------------------------------------------------------------------------------

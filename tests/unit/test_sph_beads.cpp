@@ -56,6 +56,7 @@ Params attracting_pair(double duration) {
 TEST(SphBeads, TheLatticeParticlesInsideEachSphereBecomeTheBead) {
   const Vec3 c(0.1, -0.05, 0.02);
   Params p = scenes::sph_beads(6, 6, 6, 1.0 / 3.0, 1.0, {c});
+  p.fluid.bead_particles = "lattice";  // an option; the default is "quarter_pattern"
   auto sim = make_simulation(p);
   const SphModel& m = as_sph(*sim);
   const auto& q = m.particles();
@@ -431,15 +432,18 @@ TEST(SphBeads, TheCurvatureTermOfTheNoSlipRuleMatchesABruteForceReference) {
 // Hydrodynamics against exact Stokes-flow results (long runs)
 // ---------------------------------------------------------------------------------------
 
-// The no-slip rule's defaults were chosen from these tests, the lubrication correction's
-// normal cut-off from the squeeze-force tests below (README, "Hydrodynamics against exact
-// results"): the issue asks for 3 % at
-// dx = a/3. Measured here: drag 0.984, 1.014 and 0.971 at the three placements (the
-// bead has 124, 136 and 99 particles), 0.927 at dx = a/2; `bead_hydrodynamics` adds
-// a/4 (0.993). With the authors' rule: 0.934 (generic, a/3) and 0.825 (a/2).
-// The three placements are three tests, so that ctest runs them side by side; the cell
-// centre and the site are left out of the default `scripts/test.sh` (5-7 min each on
-// machines without AVX-512) and run with `--long`.
+// The defaults (quarter-pattern beads, the no-slip rule with its curvature term) were
+// chosen from these tests, the lubrication correction's normal cut-off from the
+// squeeze-force tests below (README, "Hydrodynamics against exact results"): the issue
+// asks for 3 % at dx = a/3. Measured here: drag 0.9899 at a/3, 1.0076 at a/2 (the
+// generic placement); over five placements 0.990-1.007 at a/3, 1.003-1.026 at a/2 and
+// 0.989-1.005 at a/4 (three; `bead_hydrodynamics`). So the worst error falls from 2.6 %
+// to 1.0 % from a/2 to a/3 and then stays at the size of the placement's spread; at one
+// placement the error need not fall, and the test asks instead that the drag moves by less
+// than the 3 % from a/2 to a/3 (it moves by 1.8 %). Lattice beads with the linear rule
+// (the defaults before 2026-12-21): 0.984 (a/3), 0.927 (a/2); the authors' rule: 0.934
+// and 0.825.
+// The cell centre is a second test, left out of the default `scripts/test.sh` (`--long`).
 TEST(SphFlow, DragOnAHeldSphereMatchesHasimotoWithinThreePercentAtAThirdOfTheRadius) {
   const scenes::LoadWindow w{100, 300};
   const double generic = scenes::drag_over_hasimoto(1.0 / 3.0, 8, w);
@@ -447,31 +451,27 @@ TEST(SphFlow, DragOnAHeldSphereMatchesHasimotoWithinThreePercentAtAThirdOfTheRad
   std::printf("drag / Hasimoto, mean over t = 100-300 (phi = %.5f): dx = a/3: %.4f, dx = a/2: "
               "%.4f\n", 4.0 / 3.0 * M_PI / 512, generic, coarse);
   EXPECT_NEAR(generic, 1.0, 0.03);
-  EXPECT_LT(std::abs(generic - 1), std::abs(coarse - 1));  // closer at the finer lattice
+  EXPECT_NEAR(coarse, 1.0, 0.03);
+  EXPECT_LT(std::abs(generic - coarse), 0.03);  // settled: the step to a/3 is within the 3 %
 }
 
+// Measured 1.0024.
 TEST(SphFlow, DragIsWithinThreePercentWithTheSphereCentredInALatticeCell) {
   const double cell = scenes::drag_over_hasimoto(1.0 / 3.0, 8, {100, 300}, Vec3(0, 0, 0));
   std::printf("drag / Hasimoto, mean over t = 100-300, dx = a/3, centre of a cell: %.4f\n", cell);
   EXPECT_NEAR(cell, 1.0, 0.03);
 }
 
-TEST(SphFlow, DragIsWithinThreePercentWithTheSphereCentredOnALatticeSite) {
-  const double site = scenes::drag_over_hasimoto(1.0 / 3.0, 8, {100, 300}, Vec3(1, 1, 1) / 6.0);
-  std::printf("drag / Hasimoto, mean over t = 100-300, dx = a/3, on a site: %.4f\n", site);
-  EXPECT_NEAR(site, 1.0, 0.03);
-}
-
 // Averaged over the second quarter turn (tests/support/bead_hydrodynamics.hpp says why).
-// Measured: 0.792 (dx = a/2), 0.977 (a/3), 0.983 (a/4, `bead_hydrodynamics`); at a/3
-// over five placements 0.926-1.011: this placement and the cell centre are within 3 %
-// (README). Over t = 30-150, which starts in the first quarter turn's dip and ends
-// mid-period, the same runs read 0.795 and 0.963.
+// Measured: 1.0254 (dx = a/2), 1.0014 (a/3); over five placements 1.019-1.033 at a/2,
+// 0.994-1.007 at a/3 and 0.992-1.009 at a/4 (three; `bead_hydrodynamics`). Lattice beads
+// with the linear rule (the defaults before): 0.792 (a/2), 0.977 (a/3), and 0.926-1.011
+// over the five placements at a/3, of which only two within 3 %.
 // The torque read off the bead's particles (Eq. 29) is also the torque the fluid carries:
 // the flow between 1.4 a and 1.7 a, fitted to a rotlet, has the amplitude the torque says
-// (measured over the five placements at a/3: 0.999-1.009 of it, while the torques range
-// over 0.926-1.011; at a/4, four placements, 1.013-1.018), so a placement's deficit is in
-// how much the fluid turns, not in the read-out.
+// (measured with lattice beads over the five placements at a/3: 0.999-1.009 of it, while
+// the torques ranged over 0.926-1.011; at a/4, four placements, 1.013-1.018), so the
+// read-out does not hide a deficit in how much the fluid turns.
 TEST(SphFlow, TorqueOnARotatingSphereIsWithinThreePercentAtAThirdOfTheRadius) {
   const scenes::LoadWindow w = scenes::quarter_turn_window();
   const double r2 = scenes::torque_over_exact(0.5, 8, w);
@@ -483,16 +483,15 @@ TEST(SphFlow, TorqueOnARotatingSphereIsWithinThreePercentAtAThirdOfTheRadius) {
       "a/3: %.4f; a/3, the flow at 1.4-1.7 a as a rotlet: %.4f\n",
       w.from, w.to, r2, r3, flow);
   EXPECT_NEAR(r3, 1.0, 0.03);
-  EXPECT_GT(r3, r2 + 0.1);  // converges with resolution
+  EXPECT_NEAR(r2, 1.0, 0.04);
+  EXPECT_LT(std::abs(r3 - 1), std::abs(r2 - 1));  // converges with resolution
   EXPECT_NEAR(flow / r3, 1.0, 0.02);
 }
 
-// The sphere centred in a lattice cell (136 particles at dx = a/3), where a straight
-// chain's beads start in the a/3 runs of the sweep's and Fig. 3's scenarios (within 0.05 dx
-// of cell centres; as it turns, the beads off its centre pass through other placements).
-// Measured 1.011. The lattice site (0.939), the face centre (0.926) and (dx/4, dx/4, dx/4)
-// from a cell centre (0.949) are not within 3 % (README, "Hydrodynamics against exact
-// results").
+// The sphere centred in a lattice cell, where a straight chain's beads start in the a/3
+// runs of the sweep's and Fig. 3's scenarios (within 0.05 dx of cell centres; as it turns,
+// the beads off its centre pass through other placements). Measured 0.9975 (lattice beads
+// with the linear rule: 1.011, 136 particles against the pattern's 114).
 TEST(SphFlow, TorqueIsWithinThreePercentWithTheSphereCentredInALatticeCell) {
   const double cell =
       scenes::torque_over_exact(1.0 / 3.0, 8, scenes::quarter_turn_window(), Vec3(0, 0, 0));
@@ -500,29 +499,42 @@ TEST(SphFlow, TorqueIsWithinThreePercentWithTheSphereCentredInALatticeCell) {
   EXPECT_NEAR(cell, 1.0, 0.03);
 }
 
-// Beads of the sphere's volume whose particles do not depend on the placement
-// (fluid.bead_particles = "quarter_pattern", 114 particles at dx = a/3) with the
-// second-order no-slip term (fluid.no_slip_curvature): measured at a/3 over the five
-// placements of the README's table, torque 0.994-1.007 and drag 0.990-1.007 (lattice
-// beads with the linear rule, the default: 0.926-1.011 and 0.971-1.014). Here the two
-// placements where the default is furthest off (face 0.926, site 0.939 in torque). Not
-// yet the default: the chain runs and the sweep were measured with lattice beads (README).
-TEST(SphFlow, QuarterPatternBeadsWithTheCurvatureTermHoldTorqueAndDragOnASiteAndAFace) {
+// The two placements where lattice beads with the linear rule (the defaults before) were
+// furthest off (torque: face 0.926, site 0.939). Measured: site torque 0.9937, drag
+// 0.9990; face 1.0037, 1.0061 (`--long`).
+TEST(SphFlow, TorqueAndDragHoldOnALatticeSiteAndAFaceCentre) {
   const double dx = 1.0 / 3.0;
-  const scenes::ParamsEdit edit = [](Params& p) {
-    p.fluid.bead_particles = "quarter_pattern";
-    p.fluid.no_slip_curvature = true;
-  };
   for (const Vec3& c : Vec3s{Vec3(dx, dx, dx) / 2, Vec3(dx / 2, 0, 0)}) {
-    const double t = scenes::torque_over_exact(dx, 8, scenes::quarter_turn_window(), c, 0, edit);
-    const double f = scenes::drag_over_hasimoto(dx, 8, {100, 300}, c, 0, edit);
+    const double t = scenes::torque_over_exact(dx, 8, scenes::quarter_turn_window(), c);
+    const double f = scenes::drag_over_hasimoto(dx, 8, {100, 300}, c);
     std::printf(
-        "quarter-pattern bead, curvature term, dx = a/3, at (%.4f, %.4f, %.4f) from a cell "
-        "centre: torque / 8 pi eta a^3 Omega (1 + phi) %.4f, drag / Hasimoto %.4f\n",
+        "dx = a/3, at (%.4f, %.4f, %.4f) from a cell centre: torque / 8 pi eta a^3 Omega "
+        "(1 + phi) %.4f, drag / Hasimoto %.4f\n",
         c.x(), c.y(), c.z(), t, f);
     EXPECT_NEAR(t, 1.0, 0.03);
     EXPECT_NEAR(f, 1.0, 0.03);
   }
+}
+
+// The option fluid.bead_particles = "lattice" (the lattice's own sites inside the sphere,
+// 124 particles here) with the linear rule, the defaults before, at the tests' placement,
+// where it holds 3 % (README, "Beads from the lattice", for the placements where it does
+// not). Measured: torque 0.977, drag 0.984 (`--long`).
+TEST(SphFlow, LatticeBeadsWithTheLinearRuleHoldTorqueAndDragAtTheTestsPlacement) {
+  const double dx = 1.0 / 3.0;
+  const scenes::ParamsEdit edit = [](Params& p) {
+    p.fluid.bead_particles = "lattice";
+    p.fluid.no_slip_curvature = false;
+  };
+  const Vec3 c = scenes::kGenericPlacement;
+  const double t = scenes::torque_over_exact(dx, 8, scenes::quarter_turn_window(), c, 0, edit);
+  const double f = scenes::drag_over_hasimoto(dx, 8, {100, 300}, c, 0, edit);
+  std::printf(
+      "lattice beads, linear rule, dx = a/3: torque / 8 pi eta a^3 Omega (1 + phi) "
+      "%.4f, drag / Hasimoto %.4f\n",
+      t, f);
+  EXPECT_NEAR(t, 1.0, 0.03);
+  EXPECT_NEAR(f, 1.0, 0.03);
 }
 
 // Two spheres approaching at relative speed 0.02 from a gap of 1.2 a (box 10 x 7 x 7): the
@@ -532,11 +544,11 @@ TEST(SphFlow, QuarterPatternBeadsWithTheCurvatureTermHoldTorqueAndDragOnASiteAnd
 // 14 % at 1 a and 0.5 % at 0.01 a. The issue asks for 10 % from 1 a to 0.01 a. A single
 // placement of the pair on the lattice does not give that: from 0.5 a to 0.2 a a layer of
 // fluid particles is squeezed out of a gap of 1-1.5 dx, earlier or later with where the
-// particles sit, and single runs read 0.73-1.37 there at dx = a/3. So the tests take the
-// median over 16 placements (scenes::squeeze_placements, the table of `squeeze_force`)
-// at each gap. The default cut-off, max(1.8 dx^2/a, 0.625 dx), was fitted to these
-// medians at dx = a/2, a/3 and a/4 (README): one number for each resolution's whole curve,
-// which the 10 % at all twelve gaps then tests.
+// particles sit, and single runs read 0.88-1.31 there at dx = a/3 (lattice beads with the
+// linear rule: 0.73-1.37). So the tests take the median over 16 placements
+// (scenes::squeeze_placements, the table of `squeeze_force`) at each gap. The default
+// cut-off, 0.625 dx, was fitted to these medians at dx = a/2, a/3 and a/4 (README): one
+// number for each resolution's whole curve, which the 10 % at all twelve gaps then tests.
 namespace {
 
 void expect_median_squeeze_force_within_ten_percent(double dx,
@@ -560,54 +572,62 @@ void expect_median_squeeze_force_within_ten_percent(double dx,
 
 }  // namespace
 
-// Measured (worst median error 8.8 %): 0.944, 0.959, 0.912, 0.933, 1.001, 1.031, 1.055,
-// 1.068, 1.066, 1.048, 1.021, 1.010 from 1 a to 0.01 a (cut-off 0.45 a). The chain runs'
-// resolution.
+// Measured (worst median error 6.0 %): 1.044, 1.056, 1.036, 0.997, 0.940, 0.972, 0.999,
+// 1.020, 1.032, 1.028, 1.013, 1.006 from 1 a to 0.01 a (cut-off 0.3125 a; single
+// placements 0.90-1.23). The chain runs' resolution. (Lattice beads with the linear rule
+// needed 0.45 a here: worst 8.8 %; at 0.45 a the default beads read up to 1.132.)
 TEST(SphFlow, ApproachingSpheresFollowTheExactSqueezeForceAtHalfTheRadius) {
   expect_median_squeeze_force_within_ten_percent(0.5);
 }
 
-// Measured (worst 9.4 %, cut-off 0.2083 a): 0.991, 1.014, 1.008, 1.034, 1.056, 1.008,
-// 0.945, 1.005, 1.070, 1.094, 1.062, 1.036. About 11 min on 2 cores of an EPYC without
-// AVX-512, 2.6 min with it: `scripts/test.sh --long`.
+// Measured (worst 9.9 %, cut-off 0.2083 a): 1.022, 1.053, 1.076, 1.093, 1.072, 1.030,
+// 0.984, 1.035, 1.096, 1.099, 1.057, 1.031; single placements 0.88-1.31. About 2 min on 2
+// cores of an EPYC with AVX-512: `scripts/test.sh --long`.
 TEST(SphFlow, ApproachingSpheresFollowTheExactSqueezeForceAtAThirdOfTheRadius) {
   expect_median_squeeze_force_within_ten_percent(1.0 / 3.0);
 }
 
-// Measured (worst 8.8 %, cut-off 0.1563 a): 1.001, 1.028, 1.030, 1.067, 1.053, 1.018,
-// 0.952, 0.912, 1.041, 1.083, 1.054, 1.031. About 7.5 min on 2 cores of an EPYC
-// with AVX-512: `scripts/test.sh --long`. With 1.8 dx^2/a alone (0.1125 a here) the
-// median read 0.860 at 0.1 a.
+// Measured with `squeeze_force --dx-over-a 4` (worst 9.2 %, cut-off 0.1563 a; single
+// placements 0.86-1.16). About 8 min on 2 cores of an EPYC with AVX-512:
+// `scripts/test.sh --long`.
 TEST(SphFlow, ApproachingSpheresFollowTheExactSqueezeForceAtAQuarterOfTheRadius) {
   expect_median_squeeze_force_within_ten_percent(0.25);
 }
 
-// The same with quarter-pattern beads and the curvature term (above): measured (worst
-// 9.9 %, the default cut-off 0.2083 a): 1.022, 1.053, 1.076, 1.093, 1.072, 1.030, 0.984,
-// 1.035, 1.096, 1.099, 1.057, 1.031; single placements 0.88-1.31 (lattice beads, linear
-// rule: 0.73-1.37). `scripts/test.sh --long`.
-TEST(SphFlow, ApproachingQuarterPatternBeadsWithTheCurvatureTermFollowTheSqueezeForceAtAThird) {
+// The option fluid.bead_particles = "lattice" with the linear rule (the defaults before),
+// at its cut-off of the same 0.2083 a: measured (worst 9.4 %): 0.991, 1.014, 1.008, 1.034,
+// 1.056, 1.008, 0.945, 1.005, 1.070, 1.094, 1.062, 1.036; single placements 0.73-1.37.
+// `scripts/test.sh --long`.
+TEST(SphFlow, ApproachingLatticeBeadsWithTheLinearRuleFollowTheSqueezeForceAtAThird) {
   expect_median_squeeze_force_within_ten_percent(1.0 / 3.0, [](Params& p) {
-    p.fluid.bead_particles = "quarter_pattern";
-    p.fluid.no_slip_curvature = true;
+    p.fluid.bead_particles = "lattice";
+    p.fluid.no_slip_curvature = false;
   });
 }
 
 // Two placements where, before the no-slip stability limiter, a fluid particle caught
 // in the closing gap blew the run up (Mach 0.63 at a gap of 0.017 a, offset (0, 0.07,
 // 0.12)) or spiked the force to 6.2 times the exact one at 0.02 a (0, 0.1, 0.05). The
-// runs must reach the last gap with the force within a factor 2 of the exact one.
+// runs must reach the last gap with the force within a factor 2 of the exact one. Those
+// were lattice beads with the linear rule (the defaults then); the default beads too.
 TEST(SphFlow, BeadsClosingOnAFluidParticleStayStable) {
-  for (const Vec3& offset : {Vec3(0, 0.07, 0.12), Vec3(0, 0.1, 0.05)}) {
-    const auto got = scenes::squeeze_probes(1.0 / 3.0, Vec3(10, 7, 7), offset, scenes::squeeze_gaps());
-    ASSERT_EQ(got.size(), scenes::squeeze_gaps().size());
-    for (const auto& q : got) {
-      std::printf("offset (0, %.2f, %.2f), gap %.4f: ratio %.3f\n", offset.y(), offset.z(), q.gap,
-                  q.ratio());
-      EXPECT_GT(q.ratio(), 0.5) << "gap " << q.gap;
-      EXPECT_LT(q.ratio(), 2.0) << "gap " << q.gap;
+  const scenes::ParamsEdit lattice = [](Params& p) {
+    p.fluid.bead_particles = "lattice";
+    p.fluid.no_slip_curvature = false;
+  };
+  for (const auto& [name, edit] : {std::pair<const char*, scenes::ParamsEdit>{"default beads", {}},
+                                   {"lattice beads", lattice}})
+    for (const Vec3& offset : {Vec3(0, 0.07, 0.12), Vec3(0, 0.1, 0.05)}) {
+      const auto got = scenes::squeeze_probes(1.0 / 3.0, Vec3(10, 7, 7), offset,
+                                              scenes::squeeze_gaps(), 0, edit);
+      ASSERT_EQ(got.size(), scenes::squeeze_gaps().size()) << name;
+      for (const auto& q : got) {
+        std::printf("%s, offset (0, %.2f, %.2f), gap %.4f: ratio %.3f\n", name, offset.y(),
+                    offset.z(), q.gap, q.ratio());
+        EXPECT_GT(q.ratio(), 0.5) << name << ", gap " << q.gap;
+        EXPECT_LT(q.ratio(), 2.0) << name << ", gap " << q.gap;
+      }
     }
-  }
 }
 
 TEST(HydrodynamicReference, ApproachSeriesHasTheKnownLimits) {
