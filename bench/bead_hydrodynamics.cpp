@@ -112,9 +112,8 @@ int main(int argc, char** argv) {
     p.fluid.bead_particles = bead_particles;
   };
   fmt::print(
-      "box {}^3, phi = {:.5f}, rule {}{}, bead particles {}; drag averaged over t = {:g}-{:g}, "
-      "torque over "
-      "{:g}-{:g}\n",
+      "box {}^3, phi = {:.5f}, rule {}{}, bead particles {}; drag averaged over t = "
+      "{:g}-{:g}, torque over {:g}-{:g}\n",
       box, 4.0 / 3.0 * M_PI / (box * box * box), rule,
       min_distance >= 0 ? fmt::format(", d_min {:g} dx", min_distance) : "", bead_particles,
       drag_window[0], drag_window[1], torque_window[0], torque_window[1]);

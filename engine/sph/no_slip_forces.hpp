@@ -29,8 +29,9 @@
 // pressure-gradient term (for a translating sphere it adds half as much again, w_t'' =
 // -(3/a) w_t') is left out (not tried: it needs the tangential pressure gradient at the
 // surface, to be taken from the particles' pressures). With the default beads
-// (quarter_pattern) it brings the torque at dx = a/3 from 0.937-0.945 to 0.994-1.007 of
-// 8 pi eta a^3 Omega; the authors' code has no such term (SPEC 1.6).
+// (quarter_pattern) at dx = a/3 it takes the torque on a lattice site and a face centre from
+// 0.937 and 0.945 of 8 pi eta a^3 Omega to 0.994 and 1.004 (0.994-1.007 over five
+// placements); the authors' code has no such term (SPEC 1.6).
 // In that pair c also takes f's pressure (so a bead exerts no spurious pressure of its
 // own frozen density) and keeps its own number density.
 // Pairs of two particles of the same bead are skipped (their forces cancel within the
