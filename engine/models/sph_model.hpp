@@ -1,16 +1,17 @@
 // The `sph` fluid model (paper Sec. III A, SPEC 1.2): weakly compressible SPH in a
-// periodic box, Eq. 28 exactly, quintic kernel with cut-off 3 dx, number density with
-// the self term, P = p0 ((rho/rho0)^gamma - 1) + pb. Fluid particles start on a cubic
-// lattice at (i + 1/2) dx. Beads are rigid sets of frozen lattice particles
-// (engine/sph/rigid_beads.hpp) with the no-slip rule of engine/sph/no_slip_forces.hpp;
-// bead centres are given relative to the box centre (the straight chain is centred in
-// the box). Between beads act the dipole forces (Eq. 4), the repulsion (Eq. 32) and the
-// lubrication correction (Eqs. 30-31), its normal part below lubrication.sph_cutoff (by
-// default 0.625 dx: the authors use 0.5 a at every resolution, which at
-// dx = a/3 counts the squeeze force the particles resolve twice; param_schema.hpp) and its
-// tangential part below lubrication.sph_cutoff_tangential (0.125 a, the authors' h_n/4),
-// each shifted to vanish there, with the gap clamped at lubrication.min_gap; integrated by
-// the Bian-Ellero pair sweep (backward Euler, engine/pair_sweep.hpp) after each step.
+// periodic box, Eq. 28 exactly, quintic kernel with cut-off 3 dx, number density with the
+// self term, P = p0 ((rho/rho0)^gamma - 1) + pb. Fluid particles start on a cubic lattice
+// at (i + 1/2) dx. Beads are rigid sets of frozen particles (by default a pattern of
+// lattice sites offset from the bead's centre, engine/sph/rigid_beads.hpp) with the
+// no-slip rule of engine/sph/no_slip_forces.hpp; bead centres are given relative to the
+// box centre (the straight chain is centred in the box). Between beads act the dipole
+// forces (Eq. 4), the repulsion (Eq. 32) and the lubrication correction (Eqs. 30-31), its
+// normal part below lubrication.sph_cutoff (by default 0.625 dx: the authors use 0.5 a at
+// every resolution, which at dx = a/3 counts the squeeze force the particles resolve
+// twice; param_schema.hpp) and its tangential part below
+// lubrication.sph_cutoff_tangential (0.125 a, the authors' h_n/4), each shifted to vanish
+// there, with the gap clamped at lubrication.min_gap; integrated by the Bian-Ellero pair
+// sweep (backward Euler, engine/pair_sweep.hpp) after each step.
 //
 // The step, velocity Verlet with a predicted velocity for the viscous term
 // (Groot & Warren 1997, lambda = 1/2; second order for the conservative part):
