@@ -12,7 +12,8 @@
 # 20-minute budget; they are run before a change is handed in (the closing notes say so).
 # Left out of the default run (--long runs them): the drag on the held sphere centred in a
 # lattice cell, torque and drag on a lattice site and a face centre (about 100 s with
-# AVX-512; the generic placement's tests, at dx = a/3 and a/2, stay in), the option of
+# AVX-512; the drag at the tests' placement and on a site and the torque at the tests'
+# placement, at dx = a/3 and a/2, and the torque at a cell centre stay in), the option of
 # lattice beads with the linear rule (the defaults before 2026-12-21: torque and drag at
 # the tests' placement, and the squeeze force at a/3, about 2.6 min), and the squeeze
 # force's 16 placements at dx = a/3 and a/4 (about 2 and 8 min with AVX-512, several times

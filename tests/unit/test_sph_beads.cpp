@@ -435,24 +435,31 @@ TEST(SphBeads, TheCurvatureTermOfTheNoSlipRuleMatchesABruteForceReference) {
 // The defaults (quarter-pattern beads, the no-slip rule with its curvature term) were
 // chosen from these tests, the lubrication correction's normal cut-off from the
 // squeeze-force tests below (README, "Hydrodynamics against exact results"): the issue
-// asks for 3 % at dx = a/3. Measured here: drag 0.9899 at a/3, 1.0076 at a/2 (the
-// generic placement); over five placements 0.990-1.007 at a/3, 1.003-1.026 at a/2 and
-// 0.989-1.005 at a/4 (three; `bead_hydrodynamics`). So the worst error falls from 2.6 %
-// to 1.0 % from a/2 to a/3 and then stays at the size of the placement's spread; at one
-// placement the error need not fall, and the test asks instead that the drag moves by less
-// than the 3 % from a/2 to a/3 (it moves by 1.8 %). Lattice beads with the linear rule
-// (the defaults before 2026-12-21): 0.984 (a/3), 0.927 (a/2); the authors' rule: 0.934
-// and 0.825.
+// asks for 3 % at dx = a/3. Measured here: at the tests' placement 0.9899 at a/3 and
+// 1.0076 at a/2, on a lattice site 0.9990 and 1.0264; over five placements 0.990-1.007 at
+// a/3, 1.003-1.026 at a/2 and 0.989-1.005 at a/4 (three; `bead_hydrodynamics`). So the
+// worst error falls from 2.6 % to 1.0 % from a/2 to a/3 and then stays at the size of the
+// spread over placements; at one placement it need not fall (the tests' placement: 0.8 %
+// to 1.0 %), so the test takes the worst of two placements at each resolution. Lattice
+// beads with the linear rule (the defaults before 2026-12-21): 0.984 (a/3), 0.927 (a/2) at
+// the tests' placement; the authors' rule: 0.934 and 0.825.
 // The cell centre is a second test, left out of the default `scripts/test.sh` (`--long`).
 TEST(SphFlow, DragOnAHeldSphereMatchesHasimotoWithinThreePercentAtAThirdOfTheRadius) {
   const scenes::LoadWindow w{100, 300};
-  const double generic = scenes::drag_over_hasimoto(1.0 / 3.0, 8, w);
-  const double coarse = scenes::drag_over_hasimoto(0.5, 8, w);
-  std::printf("drag / Hasimoto, mean over t = 100-300 (phi = %.5f): dx = a/3: %.4f, dx = a/2: "
-              "%.4f\n", 4.0 / 3.0 * M_PI / 512, generic, coarse);
-  EXPECT_NEAR(generic, 1.0, 0.03);
-  EXPECT_NEAR(coarse, 1.0, 0.03);
-  EXPECT_LT(std::abs(generic - coarse), 0.03);  // settled: the step to a/3 is within the 3 %
+  double worst[2] = {0, 0};  // a/3, a/2
+  for (const double dx : {1.0 / 3.0, 0.5}) {
+    const double generic = scenes::drag_over_hasimoto(dx, 8, w);
+    const double site = scenes::drag_over_hasimoto(dx, 8, w, Vec3(dx, dx, dx) / 2);
+    std::printf("drag / Hasimoto, mean over t = 100-300 (phi = %.5f), dx = a/%.0f: tests' "
+                "placement %.4f, on a site %.4f\n",
+                4.0 / 3.0 * M_PI / 512, 1 / dx, generic, site);
+    worst[dx < 0.4 ? 0 : 1] = std::max(std::abs(generic - 1), std::abs(site - 1));
+    if (dx < 0.4) {
+      EXPECT_NEAR(generic, 1.0, 0.03);
+      EXPECT_NEAR(site, 1.0, 0.03);
+    }
+  }
+  EXPECT_LT(worst[0], worst[1]);  // converges with resolution: the worst error is smaller
 }
 
 // Measured 1.0024.
