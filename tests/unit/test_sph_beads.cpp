@@ -450,9 +450,10 @@ TEST(SphFlow, DragOnAHeldSphereMatchesHasimotoWithinThreePercentAtAThirdOfTheRad
   for (const double dx : {1.0 / 3.0, 0.5}) {
     const double generic = scenes::drag_over_hasimoto(dx, 8, w);
     const double site = scenes::drag_over_hasimoto(dx, 8, w, Vec3(dx, dx, dx) / 2);
-    std::printf("drag / Hasimoto, mean over t = 100-300 (phi = %.5f), dx = a/%.0f: tests' "
-                "placement %.4f, on a site %.4f\n",
-                4.0 / 3.0 * M_PI / 512, 1 / dx, generic, site);
+    std::printf(
+        "drag / Hasimoto, mean over t = 100-300 (phi = %.5f), dx = a/%.0f: tests' "
+        "placement %.4f, on a site %.4f\n",
+        4.0 / 3.0 * M_PI / 512, 1 / dx, generic, site);
     worst[dx < 0.4 ? 0 : 1] = std::max(std::abs(generic - 1), std::abs(site - 1));
     if (dx < 0.4) {
       EXPECT_NEAR(generic, 1.0, 0.03);
