@@ -432,6 +432,16 @@ TEST(SphBeads, TheCurvatureTermOfTheNoSlipRuleMatchesABruteForceReference) {
 // Hydrodynamics against exact Stokes-flow results (long runs)
 // ---------------------------------------------------------------------------------------
 
+namespace {
+
+// The option of lattice beads with the linear no-slip rule (the defaults before 2026-12-21).
+void lattice_beads_linear_rule(Params& p) {
+  p.fluid.bead_particles = "lattice";
+  p.fluid.no_slip_curvature = false;
+}
+
+}  // namespace
+
 // The defaults (quarter-pattern beads, the no-slip rule with its curvature term) were
 // chosen from these tests, the lubrication correction's normal cut-off from the
 // squeeze-force tests below (README, "Hydrodynamics against exact results"): the issue
@@ -530,10 +540,7 @@ TEST(SphFlow, TorqueAndDragHoldOnALatticeSiteAndAFaceCentre) {
 // not). Measured: torque 0.977, drag 0.984 (`--long`).
 TEST(SphFlow, LatticeBeadsWithTheLinearRuleHoldTorqueAndDragAtTheTestsPlacement) {
   const double dx = 1.0 / 3.0;
-  const scenes::ParamsEdit edit = [](Params& p) {
-    p.fluid.bead_particles = "lattice";
-    p.fluid.no_slip_curvature = false;
-  };
+  const scenes::ParamsEdit edit = lattice_beads_linear_rule;
   const Vec3 c = scenes::kGenericPlacement;
   const double t = scenes::torque_over_exact(dx, 8, scenes::quarter_turn_window(), c, 0, edit);
   const double f = scenes::drag_over_hasimoto(dx, 8, {100, 300}, c, 0, edit);
@@ -607,10 +614,7 @@ TEST(SphFlow, ApproachingSpheresFollowTheExactSqueezeForceAtAQuarterOfTheRadius)
 // 1.056, 1.008, 0.945, 1.005, 1.070, 1.094, 1.062, 1.036; single placements 0.73-1.37.
 // `scripts/test.sh --long`.
 TEST(SphFlow, ApproachingLatticeBeadsWithTheLinearRuleFollowTheSqueezeForceAtAThird) {
-  expect_median_squeeze_force_within_ten_percent(1.0 / 3.0, [](Params& p) {
-    p.fluid.bead_particles = "lattice";
-    p.fluid.no_slip_curvature = false;
-  });
+  expect_median_squeeze_force_within_ten_percent(1.0 / 3.0, lattice_beads_linear_rule);
 }
 
 // Two placements where, before the no-slip stability limiter, a fluid particle caught
@@ -619,12 +623,8 @@ TEST(SphFlow, ApproachingLatticeBeadsWithTheLinearRuleFollowTheSqueezeForceAtATh
 // runs must reach the last gap with the force within a factor 2 of the exact one. Those
 // were lattice beads with the linear rule (the defaults then); the default beads too.
 TEST(SphFlow, BeadsClosingOnAFluidParticleStayStable) {
-  const scenes::ParamsEdit lattice = [](Params& p) {
-    p.fluid.bead_particles = "lattice";
-    p.fluid.no_slip_curvature = false;
-  };
   for (const auto& [name, edit] : {std::pair<const char*, scenes::ParamsEdit>{"default beads", {}},
-                                   {"lattice beads", lattice}})
+                                   {"lattice beads", lattice_beads_linear_rule}})
     for (const Vec3& offset : {Vec3(0, 0.07, 0.12), Vec3(0, 0.1, 0.05)}) {
       const auto got = scenes::squeeze_probes(1.0 / 3.0, Vec3(10, 7, 7), offset,
                                               scenes::squeeze_gaps(), 0, edit);
