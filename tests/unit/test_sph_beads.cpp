@@ -518,20 +518,23 @@ TEST(SphFlow, TorqueIsWithinThreePercentWithTheSphereCentredInALatticeCell) {
 }
 
 // The two placements where lattice beads with the linear rule (the defaults before) were
-// furthest off (torque: face 0.926, site 0.939). Measured: site torque 0.9937, drag
-// 0.9990; face 1.0037, 1.0061 (`--long`).
+// furthest off (torque: face 0.926, site 0.939). Measured: torque on the site 0.9937, on
+// the face 1.0037; drag on the face 1.0061 (`--long`; the site's drag, 0.9990, is in
+// SphFlow.DragOnAHeldSphere...).
 TEST(SphFlow, TorqueAndDragHoldOnALatticeSiteAndAFaceCentre) {
   const double dx = 1.0 / 3.0;
-  for (const Vec3& c : Vec3s{Vec3(dx, dx, dx) / 2, Vec3(dx / 2, 0, 0)}) {
+  const Vec3 site = Vec3(dx, dx, dx) / 2, face(dx / 2, 0, 0);
+  for (const Vec3& c : {site, face}) {
     const double t = scenes::torque_over_exact(dx, 8, scenes::quarter_turn_window(), c);
-    const double f = scenes::drag_over_hasimoto(dx, 8, {100, 300}, c);
     std::printf(
-        "dx = a/3, at (%.4f, %.4f, %.4f) from a cell centre: torque / 8 pi eta a^3 Omega "
-        "(1 + phi) %.4f, drag / Hasimoto %.4f\n",
-        c.x(), c.y(), c.z(), t, f);
+        "dx = a/3, at (%.4f, %.4f, %.4f) from a cell centre: torque / 8 pi eta a^3 "
+        "Omega (1 + phi) %.4f\n",
+        c.x(), c.y(), c.z(), t);
     EXPECT_NEAR(t, 1.0, 0.03);
-    EXPECT_NEAR(f, 1.0, 0.03);
   }
+  const double f = scenes::drag_over_hasimoto(dx, 8, {100, 300}, face);
+  std::printf("dx = a/3, on a face centre: drag / Hasimoto %.4f\n", f);
+  EXPECT_NEAR(f, 1.0, 0.03);
 }
 
 // The option fluid.bead_particles = "lattice" (the lattice's own sites inside the sphere,
