@@ -43,7 +43,7 @@ endif()
 # nearly every file includes (through engine/vec.hpp), and GoogleTest and nlohmann/json
 # where the tests use them, parsed once per target instead of once per file.
 # `scripts/test.sh --sanitize` builds the project three times (release, ASan, TSan);
-# README, "Tests and benchmarks", gives the build times with and without.
+# docs/testing.md, *Build*, gives the build times with and without.
 option(MAGCHAIN_PCH "Precompile the common headers of the multi-file targets" ON)
 set(MAGCHAIN_PCH_COMMON <algorithm> <cmath> <cstdint> <functional> <memory> <stdexcept> <string>
   <vector> <Eigen/Core> <Eigen/Geometry>)

@@ -1,7 +1,7 @@
 // The drag and torque of one SPH bead against the exact values, over resolutions and
-// placements of the sphere on the lattice: the table of the README's "Hydrodynamics
-// against exact results" (tests/support/bead_hydrodynamics.hpp does the measuring; the
-// tests assert on a subset of it).
+// placements of the sphere on the lattice: the drag and torque table of docs/validation.md
+// (tests/support/bead_hydrodynamics.hpp does the measuring; the tests assert on a subset
+// of it).
 //
 //   bead_hydrodynamics [--dx-over-a 2,3,4] [--placements generic,cell,site,face,quarter]
 //                      [--rule default|curvature|authors] [--drag-window 100,300]
@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   app.add_option("--rule", rule,
                  "no-slip rule: default (this program's, with the curvature term), linear "
                  "(the default without it: fluid.no_slip_curvature = false) or authors "
-                 "(SPEC 1.6)")
+                 "(docs/physics.md, *The authors' code*)")
       ->check(CLI::IsMember({"default", "linear", "authors"}));
   bench::add_list(app, "--drag-window", drag_window, "drag averaged over t in [from, to]",
                   bench::kNonNegative)

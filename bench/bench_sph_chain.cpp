@@ -3,7 +3,8 @@
 // paper's rule (0.25 h/cs). Times --steps steps after 10 warm-up steps (or, with
 // --rotation, one whole field rotation) and prints particle-steps per second, the wall
 // time of one field rotation (measured, or extrapolated from the measured step rate),
-// what the authors' code would need at its measured 130 k particle-steps/s (SPEC 1.6),
+// what the authors' code would need at its measured 130 k particle-steps/s
+// (docs/physics.md, *The authors' code*),
 // and where the time goes (phases of SphModel::timings()).
 //   ./build/bench/bench_sph_chain [--steps 1500 | --rotation] [--threads 1,2]
 //                                 [--box 32,16,32] [--dx 0.5] [--skin S (in dx)]

@@ -1,9 +1,9 @@
 // The rotational friction of a straight chain of beads: the exact Stokes value (rigid
 // multiblob, engine/rigid_multiblob.hpp) against Eq. 25's C, for N = 2..N_max, and,
 // with --sph, the SPH's own torque on the same chain held turning in a scenario's box
-// (README, "Chain friction"). Eq. 27 balances Eq. 25's C against the magnetic torque, so
-// C_exact / C_Eq25 is the factor by which a chain's true critical frequency sits below
-// (above, if < 1) Eq. 27 in this respect.
+// (docs/validation.md, *Chain friction*). Eq. 27 balances Eq. 25's C against the
+// magnetic torque, so C_exact / C_Eq25 is the factor by which a chain's true critical
+// frequency sits below (above, if < 1) Eq. 27 in this respect.
 //
 //   chain_friction [--nmax 11] [--level 2] [--gap 0.005] [--box 20,8,20]
 //                  [--sph] [--scenario sph_fig3_0.4w] [--from 700] [--set KEY=VALUE ...]

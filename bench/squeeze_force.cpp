@@ -2,7 +2,7 @@
 // pair on the lattice and lubrication cut-offs: the SPH force plus the correction over
 // the exact force in the same periodic box, at each probe gap (tests/support/
 // bead_hydrodynamics.hpp does the measuring; the tests assert on the medians).
-// The table of the README's "Hydrodynamics against exact results".
+// The squeeze force table of docs/validation.md.
 //
 //   squeeze_force [--dx-over-a 3] [--box 10,7,7] [--cutoffs <default for dx>] [--x-steps 4]
 //                 [--stiffness-max <default>] [--curvature] [--threads 0] [--runs]

@@ -1,23 +1,18 @@
 #!/usr/bin/env bash
-# The test suite (the README's test command; .ci/run runs it): installs what is missing,
-# builds, runs every test in the release build.
+# The test suite (the second of the README's two commands; .ci/run runs it): installs
+# what is missing, builds, runs every test in the release build.
 #   --long      also the long validations left out of the default run (below)
 #   --sanitize  then rebuilds with AddressSanitizer + UndefinedBehaviorSanitizer and runs
 #               the suite again, and runs the threaded pipeline under ThreadSanitizer
-# CI runs it without options: on this project's 2-core machines the default run takes
-# about 14-15 min from an empty build folder on an AMD EPYC without AVX-512 (871 s from
-# a fresh clone, the squeeze force's 16 placements at dx = a/2 included) and 7 min on
-# one of family 26 with AVX-512 (425 s from a fresh clone, its packages installed by
-# it), and the sanitizer passes add about 27 min more (README, "Tests and benchmarks"), beyond CI's
-# 20-minute budget; they are run before a change is handed in (the closing notes say so).
+# CI runs it without options; the sanitizer passes do not fit CI's 20-minute budget and
+# are run before a change is handed in (docs/testing.md gives the times).
 # Left out of the default run (--long runs them): the drag on the held sphere centred in a
-# lattice cell, torque and drag on a lattice site and a face centre (about 100 s with
-# AVX-512; the drag at the tests' placement and on a site and the torque at the tests'
-# placement, at dx = a/3 and a/2, and the torque at a cell centre stay in), the option of
-# lattice beads with the linear rule (the defaults before 2026-12-21: torque and drag at
-# the tests' placement, and the squeeze force at a/3, about 2.6 min), and the squeeze
-# force's 16 placements at dx = a/3 and a/4 (about 2 and 8 min with AVX-512, several times
-# that without; the same at dx = a/2, about 1 min, stays in).
+# lattice cell, torque and drag on a lattice site and a face centre (the drag at the
+# tests' placement and on a site and the torque at the tests' placement, at dx = a/3 and
+# a/2, and the torque at a cell centre stay in), the option of lattice beads with the
+# linear rule (torque and drag at the tests' placement, and the squeeze force at a/3),
+# and the squeeze force's 16 placements at dx = a/3 and a/4 (the same at dx = a/2 stays
+# in). docs/testing.md lists them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 long=0

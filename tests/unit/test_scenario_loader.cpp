@@ -736,7 +736,7 @@ TEST(ScenarioEffective, TheTextPinsEveryKeyAtTheValueItTook) {
     EXPECT_EQ(second.params.units.given, units);
     EXPECT_EQ(second.effective, first.effective);
   }
-  // The no-slip keys whose defaults changed (README, "No-slip"): now in every stream.
+  // The no-slip keys whose defaults changed (docs/physics.md, *No-slip*): now in every stream.
   EXPECT_TRUE(contains(load(kMinimal).effective, "no_slip_reference = 'rigid'"));
 }
 
