@@ -1,11 +1,12 @@
 #include "engine/param_schema.hpp"
 
-#include <algorithm>
-
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include "engine/model_traits.hpp"
 
 namespace magchain {
 
@@ -103,7 +104,7 @@ std::vector<ParamSpec> make_schema() {
     t.push_back(std::move(s));
   }
 
-  t.push_back(text("fluid.model", "fluid model", {"stokes", "sph"},
+  t.push_back(text("fluid.model", "fluid model", model_names(),
                    [](Params& p) -> std::string& { return p.fluid.model; }));
   t.push_back(real("fluid.dx", "a", "SPH lattice spacing (kernel h = fluid.h_over_dx * dx, cut-off 3h)", 0, true,
                    10, [](Params& p) -> double& { return p.fluid.dx; }));
@@ -419,7 +420,7 @@ std::string check_value(const ParamSpec& spec, const ParamValue& value) {
 
 namespace {
 
-// The SPH fluid (SPEC 1.2): lattice, box, Mach number.
+// The SPH fluid (paper Sec. III): lattice, box, Mach number.
 template <class Err>
 void validate_sph(const Params& p, Err&& err) {
   const double dx = p.fluid.dx, rcut = 3 * dx * p.fluid.h_over_dx;
@@ -570,6 +571,30 @@ double effective_sph_cutoff(const Params& p) {
                                       : default_sph_cutoff(p.fluid.dx, p.beads.radius);
 }
 
+void validate_stokes_keys(const Params& p, std::vector<ParamError>& errors) {
+  if (p.beads.count < 1)
+    errors.push_back({"beads.count", "the stokes model needs at least one bead"});
+}
+
+void validate_sph_keys(const Params& p, std::vector<ParamError>& errors) {
+  validate_sph(p, [&](const char* key, std::string msg) {
+    errors.push_back({key, std::move(msg)});
+  });
+}
+
+void validate_stokes_lubrication(const Params& p, std::vector<ParamError>& errors) {
+  if (p.lubrication.min_gap >= p.lubrication.cutoff)
+    errors.push_back({"lubrication.min_gap", "must be below lubrication.cutoff"});
+}
+
+void validate_sph_lubrication(const Params& p, std::vector<ParamError>& errors) {
+  if (p.lubrication.min_gap >= effective_sph_cutoff(p))
+    errors.push_back({"lubrication.min_gap", "must be below lubrication.sph_cutoff (" +
+                                                 shortest(effective_sph_cutoff(p)) + " a)"});
+  if (p.lubrication.min_gap >= p.lubrication.sph_cutoff_tangential)
+    errors.push_back({"lubrication.min_gap", "must be below lubrication.sph_cutoff_tangential"});
+}
+
 std::vector<ParamError> validate(const Params& p) {
   std::vector<ParamError> errors;
   auto err = [&](const char* key, std::string msg) { errors.push_back({key, std::move(msg)}); };
@@ -583,9 +608,8 @@ std::vector<ParamError> validate(const Params& p) {
     err("name", "\"" + (control ? std::string("(control characters)") : p.name) +
                     "\" cannot name the folder out/<name>: give a non-empty name, not . or .., "
                     "without '/' or control characters");
-  if (p.fluid.model == "sph") validate_sph(p, err);
-  if (p.fluid.model == "stokes" && p.beads.count < 1)
-    err("beads.count", "the stokes model needs at least one bead");
+  const ModelTraits* model = find_model(p.fluid.model);
+  if (model) model->validate_keys(p, errors);
 
   if (p.beads.layout == "positions") {
     if (p.beads.positions.size() != static_cast<std::size_t>(p.beads.count))
@@ -631,16 +655,7 @@ std::vector<ParamError> validate(const Params& p) {
   if (p.time.rotations > 0 && !rotates)
     err("time.rotations", "the field does not rotate (omega = 0); give time.duration");
 
-  if (p.lubrication.enabled && p.fluid.model == "stokes" &&
-      p.lubrication.min_gap >= p.lubrication.cutoff)
-    err("lubrication.min_gap", "must be below lubrication.cutoff");
-  if (p.lubrication.enabled && p.fluid.model == "sph" &&
-      p.lubrication.min_gap >= effective_sph_cutoff(p))
-    err("lubrication.min_gap", "must be below lubrication.sph_cutoff (" +
-                                   shortest(effective_sph_cutoff(p)) + " a)");
-  if (p.lubrication.enabled && p.fluid.model == "sph" &&
-      p.lubrication.min_gap >= p.lubrication.sph_cutoff_tangential)
-    err("lubrication.min_gap", "must be below lubrication.sph_cutoff_tangential");
+  if (model && p.lubrication.enabled) model->validate_lubrication(p, errors);
   if (p.repulsion.enabled && p.repulsion.shifted && p.repulsion.cutoff_ranges < 2)
     err("repulsion.cutoff_ranges", "a shifted force needs a cut-off of at least 2 ranges");
   return errors;

@@ -68,6 +68,13 @@ class ParamException : public std::runtime_error {
 // this build (individual ranges are checked by check_value at load time).
 std::vector<ParamError> validate(const Params& params);
 
+// The checks of one model's own keys, called by validate() through the model's row of
+// engine/model_traits (its fluid and beads, then its lubrication cut-offs).
+void validate_stokes_keys(const Params& p, std::vector<ParamError>& errors);
+void validate_sph_keys(const Params& p, std::vector<ParamError>& errors);
+void validate_stokes_lubrication(const Params& p, std::vector<ParamError>& errors);
+void validate_sph_lubrication(const Params& p, std::vector<ParamError>& errors);
+
 // The default of lubrication.sph_cutoff (0 = this default), the normal part's cut-off of
 // the SPH model's lubrication correction: 0.625 dx, capped at a. It depends on the
 // resolution because the gap the fluid particles resolve does (about 0.6 dx, a layer of

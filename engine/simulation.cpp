@@ -5,8 +5,7 @@
 #include <sstream>
 
 #include "engine/chain_layout.hpp"
-#include "engine/models/sph_model.hpp"
-#include "engine/models/stokes_model.hpp"
+#include "engine/model_traits.hpp"
 #include "engine/param_schema.hpp"
 #include "engine/repulsion.hpp"
 #include "engine/theory.hpp"
@@ -75,30 +74,6 @@ std::int64_t sample_stride(double interval, double dt, std::int64_t steps) {
   return std::llround(std::min(k, static_cast<double>(std::max<std::int64_t>(1, steps))));
 }
 
-// sph: the beads' speed scale against the speed of sound, up front (weak
-// compressibility needs Mach << 1; beyond Mach 0.5 the run stops at its first steps as
-// unstable). A chain turning with the field moves its ends at omega R, R its half
-// length; its magnetic and viscous torques balance at w_c (Eq. 27), so the beads move
-// at about max(omega, w_c) R whether or not the chain follows.
-void check_mach_of_beads(const Params& p, const RunSetup& s) {
-  const double a = p.beads.radius;
-  double half_length = 0.5 * p.beads.count * (2 * a + p.beads.gap);
-  if (p.beads.layout == "positions" && !p.beads.positions.empty()) {
-    Vec3 centre = Vec3::Zero();
-    for (const Vec3& x : p.beads.positions) centre += x;
-    centre /= static_cast<double>(p.beads.positions.size());
-    half_length = 0;
-    for (const Vec3& x : p.beads.positions) half_length = std::max(half_length, (x - centre).norm() + a);
-  }
-  const double rate = std::max(s.omega, std::isfinite(s.omega_c_eq27) ? s.omega_c_eq27 : 0.0);
-  const double speed = rate * half_length, cs = p.fluid.sound_speed;
-  if (speed > 0.1 * cs)
-    throw ParamException("fluid.sound_speed",
-                         "too low for this chain: its beads move at about " + num(speed) +
-                             " (max(omega, w_c of Eq. 27) x its half length " + num(half_length) +
-                             "), Mach " + num(speed / cs) + ", above 0.1");
-}
-
 }  // namespace
 
 RunSetup resolve_run(const Params& p) {
@@ -138,7 +113,7 @@ RunSetup resolve_run(const Params& p) {
   if (!(s.t_end > 0 && std::isfinite(s.t_end)))
     throw ParamException(p.time.rotations > 0 ? "time.rotations" : "time.duration",
                          "the run lasts " + num(s.t_end) + " time units (omega = " + num(s.omega) + ")");
-  if (p.fluid.model == "sph" && p.beads.count > 0) check_mach_of_beads(p, s);
+  if (const ModelTraits* m = find_model(p.fluid.model); m && m->check_setup) m->check_setup(p, s);
   const double period = s.omega > 0 ? 2 * M_PI / s.omega : s.t_end;
   if (p.time.dt > 0) {
     s.dt_auto = false;
@@ -170,10 +145,7 @@ std::unique_ptr<Simulation> make_simulation(const Params& p) {
   init.field_phase = p.field.phase;
   init.beads = beads_at_rest(x, a, p.beads.density);
 
-  std::unique_ptr<Simulation> sim;
-  if (p.fluid.model == "stokes") sim = std::make_unique<StokesModel>(p, s, std::move(init));
-  if (p.fluid.model == "sph") sim = std::make_unique<SphModel>(p, s, std::move(init));
-  if (!sim) throw ParamException("fluid.model", "unknown model \"" + p.fluid.model + "\"");
+  std::unique_ptr<Simulation> sim = model_of(p).make(p, s, std::move(init));
 
   const double limit = sim->stable_dt();
   RunSetup& rs = sim->setup_for_init();

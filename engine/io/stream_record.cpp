@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine/io/byte_buffer.hpp"
+#include "engine/model_traits.hpp"
 
 namespace magchain::stream {
 
@@ -133,7 +134,7 @@ StreamHeader decode_header(const std::uint8_t* p, std::size_t n) {
                               std::to_string(kFormatVersion) + ")");
   const std::size_t model_at = r.position();
   h.model = r.get_string("model name", 64);
-  if (h.model != "stokes" && h.model != "sph") throw PayloadError(model_at, "unknown model \"" + h.model + "\"");
+  if (!find_model(h.model)) throw PayloadError(model_at, "unknown model \"" + h.model + "\"");
   h.scenario = r.get_string("scenario text");
   h.bead_count = r.get<std::int32_t>("bead count");
   if (h.bead_count < 0 || h.bead_count > 10'000'000) throw PayloadError(r.position() - 4, "impossible bead count " + std::to_string(h.bead_count));
