@@ -1,10 +1,6 @@
 # The magchain program: command wiring, scenario loading, output files.
 add_library(magchain_app STATIC
-  scenario_loader.cpp cmd_run.cpp cmd_theory.cpp cmd_sweep.cpp cmd_keys.cpp
-  run_output.cpp progress.cpp frame_pipeline.cpp stream_pipeline.cpp
-  view_overrides.cpp cmd_play.cpp vtk_export.cpp
-  checkpoint_file.cpp simulation_source.cpp run_resume.cpp engine_session.cpp render_worker.cpp cmd_step.cpp
-  frequency_charts.cpp resume_frames.cpp stream_view.cpp cmd_serve.cpp)
+  scenario/scenario_loader.cpp commands/cmd_run.cpp commands/cmd_theory.cpp commands/cmd_sweep.cpp commands/cmd_keys.cpp record/run_output.cpp pipeline/progress.cpp pipeline/frame_pipeline.cpp pipeline/stream_pipeline.cpp scenario/view_overrides.cpp commands/cmd_play.cpp play/vtk_export.cpp resume/checkpoint_file.cpp resume/simulation_source.cpp resume/run_resume.cpp pipeline/engine_session.cpp pipeline/render_worker.cpp commands/cmd_step.cpp report/frequency_charts.cpp resume/resume_frames.cpp play/stream_view.cpp commands/cmd_serve.cpp)
 magchain_precompile(magchain_app <fmt/core.h>)
 find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint files
 find_package(PkgConfig REQUIRED)

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <iostream>
 
-#include "app/commands.hpp"
+#include "app/commands/commands.hpp"
 
 namespace {
 // NaN stands for "not given" in the options' defaults, so a NaN given is refused here.

@@ -11,8 +11,8 @@
 #include <string>
 
 #include "bench/bench_cli.hpp"
-#include "app/frame_pipeline.hpp"
-#include "app/scenario_loader.hpp"
+#include "app/pipeline/frame_pipeline.hpp"
+#include "app/scenario/scenario_loader.hpp"
 #include "engine/chain_run.hpp"
 #include "engine/simulation.hpp"
 #include "render/image.hpp"

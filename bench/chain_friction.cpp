@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "app/scenario_loader.hpp"
+#include "app/scenario/scenario_loader.hpp"
 #include "bench/bench_cli.hpp"
 #include "engine/models/sph_model.hpp"
 #include "engine/rigid_multiblob.hpp"

@@ -60,7 +60,7 @@ struct ChainProgress {
 
 // Observes the simulation's current state into progress: the geometry, a tracker
 // update, and (when `sample`) the steady-state window. What run_chain does after each
-// step; also for sessions that step a simulation themselves (app/engine_session).
+// step; also for sessions that step a simulation themselves (app/pipeline/engine_session).
 ChainGeometry observe_chain(const Simulation& sim, const ChainRunOptions& options,
                             ChainProgress& progress, bool sample);
 // Whether the state just reached is a row of the series (every sample_every steps and

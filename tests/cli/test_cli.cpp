@@ -29,7 +29,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The header of series.csv (series_header() in app/run_output.cpp).
+// The header of series.csv (series_header() in app/record/run_output.cpp).
 const char* const kSeriesHeader =
     "t,step,field_angle,central_angle,chain_lag,end_lag,max_gap,min_gap,fragments,"
     "breakups,reattachments,substeps";
@@ -569,7 +569,7 @@ TEST_F(CliSweep, PlotWritesTheSweepAfterItsTable) {
 // Bugs found while writing these tests (they fail until the program is fixed)
 // ---------------------------------------------------------------------------------------------
 
-// Regression (fixed): app/scenario_loader.cpp, resolve_scenario_path: `fs::exists(name)` also accepts a
+// Regression (fixed): app/scenario/scenario_loader.cpp, resolve_scenario_path: `fs::exists(name)` also accepts a
 // folder, so after `magchain run quick --out quick` (or with any folder named like a
 // scenario in the working directory) `magchain run quick` reads the folder as an empty
 // scenario and fails with "quick: give one of field.omega or field.omega_ratio".
@@ -705,7 +705,7 @@ TEST_F(CliRun, SphChainRunWritesTheChainSeriesAndTheFluidSummary) {
 // ---------------------------------------------------------------------------------------------
 
 // A run or resume into a folder that another run is writing is refused before it
-// touches a file (the folder's flock, app/cmd_run.cpp); the first run is not disturbed.
+// touches a file (the folder's flock, app/commands/cmd_run.cpp); the first run is not disturbed.
 TEST_F(CliBadInput, ASecondRunIntoABusyFolderIsRefused) {
   const std::string bin = quote(MAGCHAIN_BIN);
   const std::string script =

@@ -1,5 +1,5 @@
-// The engine thread of sessions (app/engine_session) and the session render thread
-// (app/render_worker): stepping through the session gives the same bits as stepping the
+// The engine thread of sessions (app/pipeline/engine_session) and the session render thread
+// (app/pipeline/render_worker): stepping through the session gives the same bits as stepping the
 // simulation directly; commands apply in order between steps; frequency changes are
 // checked; a checkpoint taken through the session restores exactly; stop() interrupts
 // a long command from another thread; the sample hook runs at every sample; renders of
@@ -14,8 +14,8 @@
 #include <set>
 #include <thread>
 
-#include "app/engine_session.hpp"
-#include "app/render_worker.hpp"
+#include "app/pipeline/engine_session.hpp"
+#include "app/pipeline/render_worker.hpp"
 #include "engine/checkpoint.hpp"
 #include "render/image.hpp"
 #include "tests/support/scenes.hpp"

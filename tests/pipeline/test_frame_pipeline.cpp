@@ -1,4 +1,4 @@
-// The frame pipeline of `run` (app/frame_pipeline): engine thread -> render thread ->
+// The frame pipeline of `run` (app/pipeline/frame_pipeline): engine thread -> render thread ->
 // PNG writer thread through bounded queues. Every submitted frame is written (none
 // dropped, even with a queue of 1), in order, and a failing stage stops the pipeline
 // with its error instead of hanging. Runs under ThreadSanitizer too (scripts/test.sh).
@@ -7,7 +7,7 @@
 
 #include <filesystem>
 
-#include "app/frame_pipeline.hpp"
+#include "app/pipeline/frame_pipeline.hpp"
 #include "engine/simulation.hpp"
 #include "render/image.hpp"
 #include "tests/support/scenes.hpp"

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/scenario_loader.hpp"
+#include "app/scenario/scenario_loader.hpp"
 #include "engine/chain_run.hpp"
 #include "engine/simulation.hpp"
 #include "render/image.hpp"

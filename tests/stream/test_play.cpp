@@ -22,7 +22,7 @@
 #include <sstream>
 #include <thread>
 
-#include "app/vtk_export.hpp"
+#include "app/play/vtk_export.hpp"
 #include "engine/io/state_stream_reader.hpp"
 #include "engine/io/state_stream_writer.hpp"
 

@@ -26,7 +26,7 @@
 #include <thread>
 #include <vector>
 
-#include "app/checkpoint_file.hpp"
+#include "app/resume/checkpoint_file.hpp"
 #include "engine/io/state_stream_reader.hpp"
 
 extern char** environ;

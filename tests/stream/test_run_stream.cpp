@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "app/commands.hpp"
-#include "app/scenario_loader.hpp"
+#include "app/commands/commands.hpp"
+#include "app/scenario/scenario_loader.hpp"
 #include "engine/checkpoint.hpp"
 #include "engine/io/state_stream_reader.hpp"
 #include "engine/simulation.hpp"

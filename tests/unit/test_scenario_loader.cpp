@@ -1,4 +1,4 @@
-// Tests of the scenario loader (app/scenario_loader) against the key table
+// Tests of the scenario loader (app/scenario/scenario_loader) against the key table
 // (engine/param_schema): strict checking of keys, types, ranges and cross-field rules,
 // `--set key=value` overrides, and the effective scenario text. Messages are compared
 // exactly where practical: `source:line:column: key: reason`, or `--set key: reason`.
@@ -14,7 +14,7 @@
 #include <variant>
 #include <vector>
 
-#include "app/scenario_loader.hpp"
+#include "app/scenario/scenario_loader.hpp"
 #include "engine/param_schema.hpp"
 #include "engine/params.hpp"
 
@@ -866,7 +866,7 @@ TEST(ScenarioSchema, EveryKeyCanBeWrittenInAFileAtItsDefault) {
 // Bugs found while writing these tests (they fail until the loader is fixed)
 // ---------------------------------------------------------------------------------------------
 
-// Regression (fixed): app/scenario_loader.cpp, Loader::walk: the key path is built by joining TOML keys
+// Regression (fixed): app/scenario/scenario_loader.cpp, Loader::walk: the key path is built by joining TOML keys
 // with '.', so a quoted top-level key "fluid.viscosity" (a single TOML key that contains a
 // dot) is taken for [fluid] viscosity. A scenario can then give the same parameter twice
 // without an error, and the one that wins depends on the table's key order.
@@ -877,7 +877,7 @@ TEST(ScenarioBug, QuotedDottedKeyIsNotANestedKey) {
   EXPECT_TRUE(contains(m[0], "fluid.viscosity")) << joined(m);
 }
 
-// Regression (fixed): app/scenario_loader.cpp, Loader::run: the exclusive-group check counts only keys
+// Regression (fixed): app/scenario/scenario_loader.cpp, Loader::run: the exclusive-group check counts only keys
 // that passed their check (given_), so an invalid field.omega is reported twice: once for
 // its range and once as "give one of field.omega or field.omega_ratio", though it was given.
 TEST(ScenarioBug, InvalidOmegaIsNotAlsoReportedMissing) {
@@ -885,7 +885,7 @@ TEST(ScenarioBug, InvalidOmegaIsNotAlsoReportedMissing) {
                 "test.toml:2:9: field.omega: must be in [0, 1e+12], got -1");
 }
 
-// Regression (fixed): app/scenario_loader.cpp, Loader::apply_override: when a table on the override's path
+// Regression (fixed): app/scenario/scenario_loader.cpp, Loader::apply_override: when a table on the override's path
 // is not a table in the file (fluid = 3), the override silently replaces it, so the
 // file's error ("fluid: expected a table of keys") is lost.
 TEST(ScenarioBug, OverrideDoesNotHideAnErrorInTheFile) {
