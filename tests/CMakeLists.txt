@@ -3,6 +3,8 @@ file(GLOB MAGCHAIN_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit
 add_executable(magchain_unit_tests ${MAGCHAIN_UNIT_TESTS})
 magchain_precompile(magchain_unit_tests <gtest/gtest.h>)
 target_link_libraries(magchain_unit_tests PRIVATE magchain_app GTest::gtest GTest::gtest_main magchain_warnings)
+# The source tree: test_model_traits reads app/ and render/.
+target_compile_definitions(magchain_unit_tests PRIVATE MAGCHAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(magchain_unit_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB MAGCHAIN_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

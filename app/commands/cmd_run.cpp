@@ -30,6 +30,7 @@
 #include "engine/checkpoint.hpp"
 #include "engine/io/run_stream_header.hpp"
 #include "engine/param_schema.hpp"
+#include "engine/model_traits.hpp"
 
 namespace magchain {
 
@@ -303,10 +304,8 @@ int cmd_run(const RunOptions& o) {
     fmt::print(stderr, "{}: {} model, fluid only, {} steps of dt = {:.4g}{}\n", sc.params.name,
                sim->model_name(), s.steps, s.dt, s.dt_auto ? " (auto)" : "");
   else if (!o.quiet)
-    fmt::print(stderr, "{}: {} model{}, N = {}, omega = {:.6g} ({:.3g} w_c of Eq. 27), {} steps of dt = {:.4g}{}\n",
-               sc.params.name, sim->model_name(),
-               sc.params.fluid.model == "stokes" ? " (" + sc.params.fluid.dynamics + ")" : "",
-               sc.params.beads.count,
+    fmt::print(stderr, "{}: {}, N = {}, omega = {:.6g} ({:.3g} w_c of Eq. 27), {} steps of dt = {:.4g}{}\n",
+               sc.params.name, model_heading(sc.params), sc.params.beads.count,
                s.omega, s.omega / s.omega_c_eq27, s.steps, s.dt, s.dt_auto ? " (auto)" : "");
   if (!o.quiet && !sim->describe().empty()) fmt::print(stderr, "  {}\n", sim->describe());
 
@@ -314,10 +313,9 @@ int cmd_run(const RunOptions& o) {
   FrameInfo base_info;
   base_info.omega_c = s.omega_c_eq27;
   base_info.breakup_gap = breakup_threshold(*sim);
-  if (sc.params.fluid.model == "sph") {
-    base_info.particle_spacing = sc.params.fluid.dx;
-    base_info.box = Vec3(sc.params.box.lx, sc.params.box.ly, sc.params.box.lz);
-  }
+  const FluidLattice lattice = fluid_lattice(sc.params);
+  base_info.particle_spacing = lattice.spacing;
+  base_info.box = lattice.box;
   // A resumed run has taken this many samples (the checkpoint's own included).
   const std::int64_t resumed_at_step = sim->state().step;
   const std::int64_t samples_done = saved ? samples_through(s, resumed_at_step) : 0;
@@ -358,7 +356,7 @@ int cmd_run(const RunOptions& o) {
         kf.base = base_info;
         // A fig2 view of an SPH run needs the fluid, which output.stream_fluid = "none" left
         // out; --drop-frames numbers frames by what was rendered, not by sample.
-        kf.renderable = !o.drop_frames && !(sc.params.fluid.model == "sph" && rset.view == "fig2" &&
+        kf.renderable = !o.drop_frames && !(model_of(sc.params).fluid_particles && rset.view == "fig2" &&
                                             saved->header.fluid == stream::FluidStorage::None);
         if (sc.params.beads.count > 0 && !history_csv.empty()) kf.history = read_theta_history(history_csv, samples_done);
         try {
@@ -375,7 +373,7 @@ int cmd_run(const RunOptions& o) {
                        !kf.renderable && o.drop_frames ? "--drop-frames numbers frames as they were rendered"
                        : !kf.renderable ? "it stores no fluid, output.stream_fluid = \"none\""
                                         : "it holds no frame of their sample: output.stream_every");
-          else if (saved->header.fluid != stream::FluidStorage::None && sc.params.fluid.model == "sph" &&
+          else if (saved->header.fluid != stream::FluidStorage::None && model_of(sc.params).fluid_particles &&
                    (saved->header.lossy() || (saved->header.fluid == stream::FluidStorage::Slice &&
                                               rset.slab > saved->header.slice_thickness + 1e-12)))
             fmt::print(stderr, "warning: frames: the stream stores the fluid {}; the frames rendered again show "

@@ -5,7 +5,6 @@
 // The engine thread (app/pipeline/engine_session) owns the simulation; a render thread
 // (app/pipeline/render_worker) owns the GL context; this thread parses and answers.
 #include <fmt/core.h>
-
 #include <signal.h>
 
 #include <atomic>
@@ -23,6 +22,7 @@
 #include "app/pipeline/render_worker.hpp"
 #include "app/resume/simulation_source.hpp"
 #include "app/scenario/view_overrides.hpp"
+#include "engine/model_traits.hpp"
 #include "engine/param_schema.hpp"
 
 namespace magchain {
@@ -290,10 +290,9 @@ class StepSession {
     q.info.central_angle = s.geometry.central_angle;
     q.info.fragments = s.geometry.fragments;
     const Params& p = engine_->params();
-    if (p.fluid.model == "sph") {
-      q.info.particle_spacing = p.fluid.dx;
-      q.info.box = Vec3(p.box.lx, p.box.ly, p.box.lz);
-    }
+    const FluidLattice lattice = fluid_lattice(p);
+    q.info.particle_spacing = lattice.spacing;
+    q.info.box = lattice.box;
     q.history.swap(pending_history_);
     q.path = path;
     if (!renderer_) renderer_ = std::make_unique<RenderWorker>();

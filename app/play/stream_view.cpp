@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "app/scenario/view_overrides.hpp"
+#include "engine/model_traits.hpp"
 
 namespace magchain {
 
@@ -31,7 +32,8 @@ FrameInfo stream_frame_info(const stream::StreamHeader& h) {
   FrameInfo base;
   base.omega_c = h.setup_value("omega_c_eq27", std::numeric_limits<double>::quiet_NaN());
   base.breakup_gap = h.setup_value("breakup_gap", std::numeric_limits<double>::quiet_NaN());
-  if (h.model == "sph") {
+  const ModelTraits* model = find_model(h.model);  // (the reader refuses unknown models)
+  if (model && model->fluid_particles) {
     base.particle_spacing = h.setup_value("dx", 0);
     base.box = Vec3(h.setup_value("box.lx", 0), h.setup_value("box.ly", 0), h.setup_value("box.lz", 0));
   }

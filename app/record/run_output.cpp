@@ -1,14 +1,16 @@
 #include "app/record/run_output.hpp"
 
+#include <fmt/core.h>
+
 #include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <fmt/core.h>
 #include <stdexcept>
 
+#include "engine/model_traits.hpp"
 #include "engine/theory.hpp"
 #include "engine/units.hpp"
 
@@ -95,7 +97,7 @@ nlohmann::json run_summary(const Simulation& sim, const ChainRunResult& r, doubl
   nlohmann::json j;
   j["scenario"] = p.name;
   j["model"] = sim.model_name();
-  j["dynamics"] = p.fluid.model == "stokes" ? nlohmann::json(p.fluid.dynamics) : nlohmann::json("inertial");
+  j["dynamics"] = run_dynamics(p);
   j["N"] = p.beads.count;
   j["omega"] = s.omega;
   j["omega_c_eq27"] = number_or_null(s.omega_c_eq27);
