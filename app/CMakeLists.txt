@@ -1,6 +1,21 @@
-# The magchain program: command wiring, scenario loading, output files.
+# The magchain program. commands/: one file per subcommand; run/: a run's plan (where it
+# starts, its folder) and its signals; record/: what a run writes while it goes;
+# resume/: starting from a saved state and continuing in place; report/: what a run or a
+# command prints and charts at its end, and the movie; pipeline/: the engine, render and
+# stream-writer threads; play/: reading a recorded stream back; scenario/: scenario
+# files, --set and the view options.
 add_library(magchain_app STATIC
-  scenario/scenario_loader.cpp commands/cmd_run.cpp commands/cmd_theory.cpp commands/cmd_sweep.cpp commands/cmd_keys.cpp record/run_output.cpp pipeline/progress.cpp pipeline/frame_pipeline.cpp pipeline/stream_pipeline.cpp scenario/view_overrides.cpp commands/cmd_play.cpp play/vtk_export.cpp resume/checkpoint_file.cpp resume/simulation_source.cpp resume/run_resume.cpp pipeline/engine_session.cpp pipeline/render_worker.cpp commands/cmd_step.cpp report/frequency_charts.cpp resume/resume_frames.cpp play/stream_view.cpp commands/cmd_serve.cpp)
+  commands/cmd_run.cpp commands/cmd_play.cpp commands/cmd_serve.cpp commands/cmd_step.cpp
+  commands/cmd_sweep.cpp commands/cmd_theory.cpp commands/cmd_keys.cpp
+  run/run_plan.cpp run/output_folder.cpp run/interrupt.cpp
+  record/run_output.cpp record/run_recorder.cpp
+  resume/simulation_source.cpp resume/checkpoint_file.cpp resume/run_resume.cpp resume/resume_frames.cpp
+  resume/in_place_resume.cpp
+  report/run_report.cpp report/movie.cpp report/frequency_charts.cpp
+  pipeline/engine_session.cpp pipeline/frame_pipeline.cpp pipeline/stream_pipeline.cpp
+  pipeline/render_worker.cpp pipeline/progress.cpp
+  play/stream_view.cpp play/vtk_export.cpp
+  scenario/scenario_loader.cpp scenario/view_overrides.cpp)
 magchain_precompile(magchain_app <fmt/core.h>)
 find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint files
 find_package(PkgConfig REQUIRED)
