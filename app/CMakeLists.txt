@@ -14,7 +14,7 @@ add_library(magchain_app STATIC
   report/run_report.cpp report/movie.cpp report/frequency_charts.cpp
   pipeline/engine_session.cpp pipeline/frame_pipeline.cpp pipeline/stream_pipeline.cpp
   pipeline/render_worker.cpp pipeline/progress.cpp
-  play/stream_view.cpp play/vtk_export.cpp
+  play/stream_view.cpp play/vtk_export.cpp play/stream_info.cpp play/frame_selection.cpp play/stream_player.cpp
   scenario/scenario_loader.cpp scenario/view_overrides.cpp)
 magchain_precompile(magchain_app <fmt/core.h>)
 find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint files

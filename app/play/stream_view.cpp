@@ -28,6 +28,20 @@ Scenario stream_render_scenario(const stream::StreamHeader& h, const std::string
   }
 }
 
+bool stream_render_scenario_or_say(const stream::StreamHeader& h, const std::string& stream_path,
+                                   const ViewOptions& view, const std::vector<std::string>& overrides,
+                                   Scenario& scenario) {
+  try {
+    scenario = stream_render_scenario(h, stream_path, view, overrides);
+    return true;
+  } catch (const ScenarioError& e) {
+    for (const auto& m : e.messages()) fmt::print(stderr, "error: {}\n", m);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+  }
+  return false;
+}
+
 FrameInfo stream_frame_info(const stream::StreamHeader& h) {
   FrameInfo base;
   base.omega_c = h.setup_value("omega_c_eq27", std::numeric_limits<double>::quiet_NaN());

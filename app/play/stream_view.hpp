@@ -22,6 +22,11 @@ namespace magchain {
 Scenario stream_render_scenario(const stream::StreamHeader& h, const std::string& stream_path,
                                 const ViewOptions& view, const std::vector<std::string>& overrides);
 
+// The same with its errors printed on stderr: false on bad input (exit 2).
+bool stream_render_scenario_or_say(const stream::StreamHeader& h, const std::string& stream_path,
+                                   const ViewOptions& view, const std::vector<std::string>& overrides,
+                                   Scenario& scenario);
+
 FrameInfo stream_frame_info(const stream::StreamHeader& h);
 
 // Opens the stream at path. With `wait` (a run may not have created it yet) it tries again
