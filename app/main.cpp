@@ -2,8 +2,8 @@
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 
@@ -25,7 +25,8 @@ CLI::Validator at_least_zero(bool strictly) {
         char* end = nullptr;
         const double x = std::strtod(s.c_str(), &end);
         if (end == s.c_str() || *end != '\0' || std::isnan(x)) return "not a number: " + s;
-        if (strictly ? !(x > 0) : !(x >= 0)) return std::string("must be ") + (strictly ? "> 0" : ">= 0") + ", got " + s;
+        if (strictly ? !(x > 0) : !(x >= 0))
+          return std::string("must be ") + (strictly ? "> 0" : ">= 0") + ", got " + s;
         return std::string();
       },
       strictly ? "> 0" : ">= 0", strictly ? "positive" : "non-negative");
@@ -35,7 +36,8 @@ const CLI::Validator kPositive = at_least_zero(true);
 
 // An option's value that must not be empty (an empty --out would be taken as not given).
 const CLI::Validator kNotEmpty(
-    [](std::string& s) -> std::string { return s.empty() ? "an empty path" : std::string(); }, "", "not empty");
+    [](std::string& s) -> std::string { return s.empty() ? "an empty path" : std::string(); }, "",
+    "not empty");
 
 // The subcommand named on the command line, when it is none of the app's: its own
 // message (CLI11 says only "A subcommand is required").
@@ -53,14 +55,199 @@ bool refuse_unknown_subcommand(CLI::App& app, int argc, char** argv) {
 
 // --view --size --colormap --slab --color-max --whole-box --no-overlay (run and play).
 void add_view_options(CLI::App* cmd, magchain::ViewOptions& v) {
-  cmd->add_option("--view", v.view, "fig2 (fluid slice by speed) or fig4 (bonds, field line, sectors) (render.view)");
+  cmd->add_option("--view", v.view,
+                  "fig2 (fluid slice by speed) or fig4 (bonds, field line, sectors) (render.view)");
   cmd->add_option("--size", v.size, "image size WxH, e.g. 1280x720 (render.width, render.height)");
-  cmd->add_option("--slab", v.slab, "fig2: thickness of the fluid slice [a] (render.slab)")->check(kNotNaN);
+  cmd->add_option("--slab", v.slab, "fig2: thickness of the fluid slice [a] (render.slab)")
+      ->check(kNotNaN);
   cmd->add_option("--colormap", v.colormap, "jet, viridis or gray (render.colormap)");
-  cmd->add_option("--color-max", v.color_max, "speed at the top of the colour scale, 0 = per frame (render.color_max)")
+  cmd->add_option("--color-max", v.color_max,
+                  "speed at the top of the colour scale, 0 = per frame (render.color_max)")
       ->check(kNotNaN);
   cmd->add_flag("--whole-box", v.whole_box, "fig2: show the whole periodic box (render.whole_box)");
-  cmd->add_flag("--no-overlay", v.no_overlay, "no Dear ImGui overlay (render.overlay.enabled = false)");
+  cmd->add_flag("--no-overlay", v.no_overlay,
+                "no Dear ImGui overlay (render.overlay.enabled = false)");
+}
+// The subcommand `run` and its options, parsed into run.
+CLI::App* add_run_command(CLI::App& app, magchain::RunOptions& run) {
+  auto* run_cmd =
+      app.add_subcommand("run", "simulate a scenario; writes DIR/series.csv and DIR/summary.json");
+  run_cmd->add_option("scenario", run.scenario, "scenario file or name in assets/scenarios");
+  run_cmd->add_option(
+      "--resume", run.resume,
+      "continue from a state stream (DIR/run.mcs: its last checkpoint frame, in place) or a "
+      "checkpoint file (magchain step's save)");
+  run_cmd->add_option("--out", run.out, "output folder (default out/<scenario name>)")
+      ->check(kNotEmpty);
+  run_cmd->add_option("--set", run.overrides, "override a scenario key: --set key=value")
+      ->take_all()
+      ->allow_extra_args(false);
+  run_cmd->add_flag("--quiet,-q", run.quiet, "no progress on stderr");
+  auto* frames_flag = run_cmd->add_flag(
+      "--frames", run.frames, "write DIR/frames/frame_NNNNNN.png while simulating (render.frames)");
+  auto* movie_flag = run_cmd->add_flag(
+      "--movie", run.movie, "also DIR/movie.mp4 through ffmpeg (render.movie; implies --frames)");
+  auto* frame_every = run_cmd
+                          ->add_option("--frame-every", run.frame_every,
+                                       "samples of the series between frames (render.frame_every)")
+                          ->check(CLI::Range(1, 1000000000));
+  run_cmd
+      ->add_flag("--no-frames", run.no_frames, "no frames, whatever the scenario's [render] says")
+      ->excludes(frames_flag)
+      ->excludes(movie_flag)
+      ->excludes(frame_every);
+  add_view_options(run_cmd, run);
+  run_cmd->add_flag("--drop-frames", run.drop_frames,
+                    "drop stream and PNG frames that find their queue full instead of waiting "
+                    "(counted, reported)");
+  return run_cmd;
+}
+
+// The subcommand `theory` and its options, parsed into theory.
+CLI::App* add_theory_command(CLI::App& app, magchain::TheoryOptions& theory) {
+  auto* theory_cmd = app.add_subcommand(
+      "theory", "critical frequencies w_c(N) of every model (Eqs. 21, 27, 33-37)");
+  theory_cmd->add_option("scenario", theory.scenario,
+                         "scenario file or name (default: built-in defaults)");
+  theory_cmd->add_option("--set", theory.overrides, "override a scenario key: --set key=value")
+      ->take_all()
+      ->allow_extra_args(false);
+  theory_cmd->add_flag("--csv", theory.csv, "CSV: N,eq21,eq27,eq33,eq34,eq35,eq36 (dimensionless)");
+  theory_cmd->add_option("--n-min", theory.n_min, "smallest N")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 10000));
+  theory_cmd->add_option("--n-max", theory.n_max, "largest N")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 10000));
+  theory_cmd
+      ->add_option("--ode", theory.ode,
+                   "integrate the straight-chain ODE (Eq. 24) at the scenario's N, omega and "
+                   "run length; write t,psi,chi,lag to this CSV")
+      ->check(kNotEmpty);
+  auto* theory_plot = theory_cmd
+                          ->add_option("--plot", theory.plot,
+                                       "draw w_c(N) of every model to this PNG (Fig. 5 style)")
+                          ->check(kNotEmpty);
+  theory_cmd->add_option("--plot-size", theory.plot_size, "--plot: image size WxH")
+      ->capture_default_str()
+      ->needs(theory_plot);
+  return theory_cmd;
+}
+
+// The subcommand `sweep` and its options, parsed into sweep.
+CLI::App* add_sweep_command(CLI::App& app, magchain::SweepOptions& sweep) {
+  auto* sweep_cmd =
+      app.add_subcommand("sweep", "simulated critical frequency w_c(N) by bisection on omega");
+  sweep_cmd->add_option("scenario", sweep.scenario, "scenario file or name")->required();
+  sweep_cmd->add_option("--set", sweep.overrides, "override a scenario key: --set key=value")
+      ->take_all()
+      ->allow_extra_args(false);
+  sweep_cmd->add_option("--n", sweep.n_range, "bead counts, A..B or A")->capture_default_str();
+  sweep_cmd->add_flag("--csv", sweep.csv, "CSV: N,wc_sim,wc_eq27,...");
+  sweep_cmd->add_option("--tol", sweep.tolerance, "relative bracket width to stop at")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-6, 1.0));
+  sweep_cmd->add_option("--rotations", sweep.rotations, "field rotations per trial")
+      ->capture_default_str()
+      ->check(CLI::Range(0.5, 1e4));
+  sweep_cmd->add_option("--lo", sweep.lo, "initial bracket low end, multiple of Eq. 27's w_c")
+      ->capture_default_str()
+      ->check(kPositive);
+  sweep_cmd->add_option("--hi", sweep.hi, "initial bracket high end, multiple of Eq. 27's w_c")
+      ->capture_default_str()
+      ->check(kPositive);
+  sweep_cmd->add_option("--threads", sweep.threads, "worker threads (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 256));
+  auto* sweep_plot = sweep_cmd
+                         ->add_option("--plot", sweep.plot,
+                                      "draw the simulated w_c(N) and Eq. 27 to this PNG (Fig. 5)")
+                         ->check(kNotEmpty);
+  sweep_cmd->add_option("--plot-size", sweep.plot_size, "--plot: image size WxH")
+      ->capture_default_str()
+      ->needs(sweep_plot);
+  return sweep_cmd;
+}
+
+// The subcommand `serve` and its options, parsed into serve.
+CLI::App* add_serve_command(CLI::App& app, magchain::ServeOptions& serve) {
+  auto* serve_cmd = app.add_subcommand(
+      "serve", "a live view: the newest frame of a state stream, over HTTP for a web browser");
+  serve_cmd
+      ->add_option("stream", serve.stream,
+                   "the stream file, e.g. out/quick/run.mcs (it may still be written)")
+      ->required();
+  serve_cmd->add_option("--host", serve.host, "address to listen on (0.0.0.0: every network)")
+      ->capture_default_str()
+      ->check(kNotEmpty);
+  serve_cmd->add_option("--port", serve.port, "TCP port (0: any free one)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65535));
+  serve_cmd
+      ->add_option("--timeout", serve.timeout, "wait this many seconds for the stream to appear")
+      ->capture_default_str()
+      ->check(kPositive);
+  serve_cmd->add_option("--set", serve.overrides, "override a render.* key: --set render.key=value")
+      ->take_all()
+      ->allow_extra_args(false);
+  add_view_options(serve_cmd, serve);
+  return serve_cmd;
+}
+
+// The subcommand `step` and its options, parsed into step.
+CLI::App* add_step_command(CLI::App& app, magchain::StepOptions& step) {
+  auto* step_cmd = app.add_subcommand(
+      "step", "interactive, scriptable session: commands on stdin, one JSON reply line each");
+  step_cmd
+      ->add_option("source", step.source,
+                   "scenario file or name, a checkpoint file (save PATH) or a state stream (its "
+                   "last checkpoint)")
+      ->required();
+  step_cmd->add_option("--set", step.overrides, "override a scenario key: --set key=value")
+      ->take_all()
+      ->allow_extra_args(false);
+  step_cmd->add_flag("--quiet,-q", step.quiet, "no greeting on stderr");
+  return step_cmd;
+}
+
+// The subcommand `play` and its options, parsed into play.
+CLI::App* add_play_command(CLI::App& app, magchain::PlayOptions& play) {
+  auto* play_cmd = app.add_subcommand(
+      "play", "a state stream (DIR/run.mcs): header and index, re-rendered frames, VTK export");
+  play_cmd->add_option("stream", play.stream, "the stream file, e.g. out/quick/run.mcs")
+      ->required();
+  play_cmd->add_flag("--info", play.info, "print the header and the seek index");
+  play_cmd->add_flag("--json", play.json, "--info as JSON");
+  play_cmd
+      ->add_option("--out", play.out,
+                   "render the selected frames into DIR/frame_NNNNNN.png (N: stream frame)")
+      ->check(kNotEmpty);
+  play_cmd
+      ->add_option(
+          "--vtk", play.vtk,
+          "export the selected frames as DIR/frame_NNNNNN.vtp and DIR/series.pvd (VTK XML)")
+      ->check(kNotEmpty);
+  play_cmd->add_option("--set", play.overrides, "override a render.* key: --set render.key=value")
+      ->take_all()
+      ->allow_extra_args(false);
+  add_view_options(play_cmd, play);
+  play_cmd->add_option("--frame", play.frame, "only stream frame K (from 0)")->check(kNonNegative);
+  play_cmd->add_option("--time", play.time, "only the last frame at or before time T")
+      ->check(kNotNaN);
+  play_cmd->add_option("--from", play.from, "first frame of a range")->check(kNonNegative);
+  play_cmd->add_option("--to", play.to, "last frame of a range (inclusive)")->check(kNonNegative);
+  play_cmd->add_option("--from-time", play.from_time, "range: frames with t >= T")->check(kNotNaN);
+  play_cmd->add_option("--to-time", play.to_time, "range: frames with t <= T")->check(kNotNaN);
+  play_cmd->add_flag("--follow", play.follow,
+                     "keep reading a stream still being written, until its index appears");
+  play_cmd
+      ->add_option("--timeout", play.timeout,
+                   "--follow: stop after this many seconds without a new frame (at once when the "
+                   "writer is gone)")
+      ->capture_default_str()
+      ->check(kPositive);
+  play_cmd->add_flag("--quiet,-q", play.quiet, "--follow: no line per frame");
+  return play_cmd;
 }
 }  // namespace
 
@@ -71,91 +258,25 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "magchain 0.1.0");
 
   RunOptions run;
-  auto* run_cmd = app.add_subcommand("run", "simulate a scenario; writes DIR/series.csv and DIR/summary.json");
-  run_cmd->add_option("scenario", run.scenario, "scenario file or name in assets/scenarios");
-  run_cmd->add_option("--resume", run.resume,
-                      "continue from a state stream (DIR/run.mcs: its last checkpoint frame, in place) or a "
-                      "checkpoint file (magchain step's save)");
-  run_cmd->add_option("--out", run.out, "output folder (default out/<scenario name>)")->check(kNotEmpty);
-  run_cmd->add_option("--set", run.overrides, "override a scenario key: --set key=value")->take_all()->allow_extra_args(false);
-  run_cmd->add_flag("--quiet,-q", run.quiet, "no progress on stderr");
-  auto* frames_flag = run_cmd->add_flag("--frames", run.frames, "write DIR/frames/frame_NNNNNN.png while simulating (render.frames)");
-  auto* movie_flag = run_cmd->add_flag("--movie", run.movie, "also DIR/movie.mp4 through ffmpeg (render.movie; implies --frames)");
-  auto* frame_every = run_cmd->add_option("--frame-every", run.frame_every, "samples of the series between frames (render.frame_every)")
-                          ->check(CLI::Range(1, 1000000000));
-  run_cmd->add_flag("--no-frames", run.no_frames, "no frames, whatever the scenario's [render] says")
-      ->excludes(frames_flag)
-      ->excludes(movie_flag)
-      ->excludes(frame_every);
-  add_view_options(run_cmd, run);
-  run_cmd->add_flag("--drop-frames", run.drop_frames,
-                    "drop stream and PNG frames that find their queue full instead of waiting (counted, reported)");
+  auto* run_cmd = add_run_command(app, run);
 
   TheoryOptions theory;
-  auto* theory_cmd = app.add_subcommand("theory", "critical frequencies w_c(N) of every model (Eqs. 21, 27, 33-37)");
-  theory_cmd->add_option("scenario", theory.scenario, "scenario file or name (default: built-in defaults)");
-  theory_cmd->add_option("--set", theory.overrides, "override a scenario key: --set key=value")->take_all()->allow_extra_args(false);
-  theory_cmd->add_flag("--csv", theory.csv, "CSV: N,eq21,eq27,eq33,eq34,eq35,eq36 (dimensionless)");
-  theory_cmd->add_option("--n-min", theory.n_min, "smallest N")->capture_default_str()->check(CLI::Range(2, 10000));
-  theory_cmd->add_option("--n-max", theory.n_max, "largest N")->capture_default_str()->check(CLI::Range(2, 10000));
-  theory_cmd->add_option("--ode", theory.ode,
-                         "integrate the straight-chain ODE (Eq. 24) at the scenario's N, omega and "
-                         "run length; write t,psi,chi,lag to this CSV")
-      ->check(kNotEmpty);
-  auto* theory_plot = theory_cmd->add_option("--plot", theory.plot, "draw w_c(N) of every model to this PNG (Fig. 5 style)")
-                          ->check(kNotEmpty);
-  theory_cmd->add_option("--plot-size", theory.plot_size, "--plot: image size WxH")->capture_default_str()->needs(theory_plot);
+  auto* theory_cmd = add_theory_command(app, theory);
 
   SweepOptions sweep;
-  auto* sweep_cmd = app.add_subcommand("sweep", "simulated critical frequency w_c(N) by bisection on omega");
-  sweep_cmd->add_option("scenario", sweep.scenario, "scenario file or name")->required();
-  sweep_cmd->add_option("--set", sweep.overrides, "override a scenario key: --set key=value")->take_all()->allow_extra_args(false);
-  sweep_cmd->add_option("--n", sweep.n_range, "bead counts, A..B or A")->capture_default_str();
-  sweep_cmd->add_flag("--csv", sweep.csv, "CSV: N,wc_sim,wc_eq27,...");
-  sweep_cmd->add_option("--tol", sweep.tolerance, "relative bracket width to stop at")->capture_default_str()->check(CLI::Range(1e-6, 1.0));
-  sweep_cmd->add_option("--rotations", sweep.rotations, "field rotations per trial")->capture_default_str()->check(CLI::Range(0.5, 1e4));
-  sweep_cmd->add_option("--lo", sweep.lo, "initial bracket low end, multiple of Eq. 27's w_c")->capture_default_str()->check(kPositive);
-  sweep_cmd->add_option("--hi", sweep.hi, "initial bracket high end, multiple of Eq. 27's w_c")->capture_default_str()->check(kPositive);
-  sweep_cmd->add_option("--threads", sweep.threads, "worker threads (0: all cores)")->capture_default_str()->check(CLI::Range(0, 256));
-  auto* sweep_plot = sweep_cmd->add_option("--plot", sweep.plot, "draw the simulated w_c(N) and Eq. 27 to this PNG (Fig. 5)")
-                         ->check(kNotEmpty);
-  sweep_cmd->add_option("--plot-size", sweep.plot_size, "--plot: image size WxH")->capture_default_str()->needs(sweep_plot);
+  auto* sweep_cmd = add_sweep_command(app, sweep);
 
   ServeOptions serve;
-  auto* serve_cmd = app.add_subcommand("serve", "a live view: the newest frame of a state stream, over HTTP for a web browser");
-  serve_cmd->add_option("stream", serve.stream, "the stream file, e.g. out/quick/run.mcs (it may still be written)")->required();
-  serve_cmd->add_option("--host", serve.host, "address to listen on (0.0.0.0: every network)")->capture_default_str()->check(kNotEmpty);
-  serve_cmd->add_option("--port", serve.port, "TCP port (0: any free one)")->capture_default_str()->check(CLI::Range(0, 65535));
-  serve_cmd->add_option("--timeout", serve.timeout, "wait this many seconds for the stream to appear")->capture_default_str()->check(kPositive);
-  serve_cmd->add_option("--set", serve.overrides, "override a render.* key: --set render.key=value")->take_all()->allow_extra_args(false);
-  add_view_options(serve_cmd, serve);
+  auto* serve_cmd = add_serve_command(app, serve);
 
   StepOptions step;
-  auto* step_cmd = app.add_subcommand("step", "interactive, scriptable session: commands on stdin, one JSON reply line each");
-  step_cmd->add_option("source", step.source, "scenario file or name, a checkpoint file (save PATH) or a state stream (its last checkpoint)")->required();
-  step_cmd->add_option("--set", step.overrides, "override a scenario key: --set key=value")->take_all()->allow_extra_args(false);
-  step_cmd->add_flag("--quiet,-q", step.quiet, "no greeting on stderr");
+  auto* step_cmd = add_step_command(app, step);
 
   PlayOptions play;
-  auto* play_cmd = app.add_subcommand("play", "a state stream (DIR/run.mcs): header and index, re-rendered frames, VTK export");
-  play_cmd->add_option("stream", play.stream, "the stream file, e.g. out/quick/run.mcs")->required();
-  play_cmd->add_flag("--info", play.info, "print the header and the seek index");
-  play_cmd->add_flag("--json", play.json, "--info as JSON");
-  play_cmd->add_option("--out", play.out, "render the selected frames into DIR/frame_NNNNNN.png (N: stream frame)")->check(kNotEmpty);
-  play_cmd->add_option("--vtk", play.vtk, "export the selected frames as DIR/frame_NNNNNN.vtp and DIR/series.pvd (VTK XML)")->check(kNotEmpty);
-  play_cmd->add_option("--set", play.overrides, "override a render.* key: --set render.key=value")->take_all()->allow_extra_args(false);
-  add_view_options(play_cmd, play);
-  play_cmd->add_option("--frame", play.frame, "only stream frame K (from 0)")->check(kNonNegative);
-  play_cmd->add_option("--time", play.time, "only the last frame at or before time T")->check(kNotNaN);
-  play_cmd->add_option("--from", play.from, "first frame of a range")->check(kNonNegative);
-  play_cmd->add_option("--to", play.to, "last frame of a range (inclusive)")->check(kNonNegative);
-  play_cmd->add_option("--from-time", play.from_time, "range: frames with t >= T")->check(kNotNaN);
-  play_cmd->add_option("--to-time", play.to_time, "range: frames with t <= T")->check(kNotNaN);
-  play_cmd->add_flag("--follow", play.follow, "keep reading a stream still being written, until its index appears");
-  play_cmd->add_option("--timeout", play.timeout, "--follow: stop after this many seconds without a new frame (at once when the writer is gone)")->capture_default_str()->check(kPositive);
-  play_cmd->add_flag("--quiet,-q", play.quiet, "--follow: no line per frame");
+  auto* play_cmd = add_play_command(app, play);
 
-  auto* keys_cmd = app.add_subcommand("keys", "list every scenario key with its default, unit and range");
+  auto* keys_cmd =
+      app.add_subcommand("keys", "list every scenario key with its default, unit and range");
 
   if (refuse_unknown_subcommand(app, argc, argv)) return kExitBadInput;
   try {
@@ -165,21 +286,29 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
   if (*run_cmd && run.scenario.empty() == run.resume.empty()) {
-    std::cerr << (run.scenario.empty() ? "error: run: give a SCENARIO, or --resume STREAM|CHECKPOINT\n"
-                                       : "error: run: give a SCENARIO or --resume STREAM|CHECKPOINT, not both\n");
+    std::cerr << (run.scenario.empty()
+                      ? "error: run: give a SCENARIO, or --resume STREAM|CHECKPOINT\n"
+                      : "error: run: give a SCENARIO or --resume STREAM|CHECKPOINT, not both\n");
     return kExitBadInput;
   }
   // What the subcommands leave uncaught (fmt::print throws std::system_error when stdout
   // cannot be written, e.g. a full disk) ends with a message, not std::terminate.
   int code = kExitBadInput;
   try {
-    if (*run_cmd) code = cmd_run(run);
-    else if (*theory_cmd) code = cmd_theory(theory);
-    else if (*sweep_cmd) code = cmd_sweep(sweep);
-    else if (*play_cmd) code = cmd_play(play);
-    else if (*serve_cmd) code = cmd_serve(serve);
-    else if (*keys_cmd) code = cmd_keys();
-    else if (*step_cmd) code = cmd_step(step);
+    if (*run_cmd)
+      code = cmd_run(run);
+    else if (*theory_cmd)
+      code = cmd_theory(theory);
+    else if (*sweep_cmd)
+      code = cmd_sweep(sweep);
+    else if (*play_cmd)
+      code = cmd_play(play);
+    else if (*serve_cmd)
+      code = cmd_serve(serve);
+    else if (*keys_cmd)
+      code = cmd_keys();
+    else if (*step_cmd)
+      code = cmd_step(step);
   } catch (const std::exception& e) {
     // fmt's own words for a stream it cannot write, which here is the standard output.
     const std::string what = e.what();
