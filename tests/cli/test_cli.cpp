@@ -705,7 +705,7 @@ TEST_F(CliRun, SphChainRunWritesTheChainSeriesAndTheFluidSummary) {
 // ---------------------------------------------------------------------------------------------
 
 // A run or resume into a folder that another run is writing is refused before it
-// touches a file (the folder's flock, app/commands/cmd_run.cpp); the first run is not disturbed.
+// touches a file (the folder's flock, app/run/output_folder.cpp); the first run is not disturbed.
 TEST_F(CliBadInput, ASecondRunIntoABusyFolderIsRefused) {
   const std::string bin = quote(MAGCHAIN_BIN);
   const std::string script =
