@@ -1,10 +1,21 @@
-# The magchain program: command wiring, scenario loading, output files.
+# The magchain program. commands/: one file per subcommand; run/: a run's plan (where it
+# starts, its folder) and its signals; record/: what a run writes while it goes;
+# resume/: starting from a saved state and continuing in place; report/: what a run or a
+# command prints and charts at its end, and the movie; pipeline/: the engine, render and
+# stream-writer threads; play/: reading a recorded stream back; scenario/: scenario
+# files, --set and the view options.
 add_library(magchain_app STATIC
-  scenario_loader.cpp cmd_run.cpp cmd_theory.cpp cmd_sweep.cpp cmd_keys.cpp
-  run_output.cpp progress.cpp frame_pipeline.cpp stream_pipeline.cpp
-  view_overrides.cpp cmd_play.cpp vtk_export.cpp
-  checkpoint_file.cpp simulation_source.cpp run_resume.cpp engine_session.cpp render_worker.cpp cmd_step.cpp
-  frequency_charts.cpp resume_frames.cpp stream_view.cpp cmd_serve.cpp)
+  commands/cmd_run.cpp commands/cmd_play.cpp commands/cmd_serve.cpp commands/cmd_step.cpp
+  commands/cmd_sweep.cpp commands/cmd_theory.cpp commands/cmd_keys.cpp
+  run/run_plan.cpp run/output_folder.cpp run/interrupt.cpp
+  record/run_output.cpp record/run_recorder.cpp
+  resume/simulation_source.cpp resume/checkpoint_file.cpp resume/run_resume.cpp resume/resume_frames.cpp
+  resume/in_place_resume.cpp
+  report/run_report.cpp report/movie.cpp report/frequency_charts.cpp
+  pipeline/engine_session.cpp pipeline/frame_pipeline.cpp pipeline/stream_pipeline.cpp
+  pipeline/render_worker.cpp pipeline/progress.cpp
+  play/stream_view.cpp play/vtk_export.cpp play/stream_info.cpp play/frame_selection.cpp play/stream_player.cpp
+  scenario/scenario_loader.cpp scenario/view_overrides.cpp)
 magchain_precompile(magchain_app <fmt/core.h>)
 find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint files
 find_package(PkgConfig REQUIRED)
