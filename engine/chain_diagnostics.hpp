@@ -1,4 +1,4 @@
-// Diagnostics of a chain (SPEC 1.5, paper Sec. IV A): bond gaps and angles, the
+// Diagnostics of a chain (paper Sec. IV A, docs/physics.md): bond gaps and angles, the
 // angle theta of the central bead with its neighbours relative to B (Fig. 3), the
 // phase lag of the whole chain, breakup (a bond is broken when its surface gap
 // reaches breakup_factor times its equilibrium value), fragments, first breakup
@@ -38,9 +38,9 @@ ChainGeometry analyze_chain(const Vec3s& x, double radius, double psi, double th
 struct ChainEvent {
   enum Kind { Breakup, Reattachment } kind;
   double t;
-  int bond;                 // breakup: 1-based bond index along the last intact chain
-  std::array<int, 2> beads; // breakup: the beads of that bond
-  int fragments;            // after the event
+  int bond;                  // breakup: 1-based bond index along the last intact chain
+  std::array<int, 2> beads;  // breakup: the beads of that bond
+  int fragments;             // after the event
 };
 
 class BreakupTracker {

@@ -1,4 +1,4 @@
-// Initial bead layouts: a straight chain along the field at t = 0 (SPEC 1.3), or a
+// Initial bead layouts: a straight chain along the field at t = 0 (paper Sec. IV A), or a
 // given list of centres.
 #pragma once
 #include "engine/params.hpp"

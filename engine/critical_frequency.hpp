@@ -1,5 +1,5 @@
-// The critical frequency of a chain from simulation (SPEC 1.5): the boundary between
-// steady following and breakup, found by bisection on omega. A trial breaks when a
+// The critical frequency of a chain from simulation (paper Sec. IV B, docs/validation.md): the
+// boundary between steady following and breakup, found by bisection on omega. A trial breaks when a
 // bond's gap reaches breakup_factor times the equilibrium gap within `rotations`
 // field rotations, starting from the straight chain aligned with the field.
 #pragma once
@@ -34,7 +34,7 @@ struct CriticalSweepResult {
   double lo = 0, hi = 0;    // final bracket, ratios to omega_c_eq27: lo follows, hi breaks
   double omega_c_sim = 0;   // (lo + hi)/2 * omega_c_eq27
   int trials = 0;
-  std::string error;        // non-empty when no bracket was found or a trial failed
+  std::string error;  // non-empty when no bracket was found or a trial failed
 };
 
 // `base` gives every parameter but the bead count and the frequency.

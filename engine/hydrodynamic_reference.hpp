@@ -1,4 +1,4 @@
-// Exact and asymptotic Stokes-flow results the SPH model is checked against (SPEC 3).
+// Exact and asymptotic Stokes-flow results the SPH model is checked against (docs/validation.md).
 //
 // - Hasimoto (1959), simple cubic array: a sphere held in a periodic cubic box of volume
 //   fraction phi = 4/3 pi a^3/L^3 feels F = 6 pi eta a U K(phi), with U the mean

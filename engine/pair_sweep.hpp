@@ -1,6 +1,6 @@
 // Semi-implicit integration of the dissipative bead forces (Stokes drag and the
 // lubrication of Eqs. 30-31) by the pairwise splitting of Bian & Ellero (2014, paper
-// ref. 29), as the authors' code does it (SPEC 1.6): after the explicit kick with the
+// ref. 29), as the authors' code does it (docs/physics.md): after the explicit kick with the
 // other forces, the velocities solve the backward-Euler step
 //   m_i v_i' = m_i v_i* - h zeta v_i' + h sum_j F^lub_ij(v')         (1)
 // with the geometry of the step frozen. Each lubricated pair's relative velocity is
@@ -42,7 +42,6 @@ SweepStats lubrication_pair_sweep(const std::vector<LubricatedPair>& pairs,
                                   int max_sweeps, double tolerance, Vec3s& v);
 
 void implicit_dissipation_direct(const std::vector<LubricatedPair>& pairs,
-                                 const std::vector<double>& mass, double drag, double h,
-                                 Vec3s& v);
+                                 const std::vector<double>& mass, double drag, double h, Vec3s& v);
 
 }  // namespace magchain

@@ -419,7 +419,7 @@ std::string check_value(const ParamSpec& spec, const ParamValue& value) {
 
 namespace {
 
-// The SPH fluid (SPEC 1.2): lattice, box, Mach number.
+// The SPH fluid (paper Sec. III A): lattice, box, Mach number.
 template <class Err>
 void validate_sph(const Params& p, Err&& err) {
   const double dx = p.fluid.dx, rcut = 3 * dx * p.fluid.h_over_dx;

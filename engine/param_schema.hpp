@@ -24,8 +24,8 @@ struct ParamSpec {
   ParamKind kind;
   std::string unit;
   std::string doc;
-  double min = 0, max = 0;  // numeric range (Int, Real)
-  bool min_open = false;    // true: min itself is refused
+  double min = 0, max = 0;           // numeric range (Int, Real)
+  bool min_open = false;             // true: min itself is refused
   std::vector<std::string> choices;  // String: allowed values (empty = any)
   std::function<void(Params&, const ParamValue&)> set;
   std::function<ParamValue(const Params&)> get;
@@ -72,7 +72,7 @@ std::vector<ParamError> validate(const Params& params);
 // the SPH model's lubrication correction: 0.625 dx, capped at a. It depends on the
 // resolution because the gap the fluid particles resolve does (about 0.6 dx, a layer of
 // particles): fitted to the squeeze-force calibration with the default beads
-// (bench/squeeze_force, README "Hydrodynamics against exact results"), where the worst
+// (bench/squeeze_force, docs/validation.md), where the worst
 // median over 16 placements is within 10 % of the exact force from a gap of 1 a to 0.01 a
 // for cut-offs of 0.275-0.375 a at dx = a/2, 0.175 a and 0.2083 a at a/3 (the two run) and
 // 0.125-0.175 a at a/4 (the rule gives 0.3125 a, 0.2083 a and 0.1563 a). Lattice beads with the

@@ -11,12 +11,12 @@
 namespace magchain {
 
 struct BeadParams {
-  int count = 7;             // N, number of beads
-  double radius = 1.0;       // a (length unit)
-  double density = 1.0;      // bead mass density; 1 = neutrally buoyant in rho0 = 1
+  int count = 7;                    // N, number of beads
+  double radius = 1.0;              // a (length unit)
+  double density = 1.0;             // bead mass density; 1 = neutrally buoyant in rho0 = 1
   std::string layout = "straight";  // "straight" (along the field at t = 0) or "positions"
-  double gap = 0.0;          // initial surface gap of the straight chain; 0 = equilibrium gap
-  Vec3s positions;           // used when layout = "positions"
+  double gap = 0.0;  // initial surface gap of the straight chain; 0 = equilibrium gap
+  Vec3s positions;   // used when layout = "positions"
 };
 
 struct FluidParams {
@@ -25,31 +25,32 @@ struct FluidParams {
   double viscosity = 0.2;               // eta0
   double density = 1.0;                 // rho0
   // SPH (fluid.model = "sph"):
-  double dx = 1.0 / 3.0;         // lattice spacing
-  double h_over_dx = 1.0;        // kernel h / dx (paper: 1, cut-off 3h = 3 dx)
-  double sound_speed = 2.0;      // cs = sqrt(gamma p0 / rho0)
-  double gamma = 7.0;            // exponent of the equation of state
+  double dx = 1.0 / 3.0;             // lattice spacing
+  double h_over_dx = 1.0;            // kernel h / dx (paper: 1, cut-off 3h = 3 dx)
+  double sound_speed = 2.0;          // cs = sqrt(gamma p0 / rho0)
+  double gamma = 7.0;                // exponent of the equation of state
   double background_pressure = 0.0;  // pb
-  double skin = 0.1;             // neighbour-list skin, in units of dx (README: bench_sph_chain)
-  int reorder_every = 10;        // reorder particles every this many list rebuilds
-  int threads = 0;               // OpenMP threads; 0 = all cores
-  double dt_acoustic = 0.25;     // dt <= dt_acoustic h / cs
-  double dt_viscous = 0.125;     // dt <= dt_viscous rho0 h^2 / eta0 (the authors' rule)
-  double dt_force = 0.25;        // dt <= dt_force sqrt(h / |g|max), g the body force
-  // No-slip extrapolation (engine/sph/no_slip_forces.hpp; README "No-slip"). The authors'
-  // rule (SPEC 1.6) is reference "surface", min_distance 0, beta_max 1.5.
+  double skin = 0.1;       // neighbour-list skin, in units of dx (docs/decisions/neighbour-skin.md)
+  int reorder_every = 10;  // reorder particles every this many list rebuilds
+  int threads = 0;         // OpenMP threads; 0 = all cores
+  double dt_acoustic = 0.25;  // dt <= dt_acoustic h / cs
+  double dt_viscous = 0.125;  // dt <= dt_viscous rho0 h^2 / eta0 (the authors' rule)
+  double dt_force = 0.25;     // dt <= dt_force sqrt(h / |g|max), g the body force
+  // No-slip extrapolation (engine/sph/no_slip_forces.hpp;
+  // docs/decisions/no-slip-reference-and-curvature.md). The authors' rule (docs/physics.md) is
+  // reference "surface", min_distance 0, beta_max 1.5.
   std::string no_slip_reference = "rigid";  // "rigid" or "surface" (the authors')
-  double no_slip_min_distance = 0.25;  // d_f >= this * dx in the factor 1 + d_c/d_f; 0 = none
-  double no_slip_beta_max = 10;  // cap of the extrapolation factor (Bian et al. 2012: 1.5)
+  double no_slip_min_distance = 0.25;       // d_f >= this * dx in the factor 1 + d_c/d_f; 0 = none
+  double no_slip_beta_max = 10;         // cap of the extrapolation factor (Bian et al. 2012: 1.5)
   double no_slip_stiffness_max = 1.75;  // limiter: dt lambda_max/m of a fluid particle; 0 = off
   bool no_slip_curvature = true;  // second-order (sphere-curvature) extrapolation; "rigid" only
   // Particles of a bead: "lattice" (the lattice sites inside the sphere), "shells"
-  // (concentric shells at radii a - (k - 1/2) dx, as the authors' code, SPEC 1.6) or
+  // (concentric shells at radii a - (k - 1/2) dx, as the authors' code, docs/physics.md) or
   // "cell_pattern" / "quarter_pattern" (the sites inside the sphere of a lattice offset
   // from its centre by (1/2, 1/2, 1/2) or (1/4, 1/4, 1/4) dx: the same in every bead).
   // The default, with no_slip_curvature, is the pair that holds torque, drag and squeeze
   // force at every placement measured, and differs from "the lattice particles inside the
-  // sphere" on purpose (engine/sph/rigid_beads.hpp, README "Beads from the lattice").
+  // sphere" on purpose (engine/sph/rigid_beads.hpp, docs/decisions/bead-particles.md).
   std::string bead_particles = "quarter_pattern";
 };
 
@@ -59,13 +60,13 @@ struct BoxParams {  // periodic box [0, Lx) x [0, Ly) x [0, Lz) (sph)
 
 // Initial velocity and body force of the fluid (sph), for validation flows.
 struct FlowParams {
-  // "rest", "uniform" (U along force_direction, x in scenarios), "taylor_green_2d", "taylor_green_3d",
-  // "kolmogorov"
+  // "rest", "uniform" (U along force_direction, x in scenarios), "taylor_green_2d",
+  // "taylor_green_3d", "kolmogorov"
   std::string initial = "rest";
-  double velocity = 0.0;         // U of the initial field
-  double wavenumber = 0.0;       // k; 0 = 2 pi / box length (x for TGV, y for Kolmogorov)
-  std::string body_force = "none";  // "none", "constant", "kolmogorov"
-  double force = 0.0;            // body force per unit mass: g, or F of F sin(k y) x
+  double velocity = 0.0;                 // U of the initial field
+  double wavenumber = 0.0;               // k; 0 = 2 pi / box length (x for TGV, y for Kolmogorov)
+  std::string body_force = "none";       // "none", "constant", "kolmogorov"
+  double force = 0.0;                    // body force per unit mass: g, or F of F sin(k y) x
   Vec3 force_direction = Vec3(1, 0, 0);  // for "constant"
 };
 
@@ -93,13 +94,13 @@ struct RepulsionParams {
 
 struct LubricationParams {
   bool enabled = true;
-  double cutoff = 1.0;     // active below this surface gap (g of Eq. 31 vanishes at s = a)
-  double min_gap = 1e-3;   // the gap is clamped here so the force stays finite
-  bool shifted = false;    // subtract f, g at the cut-off so they vanish there (stokes)
+  double cutoff = 1.0;    // active below this surface gap (g of Eq. 31 vanishes at s = a)
+  double min_gap = 1e-3;  // the gap is clamped here so the force stays finite
+  bool shifted = false;   // subtract f, g at the cut-off so they vanish there (stokes)
   // sph: the correction for what the fluid particles do not resolve: its normal part acts
   // below sph_cutoff (0: by the resolution, default_sph_cutoff in param_schema.hpp), its
-  // tangential part below sph_cutoff_tangential, each shifted to vanish there (see the
-  // README for how they were chosen).
+  // tangential part below sph_cutoff_tangential, each shifted to vanish there (see
+  // docs/decisions/lubrication-cutoffs.md for how they were chosen).
   double sph_cutoff = 0;
   double sph_cutoff_tangential = 0.125;
   // Inertial dynamics: how the backward-Euler dissipative step is solved.
@@ -109,36 +110,36 @@ struct LubricationParams {
 };
 
 struct TimeParams {
-  double dt = 0.0;           // base step; 0 = chosen from the stability limit
-  double rotations = 0.0;    // run length in field rotations (or duration)
-  double duration = 0.0;     // run length in time units
+  double dt = 0.0;                    // base step; 0 = chosen from the stability limit
+  double rotations = 0.0;             // run length in field rotations (or duration)
+  double duration = 0.0;              // run length in time units
   double samples_per_rotation = 100;  // rows of series.csv per field rotation
-  int max_substeps = 4096;   // a step is split when the local stability limit needs it
+  int max_substeps = 4096;            // a step is split when the local stability limit needs it
 };
 
 struct DiagnosticsParams {
   double breakup_factor = 2.0;  // a bond is broken when its gap >= factor * equilibrium gap
 };
 
-// The state stream `run` writes (DIR/run.mcs, README "State stream format").
+// The state stream `run` writes (DIR/run.mcs, docs/formats.md).
 struct OutputParams {
-  bool stream = true;               // write DIR/run.mcs
-  int stream_every = 1;             // samples of the series between stream frames
+  bool stream = true;                  // write DIR/run.mcs
+  int stream_every = 1;                // samples of the series between stream frames
   std::string stream_fluid = "slice";  // sph particles per frame: "all", "slice", "none"
-  double stream_slice = 4.0;        // slice: thickness [a] of the slab |y - ly/2| <= slice/2
-  double stream_quantum_x = 0.0;    // > 0: lossy fluid positions, rounded to this [a]
-  double stream_quantum_v = 0.0;    // > 0: lossy fluid velocities, rounded to this
-  int stream_level = 1;             // zstd level
-  int checkpoint_every = 10;        // stream frames between checkpoint blobs (run --resume); 0 = none
+  double stream_slice = 4.0;           // slice: thickness [a] of the slab |y - ly/2| <= slice/2
+  double stream_quantum_x = 0.0;       // > 0: lossy fluid positions, rounded to this [a]
+  double stream_quantum_v = 0.0;       // > 0: lossy fluid velocities, rounded to this
+  int stream_level = 1;                // zstd level
+  int checkpoint_every = 10;  // stream frames between checkpoint blobs (run --resume); 0 = none
 };
 
 struct UnitsParams {  // optional physical inputs (paper Sec. V)
   bool given = false;
-  double B0 = 0.015;    // T
-  double a = 0.5e-6;    // m
-  double chi = 1.4;     // susceptibility (chi_p = chi/(1+chi/3) is used)
-  double f = 0.65;      // paramagnetic volume fraction
-  double eta = 1e-3;    // Pa s
+  double B0 = 0.015;  // T
+  double a = 0.5e-6;  // m
+  double chi = 1.4;   // susceptibility (chi_p = chi/(1+chi/3) is used)
+  double f = 0.65;    // paramagnetic volume fraction
+  double eta = 1e-3;  // Pa s
 };
 
 struct Params {

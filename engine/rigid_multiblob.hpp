@@ -1,6 +1,6 @@
 // Stokes resistance of rigid spheres by the rigid multiblob method (Usabiaga, Kallemov,
 // Delmotte, Bhalla, Griffith & Donev 2016): a brute-force reference for what no closed
-// form gives, such as a chain of spheres turning (README, "Chain friction").
+// form gives, such as a chain of spheres turning (docs/validation.md, "Chain friction").
 //
 // Each sphere is a shell of blobs at the vertices of an icosphere (level k: 10 4^k + 2
 // vertices: 42, 162, 642, 2562). Blobs of radius b are coupled by the Rotne-Prager-Yamakawa

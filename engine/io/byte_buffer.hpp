@@ -1,5 +1,5 @@
 // Little-endian byte buffers for the state stream's payloads, and the byte shuffle
-// that groups the k-th bytes of an array's elements together (NOTES.md: per-component
+// that groups the k-th bytes of an array's elements together (docs/formats.md: per-component
 // arrays plus shuffle compress better). The reader checks every length against the
 // bytes left and throws PayloadError with the position in the payload.
 #pragma once
@@ -49,7 +49,8 @@ class ByteWriter {
   void put_shuffled(const std::vector<T>& v) {
     const std::size_t at = b_.size();
     b_.resize(at + v.size() * sizeof(T));
-    shuffle_bytes(reinterpret_cast<const std::uint8_t*>(v.data()), v.size(), sizeof(T), b_.data() + at);
+    shuffle_bytes(reinterpret_cast<const std::uint8_t*>(v.data()), v.size(), sizeof(T),
+                  b_.data() + at);
   }
 
  private:
@@ -80,7 +81,8 @@ class ByteReader {
   }
   std::string get_string(const char* what, std::size_t max = std::size_t(1) << 30) {
     const auto n = get<std::uint64_t>(what);
-    if (n > max || n > left()) throw PayloadError(pos_ - 8, std::string(what) + ": impossible length " + std::to_string(n));
+    if (n > max || n > left())
+      throw PayloadError(pos_ - 8, std::string(what) + ": impossible length " + std::to_string(n));
     std::string s(reinterpret_cast<const char*>(p_ + pos_), n);
     pos_ += n;
     return s;
@@ -88,7 +90,10 @@ class ByteReader {
   // n elements stored by ByteWriter::put_shuffled.
   template <class T>
   std::vector<T> get_shuffled(std::size_t n, const char* what) {
-    if (n > left() / sizeof(T)) throw PayloadError(pos_, std::string(what) + ": " + std::to_string(n) + " elements do not fit in the " + std::to_string(left()) + " bytes left");
+    if (n > left() / sizeof(T))
+      throw PayloadError(pos_, std::string(what) + ": " + std::to_string(n) +
+                                   " elements do not fit in the " + std::to_string(left()) +
+                                   " bytes left");
     std::vector<T> v(n);
     unshuffle_bytes(p_ + pos_, n, sizeof(T), reinterpret_cast<std::uint8_t*>(v.data()));
     pos_ += n * sizeof(T);

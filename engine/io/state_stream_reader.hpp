@@ -1,4 +1,4 @@
-// Reads a state stream (README "State stream format"). Opening reads and checks the
+// Reads a state stream (docs/formats.md). Opening reads and checks the
 // header (a foreign, wrong-version or corrupt header is refused with StreamError
 // naming the byte offset), then takes the frame table from the trailing index when
 // the footer and index are intact, or else scans the frames forward, checking each
@@ -62,7 +62,8 @@ class StateStreamReader {
   };
   Extent extent_at(std::uint64_t off) const;
   std::vector<std::uint8_t> read_bytes(std::uint64_t off, std::uint64_t n) const;
-  std::vector<std::uint8_t> decompress(std::uint64_t off, const std::vector<std::uint8_t>& frame) const;
+  std::vector<std::uint8_t> decompress(std::uint64_t off,
+                                       const std::vector<std::uint8_t>& frame) const;
   bool load_index();
   void scan();
   // A warning for an index (or footer) frame at off that load_index() did not take.

@@ -1,4 +1,4 @@
-// Writes a state stream (README "State stream format"): the header frame at once,
+// Writes a state stream (docs/formats.md): the header frame at once,
 // then one self-contained zstd frame per snapshot, each flushed to the file as soon as
 // it is written (a reader, or a crash, sees whole frames only up to the last one), and
 // on close() the seek index and the fixed-size footer. Not thread-safe: one thread
@@ -25,7 +25,8 @@ class StateStreamWriter {
   // frames after them and the index are cut off, appended frames are numbered from
   // `keep` on, and close() writes the index of them all. The header stays as it is.
   // Throws StreamError (a bad stream) or std::runtime_error (keep > frames, I/O).
-  static StateStreamWriter append_to(const std::string& path, std::size_t keep, StreamOptions options = {});
+  static StateStreamWriter append_to(const std::string& path, std::size_t keep,
+                                     StreamOptions options = {});
   StateStreamWriter(StateStreamWriter&& other) noexcept;
   ~StateStreamWriter();  // closes (index and footer) if close() was not called
   StateStreamWriter(const StateStreamWriter&) = delete;
@@ -39,8 +40,8 @@ class StateStreamWriter {
   const StreamHeader& header() const { return header_; }
   const std::string& path() const { return path_; }
   std::uint64_t frames() const { return entries_.size(); }
-  std::uint64_t bytes_written() const { return offset_; }      // file size so far
-  std::uint64_t payload_bytes() const { return payload_; }     // before compression, snapshots only
+  std::uint64_t bytes_written() const { return offset_; }   // file size so far
+  std::uint64_t payload_bytes() const { return payload_; }  // before compression, snapshots only
   std::uint64_t compressed_bytes() const { return compressed_; }  // snapshots only
 
  private:

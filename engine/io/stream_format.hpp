@@ -1,17 +1,16 @@
-// The state stream's on-disk layout (README "State stream format"): constants and the
+// The state stream's on-disk layout (docs/formats.md): constants and the
 // plain structs the writer and the reader exchange. A stream is a sequence of zstd
 // frames, so the `zstd` tool lists and decompresses it:
 //   [header data frame][snapshot data frame]... [index skippable frame][footer skippable frame]
 // Data frames carry zstd's content checksum and content size; the skippable frames
 // carry a CRC-32 (zlib) of their payload. All numbers are little-endian.
 #pragma once
+#include <Eigen/Core>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace magchain::stream {
 
@@ -34,8 +33,8 @@ const char* fluid_storage_name(FluidStorage s);  // "none", "all", "slice"
 // The first frame: what the stream is, once.
 struct StreamHeader {
   std::uint32_t version = kFormatVersion;
-  std::string model;          // "stokes", "sph"
-  std::string scenario;       // the full scenario TOML as run (overrides applied)
+  std::string model;     // "stokes", "sph"
+  std::string scenario;  // the full scenario TOML as run (overrides applied)
   std::int32_t bead_count = 0;
   std::int64_t fluid_particles = 0;  // fluid particles of the model (all of them)
   FluidStorage fluid = FluidStorage::None;
@@ -61,7 +60,7 @@ struct FrameEntry {
   std::uint64_t size = 0;    // its compressed size in bytes
   double t = 0;
   std::int64_t step = 0;
-  std::uint32_t flags = 0;   // kHasCheckpoint
+  std::uint32_t flags = 0;  // kHasCheckpoint
 };
 constexpr std::uint32_t kHasCheckpoint = 1;
 

@@ -1,5 +1,5 @@
 // The payloads of the state stream's data frames (before zstd): the header record and
-// one snapshot record per frame. Layouts are in the README ("State stream format");
+// one snapshot record per frame. Layouts are in docs/formats.md;
 // this file turns them into bytes and back, checking every length.
 #pragma once
 #include <cstdint>
@@ -12,8 +12,8 @@ namespace magchain::stream {
 
 // A decoded snapshot frame.
 struct StreamFrame {
-  std::uint64_t index = 0;  // frame number, from 0
-  Snapshot snapshot;        // fluid: the stored particles (all, the slice, or none)
+  std::uint64_t index = 0;               // frame number, from 0
+  Snapshot snapshot;                     // fluid: the stored particles (all, the slice, or none)
   std::vector<std::uint32_t> fluid_ids;  // Slice: particle number of each stored particle
   std::vector<std::uint8_t> checkpoint;  // the opaque checkpoint blob, empty if none
 };
@@ -24,10 +24,12 @@ StreamHeader decode_header(const std::uint8_t* p, std::size_t n);
 
 // The snapshot record of frame `index`; the fluid is stored as the header says.
 // Throws std::runtime_error when a quantised value does not fit in int32.
-std::vector<std::uint8_t> encode_snapshot(const StreamHeader& h, std::uint64_t index, const Snapshot& s,
+std::vector<std::uint8_t> encode_snapshot(const StreamHeader& h, std::uint64_t index,
+                                          const Snapshot& s,
                                           const std::vector<std::uint8_t>& checkpoint);
 // beads_only: stop after the bead arrays (the fluid and checkpoint are left empty).
-StreamFrame decode_snapshot(const StreamHeader& h, const std::uint8_t* p, std::size_t n, bool beads_only = false);
+StreamFrame decode_snapshot(const StreamHeader& h, const std::uint8_t* p, std::size_t n,
+                            bool beads_only = false);
 // Bytes of a snapshot record up to the end of its bead arrays (for beads_only reads).
 std::size_t snapshot_bead_prefix_size(std::int32_t bead_count);
 // t, step and flags of a snapshot record (from its first bytes).

@@ -65,8 +65,8 @@ std::vector<Vec3> bead_points(BeadParticles kind, double radius, double dx) {
 }
 
 // Replaces the lattice particles inside each sphere by the bead's own points (offsets
-// from its centre): shells of particles at radii a - (k - 1/2) dx, k = 1, 2, ... (SPEC
-// 1.6: the authors' construction, 119 per bead at dx = a/3 there, 110 here with one
+// from its centre): shells of particles at radii a - (k - 1/2) dx, k = 1, 2, ... (docs/physics.md:
+// the authors' construction, 119 per bead at dx = a/3 there, 110 here with one
 // particle per dx^2 of shell), or a lattice pattern. The fluid particles
 // keep their order; the beads' points follow, bead by bead, and the ids are renumbered
 // (creation order).
@@ -164,9 +164,9 @@ void index_bead_members(const Particles& p, std::vector<RigidBead>& beads) {
               [&](std::int32_t a, std::int32_t b) { return p.id[a] < p.id[b]; });
 }
 
-void place_bead_particles(Particles& p, const PeriodicBox& box,
-                          const std::vector<RigidBead>& beads, std::vector<double>& dispx,
-                          std::vector<double>& dispy, std::vector<double>& dispz) {
+void place_bead_particles(Particles& p, const PeriodicBox& box, const std::vector<RigidBead>& beads,
+                          std::vector<double>& dispx, std::vector<double>& dispy,
+                          std::vector<double>& dispz) {
   for (const auto& B : beads) {
     const Mat3 R = B.q.toRotationMatrix();
     for (std::int32_t i : B.members) {

@@ -7,7 +7,7 @@
 // particles next to the sphere pass its frozen particles one lattice spacing at a time,
 // and the lattice around it turns into a disordered arrangement once the fluid has moved
 // a few radii, so the load drifts by a few per cent over tens to hundreds of time units
-// (README, "Hydrodynamics against exact results").
+// (docs/validation.md).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -30,7 +30,7 @@ struct LoadWindow {
 };
 
 // Where the sphere sits, relative to the box centre (a lattice cell's centre: the sites
-// are at (i + 1/2) dx): the tests' placement is a generic one; the README's table adds
+// are at (i + 1/2) dx): the tests' placement is a generic one; docs/validation.md's table adds
 // the lattice's special points.
 inline const Vec3 kGenericPlacement(0.01, 0.02, -0.015);
 
@@ -88,7 +88,7 @@ inline double drag_over_hasimoto(double dx, double L, LoadWindow w,
 // and the first quarter turn holds the start-up dip as the flow sets in and the ordered
 // lattice around the bead breaks up (its lowest bin 0.934; the later quarters' lowest
 // about 0.966). So the window is the second quarter turn, one whole period after the
-// first (the quarters' means: README).
+// first (the quarters' means: docs/decisions/bead-particles.md).
 inline constexpr double kTurnRate = 0.02;
 inline LoadWindow quarter_turn_window() {
   const double quarter = M_PI / 2 / kTurnRate;
@@ -255,7 +255,8 @@ struct SqueezePlacements {
 };
 
 inline const std::vector<double>& squeeze_gaps() {
-  static const std::vector<double> gaps{1.0, 0.7, 0.5, 0.4, 0.3, 0.25, 0.2, 0.15, 0.1, 0.05, 0.02, 0.01};
+  static const std::vector<double> gaps{1.0, 0.7,  0.5, 0.4,  0.3,  0.25,
+                                        0.2, 0.15, 0.1, 0.05, 0.02, 0.01};
   return gaps;
 }
 

@@ -1,4 +1,4 @@
-// The SPH fluid (SPEC 1.2, paper Eq. 28): kernel, neighbour search against brute force,
+// The SPH fluid (paper Sec. III A, Eq. 28): kernel, neighbour search against brute force,
 // rest state, viscous flows against their analytic solutions, conservation, thread
 // independence and a brute-force serial force oracle, and the refusal of bad set-ups.
 #include <gtest/gtest.h>
@@ -131,7 +131,8 @@ TEST(SphFluid, ABackgroundPressureEntersTheAcousticLimit) {
   Params p = scenes::sph_box(4, 4, 4, 1.0 / 3.0, 5.0);
   p.fluid.background_pressure = 100;
   auto sim = make_simulation(p);
-  const double limit = 0.25 * (1.0 / 3.0) / std::sqrt(4.0 + 100.0);  // 0.25 h / sqrt(cs^2 + pb/rho0)
+  const double limit =
+      0.25 * (1.0 / 3.0) / std::sqrt(4.0 + 100.0);  // 0.25 h / sqrt(cs^2 + pb/rho0)
   EXPECT_LE(sim->setup().dt, limit);
   EXPECT_GT(sim->setup().dt, 0.99 * limit);  // (the duration in whole steps)
   while (sim->state().step < sim->setup().steps) sim->step();
@@ -219,7 +220,7 @@ TEST(SphViscousOperator, ShearResponseOnTheLatticeMatchesTheLatticeSum) {
   for (double ratio : {1.0, 1.5}) {
     const double dx = 1.0 / 3.0, L = 60;  // long wave: no smoothing error
     Params p = scenes::kolmogorov(dx, L, 1e-3, 1.0, ratio, true);
-    p.flow.body_force = "none";  // the viscous response alone
+    p.flow.body_force = "none";     // the viscous response alone
     auto sim = make_simulation(p);  // the force pass at t = 0 is done at construction
     const auto& q = as_sph(*sim).particles();
     const double k = 2 * M_PI / L, nu = 0.2;
@@ -243,8 +244,8 @@ TEST(SphViscousOperator, ShearResponseOnTheLatticeMatchesTheLatticeSum) {
           c_lattice += -10 * dx * dx * dx * w.dw(rn) / rn * std::pow(r.x() / rn, 2) *
                        (1 - std::cos(k * r.y())) / (k * k);
         }
-    std::printf("h/dx = %.1f: shear response / nu k^2 = %.4f (model), %.4f (lattice sum)\n",
-                ratio, c_model, c_lattice);
+    std::printf("h/dx = %.1f: shear response / nu k^2 = %.4f (model), %.4f (lattice sum)\n", ratio,
+                c_model, c_lattice);
     EXPECT_NEAR(c_model, c_lattice, 2e-3 * c_lattice);
     if (ratio == 1.0) {
       EXPECT_NEAR(c_lattice, 0.882, 0.002);
@@ -256,11 +257,14 @@ TEST(SphViscousOperator, ShearResponseOnTheLatticeMatchesTheLatticeSum) {
 
 // The flows of the issue, at dx = a/3 with one wavelength of 12 a: errors against the
 // analytic solutions shrink as h/dx grows, and are below 2.5 % at h = 1.5 dx. At the
-// paper's h = dx they are 8-17 % (the lattice deficit above); see the README's table.
+// paper's h = dx they are 8-17 % (the lattice deficit above); see docs/validation.md.
 TEST(SphFlow, KolmogorovFlowApproachesItsSteadyProfileAsHOverDxGrows) {
-  const double e1 = kolmogorov_error(1.0 / 3.0, 1.0, 12), e15 = kolmogorov_error(1.0 / 3.0, 1.5, 12);
-  std::printf("Kolmogorov amplitude error (dx = 1/3, L = 12): h = dx: %+.3f%%, h = 1.5 dx: "
-              "%+.3f%%\n", 100 * e1, 100 * e15);
+  const double e1 = kolmogorov_error(1.0 / 3.0, 1.0, 12),
+               e15 = kolmogorov_error(1.0 / 3.0, 1.5, 12);
+  std::printf(
+      "Kolmogorov amplitude error (dx = 1/3, L = 12): h = dx: %+.3f%%, h = 1.5 dx: "
+      "%+.3f%%\n",
+      100 * e1, 100 * e15);
   EXPECT_LT(std::abs(e15), 0.025);
   EXPECT_LT(std::abs(e15), 0.5 * std::abs(e1));
 }
@@ -268,8 +272,10 @@ TEST(SphFlow, KolmogorovFlowApproachesItsSteadyProfileAsHOverDxGrows) {
 TEST(SphFlow, TaylorGreenVortexDecaysAtTheViscousRateAsHOverDxGrows) {
   const double e1 = taylor_green_error(1.0 / 3.0, 1.0, 12),
                e15 = taylor_green_error(1.0 / 3.0, 1.5, 12);
-  std::printf("Taylor-Green amplitude error after one decay time (dx = 1/3, L = 12): h = dx: "
-              "%+.3f%%, h = 1.5 dx: %+.3f%%\n", 100 * e1, 100 * e15);
+  std::printf(
+      "Taylor-Green amplitude error after one decay time (dx = 1/3, L = 12): h = dx: "
+      "%+.3f%%, h = 1.5 dx: %+.3f%%\n",
+      100 * e1, 100 * e15);
   EXPECT_LT(std::abs(e15), 0.025);
   EXPECT_LT(std::abs(e15), 0.5 * std::abs(e1));
 }
@@ -379,8 +385,7 @@ TEST(SphFluid, ThreadedForcePassMatchesABruteForceSerialReference) {
   for (std::size_t i = 0; i < n; ++i) {
     double sum = w.w(0);
     for (std::size_t j = 0; j < n; ++j)
-      if (j != i)
-        sum += w.w(image(Vec3(q.x[i] - q.x[j], q.y[i] - q.y[j], q.z[i] - q.z[j])).norm());
+      if (j != i) sum += w.w(image(Vec3(q.x[i] - q.x[j], q.y[i] - q.y[j], q.z[i] - q.z[j])).norm());
     d[i] = sum;
     P[i] = eos.pressure(m.particle_mass() * sum);
   }
@@ -429,9 +434,11 @@ TEST(SphFluid, BadSetUpsAreRefusedNamingTheKey) {
     return std::string();
   };
   Params p = scenes::sph_box(2, 3, 3, 1.0 / 3.0, 1.0);  // 2 < 3 cut-offs
-  EXPECT_EQ(key_of(p).rfind("fluid.dx: gives fewer than 3 cells across box.lx", 0), 0u) << key_of(p);
+  EXPECT_EQ(key_of(p).rfind("fluid.dx: gives fewer than 3 cells across box.lx", 0), 0u)
+      << key_of(p);
   p = scenes::sph_box(3, 3, 3.1, 1.0 / 3.0, 1.0);
-  EXPECT_EQ(key_of(p).rfind("box.lz: must be a whole number of lattice spacings", 0), 0u) << key_of(p);
+  EXPECT_EQ(key_of(p).rfind("box.lz: must be a whole number of lattice spacings", 0), 0u)
+      << key_of(p);
   p = scenes::taylor_green_2d(1.0 / 3.0, 6, 0.3, 1.0);  // U = 0.3 > 0.1 cs
   EXPECT_EQ(key_of(p).rfind("fluid.sound_speed: too low for this flow", 0), 0u) << key_of(p);
   p = scenes::kolmogorov(1.0 / 3.0, 6, 0.5, 1.0);
@@ -445,17 +452,23 @@ TEST(SphFluid, BadSetUpsAreRefusedNamingTheKey) {
   p = scenes::sph_box(3, 3, 3, 1.0 / 3.0, 1.0);
   p.beads.count = 3;  // a chain of length 6 in a box of 3
   EXPECT_EQ(key_of(p).rfind("box.lx: the chain of 3 beads", 0), 0u) << key_of(p);
-  EXPECT_NE(key_of(p).find("needs box.lx and box.lz of at least"), std::string::npos) << key_of(p);  // what fits
+  EXPECT_NE(key_of(p).find("needs box.lx and box.lz of at least"), std::string::npos)
+      << key_of(p);  // what fits
   // Stream quanta too fine for any value to fit 2^31 of them: refused up front, not
   // after the run has started writing (cs = 2: velocities need quanta of 9.3e-10 or more).
   p = scenes::sph_box(3, 3, 3, 1.0 / 3.0, 1.0);
   p.output.stream_quantum_v = 1e-300;
-  EXPECT_EQ(key_of(p).rfind("output.stream_quantum_v: stores velocities (below the speed of sound) up to 2 "
-                            "in more than 2^31 quanta of 1e-300; use at least 9.31323e-10", 0), 0u) << key_of(p);
+  EXPECT_EQ(key_of(p).rfind(
+                "output.stream_quantum_v: stores velocities (below the speed of sound) up to 2 "
+                "in more than 2^31 quanta of 1e-300; use at least 9.31323e-10",
+                0),
+            0u)
+      << key_of(p);
   p.output.stream_quantum_v = 1e-9;
   EXPECT_EQ(key_of(p), "");
   p.output.stream_quantum_x = 1e-12;
-  EXPECT_EQ(key_of(p).rfind("output.stream_quantum_x: stores positions up to 3", 0), 0u) << key_of(p);
+  EXPECT_EQ(key_of(p).rfind("output.stream_quantum_x: stores positions up to 3", 0), 0u)
+      << key_of(p);
   p.output.stream_fluid = "none";  // nothing quantised
   EXPECT_EQ(key_of(p), "");
   // A chain whose beads would move faster than 0.1 cs (here omega R = 0.05 x 2 against
@@ -469,7 +482,9 @@ TEST(SphFluid, BadSetUpsAreRefusedNamingTheKey) {
     FAIL() << "accepted";
   } catch (const ParamException& e) {
     EXPECT_EQ(e.key(), "fluid.sound_speed");
-    EXPECT_NE(std::string(e.what()).find("too low for this chain: its beads move at about 0.1 "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("too low for this chain: its beads move at about 0.1 "),
+              std::string::npos)
+        << e.what();
   }
   p.fluid.sound_speed = 2;
   EXPECT_NO_THROW(make_simulation(p));

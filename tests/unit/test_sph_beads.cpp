@@ -1,4 +1,4 @@
-// Beads in the SPH fluid (SPEC 1.2, paper Sec. III B-C): construction from the lattice,
+// Beads in the SPH fluid (paper Sec. III B-C): construction from the lattice,
 // rigid motion, conservation, the no-slip force pass against a brute-force reference,
 // thread independence, and the hydrodynamics against exact Stokes-flow results
 // (Hasimoto's drag, the rotating sphere's torque, the squeeze force of two approaching
@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -79,15 +78,13 @@ TEST(SphBeads, TheLatticeParticlesInsideEachSphereBecomeTheBead) {
   EXPECT_LT((B.com - (X + com / static_cast<double>(inside))).norm(), 1e-12);
   EXPECT_LT((B.centre() - X).norm(), 1e-12);
   // Inertia of the particles: close to the solid sphere's 0.4 M a^2 and nearly isotropic.
-  for (int k = 0; k < 3; ++k)
-    EXPECT_NEAR(B.inertia_body(k, k), 0.4 * B.mass, 0.1 * 0.4 * B.mass);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(B.inertia_body(k, k), 0.4 * B.mass, 0.1 * 0.4 * B.mass);
   // The fluid summary counts fluid particles only.
   EXPECT_EQ(sim->fluid_summary()->particles, static_cast<std::int64_t>(q.size() - inside));
   EXPECT_EQ(sim->snapshot().fluid->x.size(), q.size() - inside);
 }
 
-
-// fluid.bead_particles = "shells" (the authors' construction, SPEC 1.6): the lattice sites
+// fluid.bead_particles = "shells" (the authors' construction, docs/physics.md): the lattice sites
 // inside the sphere leave, shells at radii a - (k - 1/2) dx with one particle per dx^2
 // take their place (79 + 28 + 3 = 110 at dx = a/3), and the fluid outside is untouched.
 TEST(SphBeads, ShellBeadsReplaceTheLatticeSitesInsideTheSphere) {
@@ -125,7 +122,8 @@ TEST(SphBeads, ShellBeadsReplaceTheLatticeSitesInsideTheSphere) {
   for (int i = 0; i < 18; ++i)
     for (int j = 0; j < 18; ++j)
       for (int k = 0; k < 18; ++k)
-        if (image(Vec3((i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx) - X, L).norm() < 1.0) ++inside;
+        if (image(Vec3((i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx) - X, L).norm() < 1.0)
+          ++inside;
   EXPECT_EQ(fluid, 18u * 18 * 18 - inside);
   // The ids are renumbered 0 .. n-1 (creation order; the model has since reordered them).
   std::vector<std::int32_t> ids(q.id);
@@ -230,7 +228,7 @@ TEST(SphBeads, MomentumOfFluidPlusBeadsIsConservedToRoundOff) {
   double scale = 0;
   for (int k = 0; k < 300; ++k) sim->step();
   for (const auto& B : m.beads()) scale += B.mass * B.v.norm();
-  EXPECT_GT(scale, 1e-4);  // the beads are moving towards each other
+  EXPECT_GT(scale, 1e-4);             // the beads are moving towards each other
   EXPECT_GT(sim->stats().sweeps, 0);  // and the lubrication sweep ran
   EXPECT_LT((m.total_momentum() - p0).norm(), 1e-12 * scale);
 }
@@ -256,7 +254,7 @@ TEST(SphBeads, OneAndTwoThreadsGiveTheSameBits) {
 
 // The force pass with beads against an O(N^2) serial evaluation of Eq. 28 with the
 // no-slip rule written out independently: the default rule (velocities relative to the
-// rigid motion, d_f bounded below by dx/4) and the authors' (SPEC 1.6).
+// rigid motion, d_f bounded below by dx/4) and the authors' (docs/physics.md).
 namespace {
 
 struct NoSlipRule {
@@ -400,8 +398,8 @@ void expect_force_pass_matches_brute_force(const NoSlipRule& rule) {
 TEST(SphBeads, NoSlipForcePassMatchesABruteForceReference) {
   const Params defaults;
   EXPECT_EQ(defaults.fluid.no_slip_reference, "rigid");
-  expect_force_pass_matches_brute_force({"rigid", defaults.fluid.no_slip_min_distance,
-                                         defaults.fluid.no_slip_beta_max});
+  expect_force_pass_matches_brute_force(
+      {"rigid", defaults.fluid.no_slip_min_distance, defaults.fluid.no_slip_beta_max});
 }
 
 TEST(SphBeads, TheAuthorsNoSlipRuleMatchesABruteForceReference) {
@@ -414,18 +412,18 @@ TEST(SphBeads, TheAuthorsNoSlipRuleMatchesABruteForceReference) {
 // ratios of the fluid particles it limits, on both sides of each pair.
 TEST(SphBeads, TheNoSlipStabilityLimiterMatchesABruteForceReference) {
   const Params defaults;
-  expect_force_pass_matches_brute_force({"rigid", defaults.fluid.no_slip_min_distance,
-                                         defaults.fluid.no_slip_beta_max, 0.25});
+  expect_force_pass_matches_brute_force(
+      {"rigid", defaults.fluid.no_slip_min_distance, defaults.fluid.no_slip_beta_max, 0.25});
   expect_force_pass_matches_brute_force({"surface", 0.0, 1.5, 0.25});
 }
 
 // The curvature term (fluid.no_slip_curvature), without and with the limiter binding.
 TEST(SphBeads, TheCurvatureTermOfTheNoSlipRuleMatchesABruteForceReference) {
   const Params defaults;
-  expect_force_pass_matches_brute_force({"rigid", defaults.fluid.no_slip_min_distance,
-                                         defaults.fluid.no_slip_beta_max, 0, true});
-  expect_force_pass_matches_brute_force({"rigid", defaults.fluid.no_slip_min_distance,
-                                         defaults.fluid.no_slip_beta_max, 0.25, true});
+  expect_force_pass_matches_brute_force(
+      {"rigid", defaults.fluid.no_slip_min_distance, defaults.fluid.no_slip_beta_max, 0, true});
+  expect_force_pass_matches_brute_force(
+      {"rigid", defaults.fluid.no_slip_min_distance, defaults.fluid.no_slip_beta_max, 0.25, true});
 }
 
 // ---------------------------------------------------------------------------------------
@@ -444,7 +442,7 @@ void lattice_beads_linear_rule(Params& p) {
 
 // The defaults (quarter-pattern beads, the no-slip rule with its curvature term) were
 // chosen from these tests, the lubrication correction's normal cut-off from the
-// squeeze-force tests below (README, "Hydrodynamics against exact results"): the issue
+// squeeze-force tests below (docs/validation.md): the issue
 // asks for 3 % at dx = a/3. Measured here: at the tests' placement 0.9899 at a/3 and
 // 1.0076 at a/2, on a lattice site 0.9990 and 1.0264; over five placements 0.990-1.007 at
 // a/3, 1.003-1.026 at a/2 and 0.989-1.005 at a/4 (three; `bead_hydrodynamics`). So the
@@ -539,7 +537,7 @@ TEST(SphFlow, TorqueAndDragHoldOnALatticeSiteAndAFaceCentre) {
 
 // The option fluid.bead_particles = "lattice" (the lattice's own sites inside the sphere,
 // 124 particles here) with the linear rule, the defaults before, at the tests' placement,
-// where it holds 3 % (README, "Beads from the lattice", for the placements where it does
+// where it holds 3 % (docs/decisions/bead-particles.md, for the placements where it does
 // not). Measured: torque 0.977, drag 0.984 (`--long`).
 TEST(SphFlow, LatticeBeadsWithTheLinearRuleHoldTorqueAndDragAtTheTestsPlacement) {
   const double dx = 1.0 / 3.0;
@@ -565,8 +563,9 @@ TEST(SphFlow, LatticeBeadsWithTheLinearRuleHoldTorqueAndDragAtTheTestsPlacement)
 // particles sit, and single runs read 0.88-1.31 there at dx = a/3 (lattice beads with the
 // linear rule: 0.73-1.37). So the tests take the median over 16 placements
 // (scenes::squeeze_placements, the table of `squeeze_force`) at each gap. The default
-// cut-off, 0.625 dx, was fitted to these medians at dx = a/2, a/3 and a/4 (README): one
-// number for each resolution's whole curve, which the 10 % at all twelve gaps then tests.
+// cut-off, 0.625 dx, was fitted to these medians at dx = a/2, a/3 and a/4
+// (docs/decisions/lubrication-cutoffs.md): one number for each resolution's whole curve, which the
+// 10 % at all twelve gaps then tests.
 namespace {
 
 void expect_median_squeeze_force_within_ten_percent(double dx,
@@ -578,12 +577,14 @@ void expect_median_squeeze_force_within_ten_percent(double dx,
   const auto median = got.median_ratios(cut);
   const auto& gaps = scenes::squeeze_gaps();
   for (std::size_t g = 0; g < gaps.size(); ++g) {
-    std::printf("dx = a/%.0f, cut-off %.4f a, gap %.2f a: median of (SPH + correction) / exact "
-                "%.3f\n", 1 / dx, cut, gaps[g], median[g]);
+    std::printf(
+        "dx = a/%.0f, cut-off %.4f a, gap %.2f a: median of (SPH + correction) / exact "
+        "%.3f\n",
+        1 / dx, cut, gaps[g], median[g]);
     EXPECT_NEAR(median[g], 1.0, 0.10) << "gap " << gaps[g];
   }
   for (const auto& run : got.runs) {
-    EXPECT_EQ(run.front().law.cutoff, cut);  // the runs used the default
+    EXPECT_EQ(run.front().law.cutoff, cut);                 // the runs used the default
     EXPECT_LT(run.back().sph, 0.3 * run.back().exact_box);  // the correction carries 0.01 a
   }
 }
