@@ -623,6 +623,7 @@ int cmd_run(const RunOptions& o) {
       fmt::print("  did not break; the run is shorter than one rotation, too short to measure a steady phase lag\n");
     else
       fmt::print("  did not break; no steady phase lag within the last rotation\n");
+    fmt::print("{}", warnings_line(sim->stats()));
     fmt::print("  outputs: {0}/series.csv{1}, {0}/summary.json\n", dir, fluid_only ? "" : ", " + dir + "/bonds.csv");
     if (stream_out) {
       fmt::print("  stream: {}/run.mcs ({} frames{}, {:.3g} MB, compression ratio {:.2f}{}; the engine waited {:.2f} s for it)\n",

@@ -21,6 +21,7 @@
 #include "app/commands.hpp"
 #include "app/engine_session.hpp"
 #include "app/render_worker.hpp"
+#include "app/run_output.hpp"
 #include "app/simulation_source.hpp"
 #include "app/view_overrides.hpp"
 #include "engine/param_schema.hpp"
@@ -363,6 +364,7 @@ class StepSession {
     r["breakups"] = s.status.breakups;
     r["reattachments"] = s.status.reattachments;
     r["failed"] = s.status.failed;
+    r["warnings"] = warnings_json(s.status.stats);
     return true;
   }
 

@@ -135,6 +135,7 @@ SessionStatus EngineSession::status() const {
   s.breakups = progress_.tracker.breakups();
   s.reattachments = progress_.tracker.reattachments();
   s.failed = failed_;
+  s.stats = sim_->stats();
   return s;
 }
 
@@ -175,11 +176,6 @@ void EngineSession::advance(SessionReply& r, Done done) {
   }
 }
 
-namespace {
-// The most steps one command may take: the run length `run` refuses beyond (engine/simulation.cpp).
-constexpr double kMaxSessionSteps = 1e11;
-}  // namespace
-
 SessionReply EngineSession::apply(SessionCommand& command) {
   SessionReply r;
   std::visit(
@@ -190,7 +186,7 @@ SessionReply EngineSession::apply(SessionCommand& command) {
               r.error = "step: the count must be >= 0, got " + std::to_string(c.n);
               return;
             }
-            if (static_cast<double>(c.n) > kMaxSessionSteps) {
+            if (static_cast<double>(c.n) > max_run_steps()) {
               r.ok = false;
               r.error = "step: " + std::to_string(c.n) + " steps is more than 1e11, the most a run may take";
               return;
@@ -205,7 +201,7 @@ SessionReply EngineSession::apply(SessionCommand& command) {
               return;
             }
             // As `run` refuses such a run length: a typo in T would step on for days.
-            if (const double ahead = (c.t - sim_->state().t) / setup_.dt; ahead > kMaxSessionSteps) {
+            if (const double ahead = (c.t - sim_->state().t) / setup_.dt; ahead > max_run_steps()) {
               r.ok = false;
               r.error = fmt::format("run-to: T = {} is {:.3g} steps of dt = {} ahead: more than 1e11, the most a "
                                     "run may take", num(c.t), ahead, num(setup_.dt));
@@ -231,11 +227,11 @@ SessionReply EngineSession::apply(SessionCommand& command) {
               r.error = std::string(key) + ": must be a finite number >= 0, got " + num(c.value);
               return;
             }
-            if (w * setup_.dt > 2 * M_PI / 20) {
+            if (w * setup_.dt > max_rotation_per_step()) {
               r.ok = false;
               r.error = std::string(key) + ": too fast for the time step: omega*dt = " + num(w * setup_.dt) +
                         " rad per step, at most 2 pi/20 = 0.314 (omega <= " +
-                        num(2 * M_PI / 20 / setup_.dt) + ")";
+                        num(max_rotation_per_step() / setup_.dt) + ")";
               return;
             }
             sim_->set_omega(w);

@@ -65,6 +65,7 @@ struct SessionStatus {
   std::int64_t run_steps = 0;  // the scenario's run length in steps
   int breakups = 0, reattachments = 0;
   bool failed = false;         // a step blew up; stepping is refused from then on
+  StepStats stats;             // the simulation's counters (substeps, clamps that acted)
 };
 
 struct SessionReply {

@@ -88,6 +88,33 @@ void BondWriter::write(const ChainSample& s) {
   out_ << '\n';
 }
 
+nlohmann::json warnings_json(const StepStats& s) {
+  return {{"counted_steps", s.counted_steps},
+          {"overlap_steps", s.overlap_steps},
+          {"repulsion_clamp_steps", s.clamp_steps},
+          {"min_gap_steps", s.min_gap_steps},
+          {"no_slip_limiter_steps", s.limiter_steps},
+          {"no_slip_limited_particles", s.limited_rows},
+          {"split_steps", s.split_steps},
+          {"forced_substeps", s.forced_substeps}};
+}
+
+std::string warnings_line(const StepStats& s) {
+  std::string parts;
+  auto add = [&](std::int64_t n, const std::string& text) {
+    if (n != 0) parts += (parts.empty() ? "" : "; ") + text;
+  };
+  add(s.overlap_steps, fmt::format("beads overlapped at the end of {} of {} steps", s.overlap_steps, s.counted_steps));
+  add(s.clamp_steps,
+      fmt::format("the repulsion was taken at its clamped gap (a pair at or inside contact) in {} steps", s.clamp_steps));
+  add(s.min_gap_steps, fmt::format("a lubricated gap was below lubrication.min_gap in {} steps", s.min_gap_steps));
+  add(s.limiter_steps, fmt::format("the no-slip stability limiter acted in {} steps ({} particle evaluations)",
+                                   s.limiter_steps, s.limited_rows));
+  add(s.split_steps,
+      fmt::format("{} steps were split by the pairs' stiffness ({} extra substeps)", s.split_steps, s.forced_substeps));
+  return parts.empty() ? "" : "  warnings: " + parts + "\n";
+}
+
 nlohmann::json run_summary(const Simulation& sim, const ChainRunResult& r, double wall,
                            bool interrupted) {
   const Params& p = sim.params();
@@ -130,6 +157,7 @@ nlohmann::json run_summary(const Simulation& sim, const ChainRunResult& r, doubl
   j["max_substeps_per_step"] = sim.stats().max_substeps;
   j["lubrication_sweeps"] = sim.stats().sweeps;
   j["unconverged_sweep_steps"] = sim.stats().unconverged;
+  j["warnings"] = warnings_json(sim.stats());
   j["wall_seconds"] = wall;
   j["steps_per_second"] = wall > 0 ? static_cast<double>(r.steps) / wall : 0.0;
   j["completed"] = r.completed;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/field.hpp"
+#include "engine/spanning_tree.hpp"
 
 namespace magchain {
 
@@ -14,30 +15,11 @@ struct Edge {
   double gap;
 };
 
-// Prim's algorithm on the complete graph of centre distances, O(N^2).
+// The backbone's bonds with their surface gaps.
 std::vector<Edge> backbone(const Vec3s& x, double radius) {
-  const int n = static_cast<int>(x.size());
   std::vector<Edge> edges;
-  if (n < 2) return edges;
-  std::vector<bool> in(n, false);
-  std::vector<double> best(n, std::numeric_limits<double>::infinity());
-  std::vector<int> from(n, -1);
-  best[0] = 0;
-  for (int k = 0; k < n; ++k) {
-    int u = -1;
-    for (int i = 0; i < n; ++i)
-      if (!in[i] && (u < 0 || best[i] < best[u])) u = i;
-    in[u] = true;
-    if (from[u] >= 0) edges.push_back({from[u], u, best[u] - 2 * radius});
-    for (int i = 0; i < n; ++i) {
-      if (in[i]) continue;
-      const double d = (x[i] - x[u]).norm();
-      if (d < best[i]) {
-        best[i] = d;
-        from[i] = u;
-      }
-    }
-  }
+  for (const TreeEdge& e : minimum_spanning_tree(x))
+    edges.push_back({e.a, e.b, std::sqrt(e.squared_length) - 2 * radius});
   return edges;
 }
 
@@ -64,7 +46,8 @@ ChainGeometry analyze_chain(const Vec3s& x, double radius, double psi, double th
   }
   g.min_gap = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) g.min_gap = std::min(g.min_gap, (x[i] - x[j]).norm() - 2 * radius);
+    for (int j = i + 1; j < n; ++j)
+      g.min_gap = std::min(g.min_gap, (x[i] - x[j]).norm() - 2 * radius);
   g.max_gap = -std::numeric_limits<double>::infinity();
   g.fragments = 1;
   for (const auto& e : edges) {
@@ -99,8 +82,8 @@ ChainGeometry analyze_chain(const Vec3s& x, double radius, double psi, double th
     g.bond_lags.push_back(line_lag(psi, d));
   }
   const int c = n / 2;
-  const Vec3 central = n % 2 == 1 ? x[g.path[c + 1]] - x[g.path[c - 1]]
-                                  : x[g.path[c]] - x[g.path[c - 1]];
+  const Vec3 central =
+      n % 2 == 1 ? x[g.path[c + 1]] - x[g.path[c - 1]] : x[g.path[c]] - x[g.path[c - 1]];
   g.central_angle = line_lag(psi, central);
   g.end_lag = 0.5 * (g.bond_lags.front() + g.bond_lags.back());
 

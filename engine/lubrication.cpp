@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/bead_pairs.hpp"
+
 namespace magchain {
 
 // The log term's coefficient is a_a b (1 + 7b + b^2) / (5 (1 + b)^3), Jeffrey & Onishi's
@@ -39,25 +41,14 @@ LubricationLaw::Resistance LubricationLaw::resistance(double s, double a_a, doub
   return r;
 }
 
-Vec3 lubrication_pair_force(const LubricationLaw::Resistance& r, const Vec3& e,
-                            const Vec3& v_ab) {
+Vec3 lubrication_pair_force(const LubricationLaw::Resistance& r, const Vec3& e, const Vec3& v_ab) {
   const Vec3 vn = v_ab.dot(e) * e;
   return -r.normal * vn - r.tangential * (v_ab - vn);
 }
 
 void add_lubrication_forces(const Vec3s& x, const Vec3s& v, double a, const LubricationLaw& law,
-                            Vec3s& f) {
-  const std::size_t n = x.size();
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const Vec3 r = x[i] - x[j];
-      const double R = r.norm();
-      const double s = R - 2 * a;
-      if (s >= law.reach()) continue;
-      const Vec3 fij = lubrication_pair_force(law.resistance(s, a, a), r / R, v[i] - v[j]);
-      f[i] += fij;
-      f[j] -= fij;
-    }
+                            Vec3s& f, PairClamps* clamps) {
+  add_pair_forces(x.size(), FreeSeparation{x}, f, LubricationEvaluator{law, a, v, clamps});
 }
 
 }  // namespace magchain

@@ -6,8 +6,8 @@
 // without it, which only matters for unequal radii (lubrication.cpp says why).
 // It only corrects what the fluid model does not resolve: it acts below a cut-off gap,
 // the gap is clamped at a minimum, and f and g may be shifted to vanish at the cut-off
-// (SPEC 1.1). The resistances A = -f, B = -g are clamped at zero, so a cut-off beyond
-// s = a_a (where the logarithms turn negative) never yields a negative resistance.
+// (docs/decisions/lubrication-cutoffs.md). The resistances A = -f, B = -g are clamped at zero, so a
+// cut-off beyond s = a_a (where the logarithms turn negative) never yields a negative resistance.
 #pragma once
 #include <algorithm>
 
@@ -39,12 +39,14 @@ double lubrication_f(double s, double eta, double a_a, double a_b);
 double lubrication_g(double s, double eta, double a_a, double a_b);
 
 // Force on bead a from bead b for relative velocity v_ab and unit vector e from b to a.
-Vec3 lubrication_pair_force(const LubricationLaw::Resistance& r, const Vec3& e,
-                            const Vec3& v_ab);
+Vec3 lubrication_pair_force(const LubricationLaw::Resistance& r, const Vec3& e, const Vec3& v_ab);
+
+struct PairClamps;
 
 // Adds the lubrication force of every pair within the cut-off to f (explicit
 // evaluation: diagnostics, tests and force superposition; integration is implicit).
+// Gaps below min_gap are recorded in *clamps when given.
 void add_lubrication_forces(const Vec3s& x, const Vec3s& v, double a, const LubricationLaw& law,
-                            Vec3s& f);
+                            Vec3s& f, PairClamps* clamps = nullptr);
 
 }  // namespace magchain

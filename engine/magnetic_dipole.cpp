@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "engine/bead_pairs.hpp"
+
 namespace magchain {
 
 Vec3 dipole_pair_force(const Vec3& r_ab, const Vec3& m_hat, double F0, double a) {
@@ -14,13 +16,8 @@ Vec3 dipole_pair_force(const Vec3& r_ab, const Vec3& m_hat, double F0, double a)
 }
 
 void add_dipole_forces(const Vec3s& x, const Vec3& m_hat, double F0, double a, Vec3s& f) {
-  const std::size_t n = x.size();
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const Vec3 fij = dipole_pair_force(x[i] - x[j], m_hat, F0, a);
-      f[i] += fij;
-      f[j] -= fij;  // Newton's third law: F_ba(e) = -F_ab(e) since the law is odd in e
-    }
+  // Newton's third law: F_ba(e) = -F_ab(e) since the law is odd in e.
+  add_pair_forces(x.size(), FreeSeparation{x}, f, DipoleEvaluator{m_hat, F0, a});
 }
 
 }  // namespace magchain

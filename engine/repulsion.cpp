@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "engine/bead_pairs.hpp"
+
 namespace magchain {
 
 double repulsion_force(double s, double Frep, double range) {
@@ -26,22 +28,9 @@ double RepulsionLaw::stiffness(double s) const {
   return -F * tau * tau * (em1 + 1.0) / (em1 * em1);
 }
 
-void add_repulsion_forces(const Vec3s& x, double a, const RepulsionLaw& law, Vec3s& f) {
-  const std::size_t n = x.size();
-  const double reach = 2 * a + law.cutoff();
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const Vec3 r = x[i] - x[j];
-      const double R2 = r.squaredNorm();
-      if (R2 >= reach * reach) continue;
-      const double R = std::sqrt(R2);
-      // Overlapping beads (s <= 0) get the force at a tiny positive gap: finite and
-      // strongly repulsive, instead of a NaN (the simulation also reports it).
-      const double s = std::max(R - 2 * a, 1e-6 * law.range);
-      const Vec3 fij = law.force(s) * (r / R);
-      f[i] += fij;
-      f[j] -= fij;
-    }
+void add_repulsion_forces(const Vec3s& x, double a, const RepulsionLaw& law, Vec3s& f,
+                          PairClamps* clamps) {
+  add_pair_forces(x.size(), FreeSeparation{x}, f, RepulsionEvaluator{law, a, clamps});
 }
 
 }  // namespace magchain

@@ -1,7 +1,7 @@
 // Short-range repulsion between bead surfaces, paper Eq. 32:
 //   F_ab = F^rep tau exp(-tau s) / (1 - exp(-tau s)) e_ab,  s = R - 2a.
 // Cut off at `cutoff_ranges`/tau (where it is below e^-cutoff_ranges of its scale);
-// optionally shifted to vanish there, as the authors' code does (SPEC 1.6).
+// optionally shifted to vanish there, as the authors' code does (docs/physics.md).
 #pragma once
 #include "engine/vec.hpp"
 
@@ -24,7 +24,11 @@ struct RepulsionLaw {
   double stiffness(double s) const;
 };
 
-// Adds the repulsion of every pair closer than the cut-off to f.
-void add_repulsion_forces(const Vec3s& x, double a, const RepulsionLaw& law, Vec3s& f);
+struct PairClamps;
+
+// Adds the repulsion of every pair closer than the cut-off to f (overlapping pairs at
+// the clamped gap of engine/bead_pairs.hpp, recorded in *clamps when given).
+void add_repulsion_forces(const Vec3s& x, double a, const RepulsionLaw& law, Vec3s& f,
+                          PairClamps* clamps = nullptr);
 
 }  // namespace magchain

@@ -17,12 +17,36 @@ Simulation::Simulation(Params params, RunSetup setup, SimState initial)
     : params_(std::move(params)), setup_(setup), state_(std::move(initial)), omega_(setup.omega) {}
 
 void Simulation::step() {
+  pair_clamps_ = {};
+  no_slip_limited_ = 0;
   const int n = advance(setup_.dt);
   stats_.substeps += n;
   stats_.max_substeps = std::max(stats_.max_substeps, n);
+  ++stats_.counted_steps;
+  if (beads_overlap()) ++stats_.overlap_steps;
+  if (pair_clamps_.repulsion_overlap) ++stats_.clamp_steps;
+  if (pair_clamps_.lubrication_min_gap) ++stats_.min_gap_steps;
+  if (no_slip_limited_ > 0) ++stats_.limiter_steps;
+  stats_.limited_rows += no_slip_limited_;
+  if (n > 1) {
+    ++stats_.split_steps;
+    stats_.forced_substeps += n - 1;
+  }
   state_.t += setup_.dt;
   state_.field_phase += omega_ * setup_.dt;
   state_.step += 1;
+}
+
+bool Simulation::beads_overlap() const {
+  const double contact = 2 * state_.beads.radius;
+  bool overlap = false;
+  for_each_bead_pair(
+      state_.beads.size(),
+      [this](std::size_t i, std::size_t j) { return bead_pair_separation(i, j); },
+      [&](std::size_t, std::size_t, const Vec3&, double R) {
+        if (R < contact) overlap = true;
+      });
+  return overlap;
 }
 
 Snapshot Simulation::snapshot() const {
@@ -52,15 +76,14 @@ std::string num(double x) {
   return os.str();
 }
 
-// The number of steps of length dt in t_end. A run of more than 1e11 steps (days for the
-// fastest model) is taken for a mistake in the parameters named, not run; an overflowing
-// or undefined count (dt of 1e-300, an automatic dt of zero) is refused the same way.
+// The number of steps of length dt in t_end. A run of more than max_run_steps() is taken
+// for a mistake in the parameters named, not run; an overflowing or undefined count (dt
+// of 1e-300, an automatic dt of zero) is refused the same way.
 // slack: how far above a whole number t_end/dt may be and still count as it.
 std::int64_t step_count(double t_end, double dt, double slack, const std::string& key,
                         const std::string& what) {
-  constexpr double kMaxSteps = 1e11;
   const double n = std::ceil(t_end / dt - slack);
-  if (!(dt > 0) || !(n <= kMaxSteps))
+  if (!(dt > 0) || !(n <= max_run_steps()))
     throw ParamException(key, what + "dt = " + num(dt) + " gives " + num(t_end / dt) +
                                   " steps for the run's " + num(t_end) +
                                   " time units: more than 1e11 (check time.dt, time.duration or "
@@ -88,7 +111,8 @@ void check_mach_of_beads(const Params& p, const RunSetup& s) {
     for (const Vec3& x : p.beads.positions) centre += x;
     centre /= static_cast<double>(p.beads.positions.size());
     half_length = 0;
-    for (const Vec3& x : p.beads.positions) half_length = std::max(half_length, (x - centre).norm() + a);
+    for (const Vec3& x : p.beads.positions)
+      half_length = std::max(half_length, (x - centre).norm() + a);
   }
   const double rate = std::max(s.omega, std::isfinite(s.omega_c_eq27) ? s.omega_c_eq27 : 0.0);
   const double speed = rate * half_length, cs = p.fluid.sound_speed;
@@ -100,6 +124,16 @@ void check_mach_of_beads(const Params& p, const RunSetup& s) {
 }
 
 }  // namespace
+
+double max_run_steps() { return 1e11; }
+
+double max_rotation_per_step() { return 2 * M_PI / 20; }
+
+std::string check_rotation_per_step(double omega, double dt) {
+  if (!(omega * dt > max_rotation_per_step())) return "";
+  return "too large to follow the field: omega*dt = " + num(omega * dt) +
+         " rad per step, at most 2 pi/20 = 0.314";
+}
 
 RunSetup resolve_run(const Params& p) {
   for (const auto& e : validate(p)) throw ParamException(e.key, e.message);
@@ -122,31 +156,32 @@ RunSetup resolve_run(const Params& p) {
   // in chain_run.cpp) would be reported as broken at t = 0, at no bond.
   const double breakup_gap = p.diagnostics.breakup_factor * s.equilibrium_gap;
   if (p.beads.layout == "straight" && p.beads.count >= 2 && p.beads.gap >= breakup_gap)
-    throw ParamException("beads.gap", num(p.beads.gap) + " a is at or beyond the breakup gap " +
-                                          num(breakup_gap) +
-                                          " a (diagnostics.breakup_factor x the equilibrium gap): "
-                                          "the chain would start broken (beads.layout = \"positions\" places separate "
-                                          "beads)");
+    throw ParamException(
+        "beads.gap",
+        num(p.beads.gap) + " a is at or beyond the breakup gap " + num(breakup_gap) +
+            " a (diagnostics.breakup_factor x the equilibrium gap): "
+            "the chain would start broken (beads.layout = \"positions\" places separate "
+            "beads)");
   s.omega = p.field.omega_is_ratio ? p.field.omega_ratio * s.omega_c_eq27 : p.field.omega;
   if (!std::isfinite(s.omega))
-    throw ParamException(p.field.omega_is_ratio ? "field.omega_ratio" : "field.omega",
-                         "the field's angular frequency is " + num(s.omega) +
-                             (p.field.omega_is_ratio ? " (w_c of Eq. 27 = " + num(s.omega_c_eq27) +
-                                                           " from magnetic.F0, fluid.viscosity, beads.radius)"
-                                                     : ""));
+    throw ParamException(
+        p.field.omega_is_ratio ? "field.omega_ratio" : "field.omega",
+        "the field's angular frequency is " + num(s.omega) +
+            (p.field.omega_is_ratio ? " (w_c of Eq. 27 = " + num(s.omega_c_eq27) +
+                                          " from magnetic.F0, fluid.viscosity, beads.radius)"
+                                    : ""));
   s.t_end = p.time.rotations > 0 ? p.time.rotations * 2 * M_PI / s.omega : p.time.duration;
   if (!(s.t_end > 0 && std::isfinite(s.t_end)))
-    throw ParamException(p.time.rotations > 0 ? "time.rotations" : "time.duration",
-                         "the run lasts " + num(s.t_end) + " time units (omega = " + num(s.omega) + ")");
+    throw ParamException(
+        p.time.rotations > 0 ? "time.rotations" : "time.duration",
+        "the run lasts " + num(s.t_end) + " time units (omega = " + num(s.omega) + ")");
   if (p.fluid.model == "sph" && p.beads.count > 0) check_mach_of_beads(p, s);
   const double period = s.omega > 0 ? 2 * M_PI / s.omega : s.t_end;
   if (p.time.dt > 0) {
     s.dt_auto = false;
     s.dt = p.time.dt;
-    if (s.omega * s.dt > 2 * M_PI / 20)
-      throw ParamException("time.dt", "too large to follow the field: omega*dt = " +
-                                          num(s.omega * s.dt) +
-                                          " rad per step, at most 2 pi/20 = 0.314");
+    if (const std::string why = check_rotation_per_step(s.omega, s.dt); !why.empty())
+      throw ParamException("time.dt", why);
     if (s.dt > s.t_end)
       throw ParamException("time.dt", "longer than the run (" + num(s.t_end) + ")");
     s.steps = step_count(s.t_end, s.dt, 1e-9, "time.dt", "");
@@ -181,8 +216,9 @@ std::unique_ptr<Simulation> make_simulation(const Params& p) {
     // Resolve the field's rotation when there are beads to turn; take at least 10 steps.
     double dt = std::min(sim->auto_dt(), rs.t_end / 10);
     if (rs.omega > 0 && p.beads.count > 0) dt = std::min(dt, 2 * M_PI / rs.omega / 400);
-    rs.steps = step_count(rs.t_end, dt, 0, "time.dt",
-                          std::string("the automatic time step of the ") + sim->model_name() + " model, ");
+    rs.steps =
+        step_count(rs.t_end, dt, 0, "time.dt",
+                   std::string("the automatic time step of the ") + sim->model_name() + " model, ");
     rs.dt = rs.t_end / static_cast<double>(rs.steps);
     const double period = rs.omega > 0 ? 2 * M_PI / rs.omega : rs.t_end;
     const double interval = period / p.time.samples_per_rotation;
@@ -193,10 +229,10 @@ std::unique_ptr<Simulation> make_simulation(const Params& p) {
                                           " of the " + sim->model_name() +
                                           " model (see fluid.dt_acoustic, fluid.dt_viscous, "
                                           "fluid.dt_force)");
-    throw ParamException("time.dt", "unstable: the stability limit at t = 0 is " + num(limit) +
-                                        ", and dt = " + num(rs.dt) + " would need more than " +
-                                        "time.max_substeps = " +
-                                        std::to_string(p.time.max_substeps) + " substeps");
+    throw ParamException(
+        "time.dt", "unstable: the stability limit at t = 0 is " + num(limit) +
+                       ", and dt = " + num(rs.dt) + " would need more than " +
+                       "time.max_substeps = " + std::to_string(p.time.max_substeps) + " substeps");
   }
   return sim;
 }

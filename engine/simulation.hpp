@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/bead_pairs.hpp"
 #include "engine/field.hpp"
 #include "engine/params.hpp"
 #include "engine/snapshot.hpp"
@@ -20,27 +21,42 @@ class CheckpointReader;
 
 // Everything fixed once a parameter set is resolved for a run.
 struct RunSetup {
-  double omega = 0;            // field angular frequency (absolute)
-  double omega_c_eq27 = 0;     // Eq. 27 at N and the equilibrium gap (NaN if undefined)
-  double equilibrium_gap = 0;  // pair gap where repulsion balances attraction (NaN if undefined)
-  double dt = 0;               // base time step
-  double t_end = 0;            // run length
-  std::int64_t steps = 0;      // base steps to t_end
+  double omega = 0;               // field angular frequency (absolute)
+  double omega_c_eq27 = 0;        // Eq. 27 at N and the equilibrium gap (NaN if undefined)
+  double equilibrium_gap = 0;     // pair gap where repulsion balances attraction (NaN if undefined)
+  double dt = 0;                  // base time step
+  double t_end = 0;               // run length
+  std::int64_t steps = 0;         // base steps to t_end
   std::int64_t sample_every = 1;  // base steps between rows of the series
   bool dt_auto = true;
 };
 
 struct StepStats {
-  std::int64_t substeps = 0;    // substeps taken in all
-  int max_substeps = 1;         // most substeps of one base step
-  std::int64_t sweeps = 0;      // lubrication pair sweeps (inertial dynamics)
-  std::int64_t unconverged = 0; // dissipative steps whose sweeps hit max_sweeps
+  std::int64_t substeps = 0;     // substeps taken in all
+  int max_substeps = 1;          // most substeps of one base step
+  std::int64_t sweeps = 0;       // lubrication pair sweeps (inertial dynamics)
+  std::int64_t unconverged = 0;  // dissipative steps whose sweeps hit max_sweeps
+
+  // Warnings as state: base steps in which a clamp acted that would otherwise be silent.
+  // They count the steps this process took: not in checkpoints, so a resumed run
+  // counts from its checkpoint's step (docs/resume.md); they change no physics.
+  std::int64_t overlap_steps = 0;    // steps that ended with two beads overlapping
+                                     // (centre distance below 2a)
+  std::int64_t clamp_steps = 0;      // repulsion taken at its clamped gap (1e-6 ranges) for a
+                                     // pair at or inside contact
+  std::int64_t min_gap_steps = 0;    // a lubricated pair's gap below lubrication.min_gap
+  std::int64_t limiter_steps = 0;    // sph: the no-slip stability limiter scaled a fluid
+                                     // particle's extrapolation (fluid.no_slip_stiffness_max)
+  std::int64_t limited_rows = 0;     // sph: fluid particles it scaled, summed over evaluations
+  std::int64_t split_steps = 0;      // steps split into substeps by the pairs' stiffness
+  std::int64_t forced_substeps = 0;  // substeps those splits added (beyond one per step)
+  std::int64_t counted_steps = 0;    // the base steps the warnings above count over
 };
 
 // Scalar state of the fluid of particle models, for the series of a run.
 struct FluidSummary {
   std::int64_t particles = 0;
-  double kinetic_energy = 0;     // sum m v^2 / 2
+  double kinetic_energy = 0;  // sum m v^2 / 2
   double max_speed = 0;
   double density_error_max = 0;  // max |rho/rho0 - 1|
   double density_error_rms = 0;
@@ -107,6 +123,16 @@ class Simulation {
   void write_common(CheckpointWriter& out) const;
   CommonState read_common(CheckpointReader& in) const;  // changes nothing
   void apply_common(CommonState common);
+  bool beads_overlap() const;  // two bead centres closer than 2a
+
+  // What the current step's clamps did: the pair evaluators set pair_clamps_, the sph
+  // no-slip pass adds to no_slip_limited_; step() turns them into StepStats counters.
+  mutable PairClamps pair_clamps_;
+  std::int64_t no_slip_limited_ = 0;
+  // r_ij = x_i - x_j of bead centres i and j (the minimum image in a periodic model).
+  virtual Vec3 bead_pair_separation(std::size_t i, std::size_t j) const {
+    return state_.beads.x[i] - state_.beads.x[j];
+  }
 
   // Advances the beads by dt from state_.t; the field angle at time t + tau is
   // psi(tau). Returns the number of substeps used; may add to stats_.
@@ -119,6 +145,15 @@ class Simulation {
   StepStats stats_;
   double omega_ = 0;
 };
+
+// The most base steps a run (or one `step`/`run-to` command) may take: more is taken for
+// a mistake in the parameters (days for the fastest model), not run.
+double max_run_steps();
+// The largest field rotation per step, 2 pi/20 rad: a faster field is not followed.
+double max_rotation_per_step();
+// "" when omega*dt is within max_rotation_per_step(), else the reason (for the key's
+// message): "too large to follow the field: omega*dt = ... rad per step, at most ...".
+std::string check_rotation_per_step(double omega, double dt);
 
 // Resolves the parameters (omega from omega_ratio, equilibrium gap, run length,
 // time step), builds the initial state and the model. Throws ParamException naming

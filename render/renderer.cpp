@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/spanning_tree.hpp"
 #include "render/colormap.hpp"
 #include "render/framebuffer.hpp"
 #include "render/gl.hpp"
@@ -132,31 +133,12 @@ struct ShapeBuilder {
   }
 };
 
-// Bonds of the chain's backbone: the minimum spanning tree of the bead centres (as
-// in engine/chain_diagnostics, which finds the backbone anew at each instant).
+// Bonds of the chain's backbone: the minimum spanning tree of the bead centres, the
+// bonds engine/chain_diagnostics finds (none drawn beyond 4096 beads: O(N^2) per frame).
 std::vector<std::pair<int, int>> backbone(const Vec3s& x) {
-  const int n = static_cast<int>(x.size());
   std::vector<std::pair<int, int>> edges;
-  if (n < 2 || n > 4096) return edges;
-  std::vector<double> best(static_cast<std::size_t>(n), INFINITY);
-  std::vector<int> from(static_cast<std::size_t>(n), -1);
-  std::vector<char> in(static_cast<std::size_t>(n), 0);
-  best[0] = 0;
-  for (int it = 0; it < n; ++it) {
-    int u = -1;
-    for (int i = 0; i < n; ++i)
-      if (!in[static_cast<std::size_t>(i)] && (u < 0 || best[static_cast<std::size_t>(i)] < best[static_cast<std::size_t>(u)])) u = i;
-    in[static_cast<std::size_t>(u)] = 1;
-    if (from[static_cast<std::size_t>(u)] >= 0) edges.emplace_back(from[static_cast<std::size_t>(u)], u);
-    for (int i = 0; i < n; ++i) {
-      if (in[static_cast<std::size_t>(i)]) continue;
-      const double d = (x[static_cast<std::size_t>(i)] - x[static_cast<std::size_t>(u)]).squaredNorm();
-      if (d < best[static_cast<std::size_t>(i)]) {
-        best[static_cast<std::size_t>(i)] = d;
-        from[static_cast<std::size_t>(i)] = u;
-      }
-    }
-  }
+  if (x.size() > 4096) return edges;
+  for (const TreeEdge& e : minimum_spanning_tree(x)) edges.emplace_back(e.a, e.b);
   return edges;
 }
 

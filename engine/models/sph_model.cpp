@@ -6,7 +6,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "engine/magnetic_dipole.hpp"
+#include "engine/bead_pairs.hpp"
 #include "engine/pair_sweep.hpp"
 #include "engine/param_schema.hpp"
 #include "engine/sph/forces_eq28.hpp"
@@ -83,15 +83,16 @@ SphModel::SphModel(const Params& p, const RunSetup& setup, SimState initial)
       }
   body_k_ = p.flow.wavenumber > 0 ? p.flow.wavenumber : 2 * M_PI / p.box.ly;
 
-  // Time-step limits (SPEC 1.6), h = dx.
+  // Time-step limits (docs/physics.md), h = dx.
   const double h = kernel_.h;
   // A background pressure pb stiffens the particles' arrangement as a sound speed of
   // sqrt(pb/rho0) would (measured with cs = 2, rho0 = 1: a fluid at rest with pb = 60
   // blew up after 94 steps of 0.25 h/cs, at half that step it did not); it enters the
   // acoustic limit so.
   const double pb = p.fluid.background_pressure;
-  const double signal = pb > 0 ? std::sqrt(p.fluid.sound_speed * p.fluid.sound_speed + pb / p.fluid.density)
-                               : p.fluid.sound_speed;
+  const double signal =
+      pb > 0 ? std::sqrt(p.fluid.sound_speed * p.fluid.sound_speed + pb / p.fluid.density)
+             : p.fluid.sound_speed;
   dt_acoustic_ = p.fluid.dt_acoustic * h / signal;
   dt_viscous_ = p.fluid.dt_viscous * p.fluid.density * h * h / p.fluid.viscosity;
   const double g = p.flow.body_force == "none" ? 0.0 : std::abs(p.flow.force);
@@ -183,22 +184,16 @@ void SphModel::bead_forces(double field_angle) {
   const std::size_t n = beads_.size();
   Vec3s f(n, Vec3::Zero());
   const double a = state_.beads.radius;
-  const Vec3 m_hat = field_direction(field_angle);
-  const double rep_reach = 2 * a + rep_.cutoff();
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const Vec3 r = bead_separation(static_cast<int>(i), static_cast<int>(j));
-      Vec3 fij = Vec3::Zero();
-      if (params_.magnetic.enabled) fij += dipole_pair_force(r, m_hat, params_.magnetic.F0, a);
-      const double R = r.norm();
-      if (params_.repulsion.enabled && R < rep_reach) {
-        // Overlap (s <= 0) gets the force at a tiny gap: finite and strongly repulsive.
-        const double s = std::max(R - 2 * a, 1e-6 * rep_.range);
-        fij += rep_.force(s) * (r / R);
-      }
-      f[i] += fij;
-      f[j] -= fij;
-    }
+  const DipoleEvaluator dipole{field_direction(field_angle), params_.magnetic.F0, a};
+  const RepulsionEvaluator repulsion{rep_, a, &pair_clamps_};
+  const ImageSeparation sep{*this};
+  const bool mag = params_.magnetic.enabled, rep = params_.repulsion.enabled;
+  if (mag && rep)
+    add_summed_pair_forces(n, sep, f, dipole, repulsion);
+  else if (mag)
+    add_summed_pair_forces(n, sep, f, dipole);
+  else if (rep)
+    add_summed_pair_forces(n, sep, f, repulsion);
   for (std::size_t b = 0; b < n; ++b) {
     auto& B = beads_[b];
     B.force = B.hydro_force + f[b];
@@ -223,16 +218,14 @@ void SphModel::lubricate_beads(double dt) {
   PhaseTimer timer(timings_.beads);
   const double a = state_.beads.radius;
   std::vector<LubricatedPair> pairs;
-  for (std::size_t i = 0; i < beads_.size(); ++i)
-    for (std::size_t j = i + 1; j < beads_.size(); ++j) {
-      if (beads_[i].prescribed || beads_[j].prescribed) continue;
-      const Vec3 r = bead_separation(static_cast<int>(i), static_cast<int>(j));
-      const double R = r.norm();
-      if (R - 2 * a >= lub_.reach()) continue;
-      const auto res = lub_.resistance(R - 2 * a, a, a);
-      pairs.push_back({static_cast<int>(i), static_cast<int>(j), r / R, res.normal,
-                       res.tangential});
-    }
+  for_each_bead_pair(beads_.size(), ImageSeparation{*this},
+                     [&](std::size_t i, std::size_t j, const Vec3& r, double R) {
+                       if (beads_[i].prescribed || beads_[j].prescribed) return;
+                       if (!LubricationEvaluator::in_range(lub_, a, R)) return;
+                       const auto res = LubricationEvaluator::resistance(lub_, a, R, &pair_clamps_);
+                       pairs.push_back({static_cast<int>(i), static_cast<int>(j), r / R, res.normal,
+                                        res.tangential});
+                     });
   if (pairs.empty()) return;
   std::vector<double> mass(beads_.size());
   Vec3s v(beads_.size());
@@ -291,15 +284,14 @@ void SphModel::compute_forces() {
   const bool with_beads = !beads_.empty();
   {
     PhaseTimer timer(timings_.forces);
-    sph::compute_accelerations(q, q.vx, q.vy, q.vz, *list_, box_, kernel_,
-                               params_.fluid.viscosity, mass_, threads_,
-                               with_beads ? row_mask_.data() : nullptr);
+    sph::compute_accelerations(q, q.vx, q.vy, q.vz, *list_, box_, kernel_, params_.fluid.viscosity,
+                               mass_, threads_, with_beads ? row_mask_.data() : nullptr);
   }
   if (with_beads) {
     PhaseTimer timer(timings_.no_slip);
-    sph::compute_no_slip_accelerations(
-        q, rows_, beads_, *list_, box_, kernel_,
-        no_slip_settings_, threads_);
+    last_no_slip_limited_ = sph::compute_no_slip_accelerations(
+        q, rows_, beads_, *list_, box_, kernel_, no_slip_settings_, threads_);
+    no_slip_limited_ += last_no_slip_limited_;
   }
   // The body force drives the fluid only (a bead's particles carry its SPH load).
   const std::string& bf = params_.flow.body_force;
@@ -343,8 +335,8 @@ int SphModel::advance(double dt) {
 #pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : max_disp2)
   for (std::int64_t i = 0; i < n; ++i) {
     if (bead[i] >= 0) {
-      max_disp2 = std::max(max_disp2, dispx_[i] * dispx_[i] + dispy_[i] * dispy_[i] +
-                                          dispz_[i] * dispz_[i]);
+      max_disp2 = std::max(max_disp2,
+                           dispx_[i] * dispx_[i] + dispy_[i] * dispy_[i] + dispz_[i] * dispz_[i]);
       continue;
     }
     q.vx[i] += half * q.ax[i];
@@ -356,8 +348,8 @@ int SphModel::advance(double dt) {
     dispx_[i] += dt * q.vx[i];
     dispy_[i] += dt * q.vy[i];
     dispz_[i] += dt * q.vz[i];
-    max_disp2 = std::max(max_disp2, dispx_[i] * dispx_[i] + dispy_[i] * dispy_[i] +
-                                        dispz_[i] * dispz_[i]);
+    max_disp2 =
+        std::max(max_disp2, dispx_[i] * dispx_[i] + dispy_[i] * dispy_[i] + dispz_[i] * dispz_[i]);
   }
   const double half_skin = 0.5 * list_->skin();
   if (max_disp2 >= half_skin * half_skin) rebuild_list();
@@ -431,8 +423,9 @@ std::string SphModel::describe() const {
      << dt_force_ << "; " << threads_ << " threads, cells " << list_->cells(0) << "x"
      << list_->cells(1) << "x" << list_->cells(2) << ", skin " << list_->skin();
   if (!beads_.empty()) {
-    // Where each centre sits on the lattice decides its particle count (README, "Beads
-    // from the lattice"), so the range is given when the beads differ.
+    // Where each centre sits on the lattice decides its particle count
+    // (docs/decisions/bead-particles.md, "Beads from the lattice"), so the range is given when the
+    // beads differ.
     auto [lo, hi] = std::minmax_element(beads_.begin(), beads_.end(),
                                         [](const sph::RigidBead& a, const sph::RigidBead& b) {
                                           return a.members.size() < b.members.size();

@@ -1,4 +1,4 @@
-// The `sph` fluid model (paper Sec. III A, SPEC 1.2): weakly compressible SPH in a
+// The `sph` fluid model (paper Sec. III A, docs/physics.md): weakly compressible SPH in a
 // periodic box, Eq. 28 exactly, quintic kernel with cut-off 3 dx, number density with the
 // self term, P = p0 ((rho/rho0)^gamma - 1) + pb. Fluid particles start on a cubic lattice
 // at (i + 1/2) dx. Beads are rigid sets of frozen particles (by default a pattern of
@@ -25,18 +25,18 @@
 // forces at the sphere centres, evaluated at the field angle of the step's end), drift
 // rigidly between them, and then get the lubrication correction's implicit step.
 // The time step is min(dt_acoustic h/cs, dt_viscous rho0 h^2/eta0, dt_force sqrt(h/|g|))
-// with h = fluid.h_over_dx * dx (the authors use h = dx, SPEC 1.6).
+// with h = fluid.h_over_dx * dx (the authors use h = dx, docs/physics.md).
 #pragma once
 #include <memory>
 
+#include "engine/lubrication.hpp"
+#include "engine/repulsion.hpp"
 #include "engine/simulation.hpp"
 #include "engine/sph/density_eos.hpp"
 #include "engine/sph/neighbour_list.hpp"
 #include "engine/sph/no_slip_forces.hpp"
 #include "engine/sph/particles.hpp"
 #include "engine/sph/rigid_beads.hpp"
-#include "engine/lubrication.hpp"
-#include "engine/repulsion.hpp"
 
 namespace magchain {
 
@@ -79,6 +79,8 @@ class SphModel final : public Simulation {
   LubricationLaw::Resistance lubrication_resistance(int a, int b) const;
   const LubricationLaw& lubrication_law() const { return lub_; }
   Vec3 bead_separation(int a, int b) const;  // minimum image of X_a - X_b
+  // Fluid particles the no-slip stability limiter scaled in the latest force evaluation.
+  std::int64_t last_no_slip_limited() const { return last_no_slip_limited_; }
 
   // Exact checkpoint (engine/models/sph_checkpoint.cpp): the particle arrays in their
   // current order, the displacements since the last list build, the positions of that
@@ -90,8 +92,19 @@ class SphModel final : public Simulation {
 
  protected:
   int advance(double dt) override;
+  Vec3 bead_pair_separation(std::size_t i, std::size_t j) const override {
+    return bead_separation(static_cast<int>(i), static_cast<int>(j));
+  }
 
  private:
+  // The beads' separations for for_each_bead_pair: the minimum image of the box.
+  struct ImageSeparation {
+    const SphModel& model;
+    Vec3 operator()(std::size_t i, std::size_t j) const {
+      return model.bead_separation(static_cast<int>(i), static_cast<int>(j));
+    }
+  };
+
   void rebuild_list();
   void compute_forces();  // density, pressure, accelerations (+ body force) at the current v
   void check_finite() const;
@@ -117,6 +130,7 @@ class SphModel final : public Simulation {
   RepulsionLaw rep_;
   LubricationLaw lub_;
   std::int64_t builds_ = 0;
+  std::int64_t last_no_slip_limited_ = 0;
   Timings timings_;
 };
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "engine/bead_pairs.hpp"
 #include "engine/checkpoint_codec.hpp"
 #include "engine/magnetic_dipole.hpp"
 
@@ -13,18 +14,17 @@ namespace magchain {
 StokesModel::StokesModel(const Params& p, const RunSetup& setup, SimState initial)
     : Simulation(p, setup, std::move(initial)),
       inertial_(p.fluid.dynamics == "inertial"),
-      zeta_(6 * M_PI * p.fluid.viscosity * p.beads.radius),                             // Eq. 14
-      zeta_rot_(8 * M_PI * p.fluid.viscosity * std::pow(p.beads.radius, 3)),             // Eq. 15
+      zeta_(6 * M_PI * p.fluid.viscosity * p.beads.radius),                   // Eq. 14
+      zeta_rot_(8 * M_PI * p.fluid.viscosity * std::pow(p.beads.radius, 3)),  // Eq. 15
       rep_{p.repulsion.F, p.repulsion.range, p.repulsion.cutoff_ranges, p.repulsion.shifted},
-      lub_{p.fluid.viscosity, p.lubrication.cutoff, p.lubrication.min_gap,
-           p.lubrication.shifted} {}
+      lub_{p.fluid.viscosity, p.lubrication.cutoff, p.lubrication.min_gap, p.lubrication.shifted} {}
 
 Vec3s StokesModel::conservative_forces(const Vec3s& x, double psi) const {
   Vec3s f(x.size(), Vec3::Zero());
   const double a = state_.beads.radius;
   if (params_.magnetic.enabled)
     add_dipole_forces(x, field_direction(psi), params_.magnetic.F0, a, f);
-  if (params_.repulsion.enabled) add_repulsion_forces(x, a, rep_, f);
+  if (params_.repulsion.enabled) add_repulsion_forces(x, a, rep_, f, &pair_clamps_);
   return f;
 }
 
@@ -33,8 +33,9 @@ Vec3s StokesModel::forces(const Vec3s& x, const Vec3s& v, double psi, ForceTerms
   const double a = state_.beads.radius;
   if (t.magnetic && params_.magnetic.enabled)
     add_dipole_forces(x, field_direction(psi), params_.magnetic.F0, a, f);
-  if (t.repulsion && params_.repulsion.enabled) add_repulsion_forces(x, a, rep_, f);
-  if (t.lubrication && params_.lubrication.enabled) add_lubrication_forces(x, v, a, lub_, f);
+  if (t.repulsion && params_.repulsion.enabled) add_repulsion_forces(x, a, rep_, f, &pair_clamps_);
+  if (t.lubrication && params_.lubrication.enabled)
+    add_lubrication_forces(x, v, a, lub_, f, &pair_clamps_);
   if (t.drag)
     for (std::size_t i = 0; i < x.size(); ++i) f[i] -= zeta_ * v[i];
   return f;
@@ -44,16 +45,13 @@ std::vector<LubricatedPair> StokesModel::lubricated_pairs(const Vec3s& x) const 
   std::vector<LubricatedPair> pairs;
   if (!params_.lubrication.enabled) return pairs;
   const double a = state_.beads.radius;
-  const double reach = 2 * a + lub_.cutoff;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    for (std::size_t j = i + 1; j < x.size(); ++j) {
-      const Vec3 r = x[i] - x[j];
-      const double R = r.norm();
-      if (R >= reach) continue;
-      const auto res = lub_.resistance(R - 2 * a, a, a);
-      pairs.push_back({static_cast<int>(i), static_cast<int>(j), r / R, res.normal,
-                       res.tangential});
-    }
+  for_each_bead_pair(
+      x.size(), FreeSeparation{x}, [&](std::size_t i, std::size_t j, const Vec3& r, double R) {
+        if (!LubricationEvaluator::in_range(lub_, a, R)) return;
+        const auto res = LubricationEvaluator::resistance(lub_, a, R, &pair_clamps_);
+        pairs.push_back(
+            {static_cast<int>(i), static_cast<int>(j), r / R, res.normal, res.tangential});
+      });
   return pairs;
 }
 
@@ -96,27 +94,26 @@ double StokesModel::max_rate(const Vec3s& x) const {
   std::vector<double> rate(x.size(), 0.0);
   const double reach = 2 * a + std::max(rep_.cutoff(), params_.lubrication.cutoff) + 2 * a;
   const Vec3 mhat = field_dir();
-  for (std::size_t i = 0; i < x.size(); ++i)
-    for (std::size_t j = i + 1; j < x.size(); ++j) {
-      const Vec3 r = x[i] - x[j];
-      const double R = r.norm();
-      if (R >= reach) continue;
-      const double s = std::max(R - 2 * a, 1e-6 * rep_.range);
-      double k = 0;
-      if (params_.repulsion.enabled) k += std::abs(rep_.stiffness(s));
-      if (params_.magnetic.enabled)
-        k += 4 * dipole_pair_force(r, mhat, params_.magnetic.F0, a).norm() / R;
-      double rij;
-      if (inertial_) {
-        rij = 2 * k / m;  // omega^2 of the pair (reduced mass m/2)
-      } else {
-        double A = 0;
-        if (params_.lubrication.enabled) A = lub_.resistance(R - 2 * a, a, a).normal;
-        rij = 2 * k / (zeta_ + 2 * A);
-      }
-      rate[i] += rij;
-      rate[j] += rij;
-    }
+  for_each_bead_pair(x.size(), FreeSeparation{x},
+                     [&](std::size_t i, std::size_t j, const Vec3& r, double R) {
+                       if (R >= reach) return;
+                       const double s = std::max(R - 2 * a, RepulsionEvaluator::clamp_gap(rep_));
+                       double k = 0;
+                       if (params_.repulsion.enabled) k += std::abs(rep_.stiffness(s));
+                       if (params_.magnetic.enabled)
+                         k += 4 * dipole_pair_force(r, mhat, params_.magnetic.F0, a).norm() / R;
+                       double rij;
+                       if (inertial_) {
+                         rij = 2 * k / m;  // omega^2 of the pair (reduced mass m/2)
+                       } else {
+                         double A = 0;
+                         if (params_.lubrication.enabled)
+                           A = lub_.resistance(R - 2 * a, a, a).normal;
+                         rij = 2 * k / (zeta_ + 2 * A);
+                       }
+                       rate[i] += rij;
+                       rate[j] += rij;
+                     });
   double worst = 0;
   for (double r : rate) worst = std::max(worst, r);
   return inertial_ ? std::sqrt(worst) : worst;
@@ -135,8 +132,8 @@ int StokesModel::advance(double dt) {
     if (need > params_.time.max_substeps) {
       std::ostringstream os;
       os << "step " << state_.step << " (t = " << state_.t << "): the stability limit fell to "
-         << limit << ", which would need " << need << " substeps (time.max_substeps = "
-         << params_.time.max_substeps << ")";
+         << limit << ", which would need " << need
+         << " substeps (time.max_substeps = " << params_.time.max_substeps << ")";
       throw SimulationError(os.str());
     }
     n = static_cast<int>(need);
@@ -180,9 +177,8 @@ void StokesModel::substep_inertial(double t0, double h) {
   if (params_.lubrication.solver == "direct") {
     implicit_dissipation_direct(pairs, mass, zeta_, h, b.v);
   } else {
-    const SweepStats st = lubrication_pair_sweep(pairs, mass, zeta_, h,
-                                                 params_.lubrication.max_sweeps,
-                                                 params_.lubrication.tolerance, b.v);
+    const SweepStats st = lubrication_pair_sweep(
+        pairs, mass, zeta_, h, params_.lubrication.max_sweeps, params_.lubrication.tolerance, b.v);
     stats_.sweeps += st.sweeps;
     if (!st.converged) ++stats_.unconverged;
   }

@@ -1,6 +1,6 @@
-// The `stokes` bead-level model (SPEC 1.3): each bead feels Stokes drag -6 pi eta a V
+// The `stokes` bead-level model (docs/physics.md): each bead feels Stokes drag -6 pi eta a V
 // (Eq. 14) and rotational drag -8 pi eta a^3 Omega (Eq. 15), plus the bead-bead terms
-// of SPEC 1.1: induced dipole forces between all pairs (Eq. 4), repulsion (Eq. 32)
+// of paper Sec. II: induced dipole forces between all pairs (Eq. 4), repulsion (Eq. 32)
 // and lubrication (Eqs. 30-31, unshifted by default). No far-field hydrodynamic
 // interaction.
 //

@@ -1,9 +1,8 @@
 #include "engine/sph/no_slip_forces.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Eigenvalues>
 
 namespace magchain::sph {
 
@@ -27,7 +26,7 @@ std::vector<std::int32_t> no_slip_rows(const Particles& p, const NeighbourList& 
 
 namespace {
 
-struct Kinematics {  // what the no-slip rule needs of a bead, world frame
+struct Kinematics {       // what the no-slip rule needs of a bead, world frame
   Vec3 X, arm, v, omega;  // sphere centre, X - com, com velocity, angular velocity
   double a;
 };
@@ -43,9 +42,8 @@ struct Artificial {
   double ratio;
 };
 
-Artificial artificial_velocity(const Vec3& xf, const Vec3& vf, const Vec3& xc,
-                               const Kinematics& B, const PeriodicBox& box,
-                               const NoSlipSettings& s, double gamma) {
+Artificial artificial_velocity(const Vec3& xf, const Vec3& vf, const Vec3& xc, const Kinematics& B,
+                               const PeriodicBox& box, const NoSlipSettings& s, double gamma) {
   const Vec3 rf(PeriodicBox::image(xf.x() - B.X.x(), box.L[0], box.inv[0]),
                 PeriodicBox::image(xf.y() - B.X.y(), box.L[1], box.inv[1]),
                 PeriodicBox::image(xf.z() - B.X.z(), box.L[2], box.inv[2]));
@@ -99,10 +97,11 @@ double stiffness_factor(const Mat3& A_base, const Mat3& A_ext, double rate_max) 
 
 }  // namespace
 
-void compute_no_slip_accelerations(Particles& p, const std::vector<std::int32_t>& rows,
-                                   const std::vector<RigidBead>& beads, const NeighbourList& nl,
-                                   const PeriodicBox& box, const QuinticKernel& kernel,
-                                   const NoSlipSettings& s, int threads) {
+std::int64_t compute_no_slip_accelerations(Particles& p, const std::vector<std::int32_t>& rows,
+                                           const std::vector<RigidBead>& beads,
+                                           const NeighbourList& nl, const PeriodicBox& box,
+                                           const QuinticKernel& kernel, const NoSlipSettings& s,
+                                           int threads) {
   std::vector<Kinematics> kin(beads.size());
   for (std::size_t b = 0; b < beads.size(); ++b) {
     const RigidBead& B = beads[b];
@@ -121,8 +120,9 @@ void compute_no_slip_accelerations(Particles& p, const std::vector<std::int32_t>
   // The limiter's factor of each fluid particle, set by its own row (first loop) and read
   // by the bead particles' rows (second loop), so both sides of a pair use the same.
   std::vector<double> gamma(p.size(), 1.0);
+  std::int64_t limited = 0;
   for (int pass = 0; pass < 2; ++pass) {
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : limited)
     for (std::int64_t r = 0; r < nrows; ++r) {
       const std::int32_t i = rows[r];
       const int bi = p.bead[i];
@@ -162,8 +162,7 @@ void compute_no_slip_accelerations(Particles& p, const std::vector<std::int32_t>
         const double dw = dw_scale * (-5 * (a2 * a2) + 30 * (b2 * b2) - 75 * (c2 * c2));
         const double dvx = vi.x() - vj.x(), dvy = vi.y() - vj.y(), dvz = vi.z() - vj.z();
         const double ev_over_r = (dx * dvx + dy * dvy + dz * dvz) * (inv_r * inv_r);
-        const double coef =
-            (-(Pi * Ii + Pj * Ij) + visc * (Ii + Ij) * ev_over_r) * (dw * inv_r);
+        const double coef = (-(Pi * Ii + Pj * Ij) + visc * (Ii + Ij) * ev_over_r) * (dw * inv_r);
         f += coef * Vec3(dx, dy, dz);
         if (limit && bi < 0) {
           // The viscous pair term as a drag on v_i: kappa r r^T (1 + ratio) (kappa carries
@@ -183,6 +182,7 @@ void compute_no_slip_accelerations(Particles& p, const std::vector<std::int32_t>
         if (g < 1) {
           gamma[i] = g;
           f -= (1 - g) * f_ext;
+          ++limited;
         }
       }
       p.ax[i] = f.x() * inv_m;
@@ -190,10 +190,10 @@ void compute_no_slip_accelerations(Particles& p, const std::vector<std::int32_t>
       p.az[i] = f.z() * inv_m;
     }
   }
+  return limited;
 }
 
-void bead_hydrodynamic_loads(const Particles& p, double mass,
-                             std::vector<RigidBead>& beads) {
+void bead_hydrodynamic_loads(const Particles& p, double mass, std::vector<RigidBead>& beads) {
   for (auto& B : beads) {
     const Mat3 R = B.q.toRotationMatrix();
     Vec3 F = Vec3::Zero(), T = Vec3::Zero();

@@ -10,11 +10,11 @@
 //   rigid reference (default):  v_c = u(x_c) - r (v_f - u(x_f)),
 //   surface reference:          v_c = V_s - r (v_f - V_s),  V_s = u(X + a n),
 // with u(x) = V + Omega x (x - X_com) the bead's rigid-body velocity field.
-// The authors' code (SPEC 1.6) is the surface reference with d_min = 0 (a fluid particle
+// The authors' code (docs/physics.md) is the surface reference with d_min = 0 (a fluid particle
 // at or inside the surface gets the cap) and beta_max = 1.5. magchain differs on
-// purpose (README, "No-slip"): relative to V_s, a turning bead's fluid sees 2/3 of its
-// shear (the rigid velocity grows along n, V_s does not), and the cap of 1.5 leaves
-// every bead particle deeper than d_f/2 at the capped velocity, so the surface slips;
+// purpose (docs/decisions/no-slip-reference-and-curvature.md): relative to V_s, a turning bead's
+// fluid sees 2/3 of its shear (the rigid velocity grows along n, V_s does not), and the cap of 1.5
+// leaves every bead particle deeper than d_f/2 at the capped velocity, so the surface slips;
 // bounding d_f from below (d_min = dx/4) keeps beta finite at the surface instead. The
 // two references agree for a bead that only translates.
 // Curvature (fluid.no_slip_curvature, on by default; rigid reference only): next to a no-slip
@@ -31,7 +31,7 @@
 // surface, to be taken from the particles' pressures). With the default beads
 // (quarter_pattern) at dx = a/3 it takes the torque on a lattice site and a face centre from
 // 0.937 and 0.945 of 8 pi eta a^3 Omega to 0.994 and 1.004 (0.994-1.007 over five
-// placements); the authors' code has no such term (SPEC 1.6).
+// placements); the authors' code has no such term (docs/physics.md).
 // In that pair c also takes f's pressure (so a bead exerts no spurious pressure of its
 // own frozen density) and keeps its own number density.
 // Pairs of two particles of the same bead are skipped (their forces cancel within the
@@ -70,7 +70,7 @@ struct NoSlipSettings {
   double eta = 0;
   double mass = 0;
   double beta_max = 1.5;
-  double min_distance = 0;      // d_f >= this in the ratio d_c/d_f (absolute); 0 = no bound
+  double min_distance = 0;       // d_f >= this in the ratio d_c/d_f (absolute); 0 = no bound
   bool rigid_reference = false;  // velocities relative to the rigid motion, not to V_s
   // With rigid_reference: the tangential part of the relative velocity extrapolated to
   // second order in the sphere's curvature (the ratio times (1 + d_f/a)(1 + d_c/a)).
@@ -84,14 +84,15 @@ struct NoSlipSettings {
 };
 
 // Accelerations (Eq. 28, /m) of the given rows into p.ax/ay/az, with the no-slip pairs.
-void compute_no_slip_accelerations(Particles& p, const std::vector<std::int32_t>& rows,
-                                   const std::vector<RigidBead>& beads, const NeighbourList& nl,
-                                   const PeriodicBox& box, const QuinticKernel& kernel,
-                                   const NoSlipSettings& s, int threads);
+// Returns how many fluid particles the stability limiter scaled (0 when it is off).
+std::int64_t compute_no_slip_accelerations(Particles& p, const std::vector<std::int32_t>& rows,
+                                           const std::vector<RigidBead>& beads,
+                                           const NeighbourList& nl, const PeriodicBox& box,
+                                           const QuinticKernel& kernel, const NoSlipSettings& s,
+                                           int threads);
 
 // Eq. 29: F_B = sum_{c in B} m a_c and T_B = sum (x_c - X_com) x m a_c, in creation order
 // (the same bits for any thread count), into each bead's hydro_force and hydro_torque.
-void bead_hydrodynamic_loads(const Particles& p, double mass,
-                             std::vector<RigidBead>& beads);
+void bead_hydrodynamic_loads(const Particles& p, double mass, std::vector<RigidBead>& beads);
 
 }  // namespace magchain::sph
