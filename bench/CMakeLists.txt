@@ -20,13 +20,13 @@ add_executable(bench_stream bench_stream.cpp)
 target_link_libraries(bench_stream PRIVATE magchain_engine fmt::fmt CLI11::CLI11 magchain_warnings)
 
 add_executable(bead_hydrodynamics bead_hydrodynamics.cpp)
-target_link_libraries(bead_hydrodynamics PRIVATE magchain_engine fmt::fmt CLI11::CLI11 magchain_warnings)
+target_link_libraries(bead_hydrodynamics PRIVATE magchain_engine magchain_reference fmt::fmt CLI11::CLI11 magchain_warnings)
 
 add_executable(squeeze_force squeeze_force.cpp)
-target_link_libraries(squeeze_force PRIVATE magchain_engine fmt::fmt CLI11::CLI11 magchain_warnings)
+target_link_libraries(squeeze_force PRIVATE magchain_engine magchain_reference fmt::fmt CLI11::CLI11 magchain_warnings)
 
 add_executable(chain_friction chain_friction.cpp)
-target_link_libraries(chain_friction PRIVATE magchain_app fmt::fmt CLI11::CLI11 magchain_warnings)
+target_link_libraries(chain_friction PRIVATE magchain_app magchain_reference fmt::fmt CLI11::CLI11 magchain_warnings)
 
 # The benchmarks are one file each: one precompiled header (magchain_precompile, the
 # top-level CMakeLists.txt) made for bench_sph_chain serves those that link fmt and CLI11

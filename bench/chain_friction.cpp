@@ -1,5 +1,5 @@
 // The rotational friction of a straight chain of beads: the exact Stokes value (rigid
-// multiblob, engine/rigid_multiblob.hpp) against Eq. 25's C, for N = 2..N_max, and,
+// multiblob, engine/reference/rigid_multiblob.hpp) against Eq. 25's C, for N = 2..N_max, and,
 // with --sph, the SPH's own torque on the same chain held turning in a scenario's box
 // (README, "Chain friction"). Eq. 27 balances Eq. 25's C against the magnetic torque, so
 // C_exact / C_Eq25 is the factor by which a chain's true critical frequency sits below
@@ -26,7 +26,7 @@
 #include "app/scenario_loader.hpp"
 #include "bench/bench_cli.hpp"
 #include "engine/models/sph_model.hpp"
-#include "engine/rigid_multiblob.hpp"
+#include "engine/reference/rigid_multiblob.hpp"
 #include "engine/theory.hpp"
 
 using namespace magchain;

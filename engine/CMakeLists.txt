@@ -13,8 +13,5 @@ target_compile_options(magchain_engine PRIVATE -fno-math-errno -fno-trapping-mat
 # The state stream (engine/io): zstd frames, CRC-32 of zlib for the index and footer.
 target_link_libraries(magchain_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE zstd::libzstd_shared ZLIB::ZLIB magchain_warnings)
-# GCC 12 at -O1 (the sanitizer builds) takes its own _mm512_undefined_pd, inlined into
-# Eigen's AVX-512 transpose in the dense Cholesky of rigid_multiblob.cpp, for a use of an
-# uninitialized value (-Wuninitialized, an error with -Werror); that intrinsic returns an
-# undefined vector by design. The release build (-O3) does not warn.
-set_source_files_properties(rigid_multiblob.cpp PROPERTIES COMPILE_OPTIONS -Wno-uninitialized)
+# The exact and brute-force solutions the tests and benchmarks check the engine against.
+add_subdirectory(reference)

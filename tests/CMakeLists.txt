@@ -2,7 +2,7 @@ include(GoogleTest)
 file(GLOB MAGCHAIN_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(magchain_unit_tests ${MAGCHAIN_UNIT_TESTS})
 magchain_precompile(magchain_unit_tests <gtest/gtest.h>)
-target_link_libraries(magchain_unit_tests PRIVATE magchain_app GTest::gtest GTest::gtest_main magchain_warnings)
+target_link_libraries(magchain_unit_tests PRIVATE magchain_app magchain_reference GTest::gtest GTest::gtest_main magchain_warnings)
 gtest_discover_tests(magchain_unit_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB MAGCHAIN_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -40,9 +40,9 @@ std::string two_beads(const std::string& time, const std::string& extra) {
 class RunWarnings : public testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("magchain_warnings_" + std::to_string(::getpid()) + "_" +
-            testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ =
+        fs::temp_directory_path() / ("magchain_warnings_" + std::to_string(::getpid()) + "_" +
+                                     testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -51,8 +51,8 @@ class RunWarnings : public testing::Test {
   // magchain ARGS in dir_ (stdin from `input`); the exit code, stdout in out_.
   int magchain(const std::string& args, const std::string& input = "") {
     std::ofstream(dir_ / "in.txt") << input;
-    const std::string cmd = "cd '" + dir_.string() + "' && '" MAGCHAIN_BIN "' " + args +
-                            " <in.txt >out.txt 2>err.txt";
+    const std::string cmd =
+        "cd '" + dir_.string() + "' && '" MAGCHAIN_BIN "' " + args + " <in.txt >out.txt 2>err.txt";
     const int status = std::system(cmd.c_str());
     out_ = slurp(dir_ / "out.txt");
     err_ = slurp(dir_ / "err.txt");
@@ -128,9 +128,9 @@ TEST_F(RunWarnings, ANormalRunReportsZero) {
   const json s = summary("q");
   const json w = s["warnings"];
   EXPECT_EQ(w["counted_steps"].get<std::int64_t>(), s["steps"].get<std::int64_t>());
-  for (const char* k : {"overlap_steps", "repulsion_clamp_steps", "min_gap_steps",
-                        "no_slip_limiter_steps", "no_slip_limited_particles", "split_steps",
-                        "forced_substeps"})
+  for (const char* k :
+       {"overlap_steps", "repulsion_clamp_steps", "min_gap_steps", "no_slip_limiter_steps",
+        "no_slip_limited_particles", "split_steps", "forced_substeps"})
     EXPECT_EQ(w[k].get<std::int64_t>(), 0) << k;
   EXPECT_EQ(out_.find("warnings:"), std::string::npos) << out_;
 }

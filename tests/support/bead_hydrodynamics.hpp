@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/hydrodynamic_reference.hpp"
 #include "engine/models/sph_model.hpp"
 #include "engine/param_schema.hpp"
+#include "engine/reference/hydrodynamic_reference.hpp"
 #include "engine/sph/periodic_box.hpp"
 #include "tests/support/sph_scenes.hpp"
 

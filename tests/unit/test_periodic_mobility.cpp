@@ -1,12 +1,12 @@
-// The Ewald-summed Rotne-Prager mobility in a periodic box (engine/periodic_mobility.hpp)
+// The Ewald-summed Rotne-Prager mobility in a periodic box (engine/reference/periodic_mobility.hpp)
 // and the periodic squeeze force built on it, against Hasimoto's cubic-lattice series,
 // the free Rotne-Prager tensor and the split's own invariance.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "engine/hydrodynamic_reference.hpp"
-#include "engine/periodic_mobility.hpp"
+#include "engine/reference/hydrodynamic_reference.hpp"
+#include "engine/reference/periodic_mobility.hpp"
 
 using namespace magchain;
 using namespace magchain::reference;
@@ -32,7 +32,8 @@ TEST(PeriodicMobility, TheSelfMobilityInACubicBoxIsHasimotosSeries) {
 // The result must not depend on how the sum is split between real and wave space.
 TEST(PeriodicMobility, TheSumDoesNotDependOnTheEwaldParameter) {
   const Vec3 box(10, 7, 7), r(3.0, 0.4, -0.7);
-  const Mat3 s0 = periodic_self_mobility(1.0, box, 0.15), p0 = periodic_pair_mobility(r, 1.0, box, 0.15);
+  const Mat3 s0 = periodic_self_mobility(1.0, box, 0.15),
+             p0 = periodic_pair_mobility(r, 1.0, box, 0.15);
   for (double xi : {0.3, 0.6}) {
     EXPECT_LT((periodic_self_mobility(1.0, box, xi) - s0).norm(), 1e-11) << xi;
     EXPECT_LT((periodic_pair_mobility(r, 1.0, box, xi) - p0).norm(), 1e-11) << xi;
@@ -50,7 +51,8 @@ TEST(PeriodicMobility, APairInALargeBoxFeelsTheFreeRotnePragerTensor) {
   EXPECT_NEAR(f(0, 0), 1.5 / R - 1 / (R * R * R), 1e-15);
   EXPECT_NEAR(f(1, 1), 0.75 / R + 0.5 / (R * R * R), 1e-15);
   const Vec3 big(400, 400, 400);
-  const Mat3 rel = periodic_self_mobility(1.0, big) - periodic_pair_mobility(Vec3(R, 0, 0), 1.0, big);
+  const Mat3 rel =
+      periodic_self_mobility(1.0, big) - periodic_pair_mobility(Vec3(R, 0, 0), 1.0, big);
   EXPECT_LT((rel - (Mat3::Identity() - f)).norm(), 1e-5);
 }
 

@@ -1,4 +1,4 @@
-// The rigid multiblob resistance (engine/rigid_multiblob.hpp), the reference the chain's
+// The rigid multiblob resistance (engine/reference/rigid_multiblob.hpp), the reference the chain's
 // rotational friction is measured against (bench/chain_friction.cpp), checked against
 // exact results: a lone sphere's rotational friction, the two-sphere squeeze series
 // (Stimson & Jeffery / Brenner), the Rotne-Prager coupling and the rotlet of spheres far
@@ -9,9 +9,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "engine/hydrodynamic_reference.hpp"
-#include "engine/periodic_mobility.hpp"
-#include "engine/rigid_multiblob.hpp"
+#include "engine/reference/hydrodynamic_reference.hpp"
+#include "engine/reference/periodic_mobility.hpp"
+#include "engine/reference/rigid_multiblob.hpp"
 
 using namespace magchain;
 using namespace magchain::reference;
@@ -132,8 +132,10 @@ TEST(RigidMultiblob, TurningFrictionOfALoneSphereIsItsDragTimesTheArmSquared) {
 // dense solve of 5778 unknowns takes 4 s in the release build).
 TEST(RigidMultiblob, AChainsTurningFrictionHasConvergedAndFreeSpinsResistLess) {
   const Vec3s c = straight_chain(3, 2.005);
-  const auto coarse = turning_friction(multiblob_resistance(c, 1, 1, 2), c, Vec3::Zero(), Vec3(0, 1, 0));
-  const auto fine = turning_friction(multiblob_resistance(c, 1, 1, 3), c, Vec3::Zero(), Vec3(0, 1, 0));
+  const auto coarse =
+      turning_friction(multiblob_resistance(c, 1, 1, 2), c, Vec3::Zero(), Vec3(0, 1, 0));
+  const auto fine =
+      turning_friction(multiblob_resistance(c, 1, 1, 3), c, Vec3::Zero(), Vec3(0, 1, 0));
   EXPECT_LT(fine.free_spin, fine.spin_locked);
   EXPECT_LT(coarse.free_spin, coarse.spin_locked);
   std::printf("N = 3, free spins: %.4f (162 blobs) / %.4f (642 blobs) = %.5f\n", coarse.free_spin,
@@ -142,7 +144,8 @@ TEST(RigidMultiblob, AChainsTurningFrictionHasConvergedAndFreeSpinsResistLess) {
 }
 
 TEST(RigidMultiblob, OverlappingSpheresAndBadLevelsAreRefused) {
-  EXPECT_THROW(multiblob_resistance({Vec3::Zero(), Vec3(1.9, 0, 0)}, 1, 1, 2), std::invalid_argument);
+  EXPECT_THROW(multiblob_resistance({Vec3::Zero(), Vec3(1.9, 0, 0)}, 1, 1, 2),
+               std::invalid_argument);
   EXPECT_THROW(multiblob_shell(0), std::invalid_argument);
   EXPECT_THROW(multiblob_shell(5), std::invalid_argument);
 }

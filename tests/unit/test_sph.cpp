@@ -10,6 +10,7 @@
 #include "engine/chain_run.hpp"
 #include "engine/models/sph_model.hpp"
 #include "engine/param_schema.hpp"
+#include "engine/reference/sph_brute_force.hpp"
 #include "engine/sph/forces_eq28.hpp"
 #include "tests/support/sph_scenes.hpp"
 
@@ -372,23 +373,14 @@ TEST(SphFluid, ThreadedForcePassMatchesABruteForceSerialReference) {
   const QuinticKernel w(1.0 / 3.0);
   const Vec3 L(3, 3, 3.3333333333333335);
   const std::size_t n = q.size();
-  // Reference: O(N^2) over all pairs with the minimum image, Eq. 28 term by term, at the
-  // current positions and the velocities the model used (its last predicted velocities are
-  // not exposed, so the comparison uses a fresh pass on both sides with the same inputs).
-  std::vector<double> d(n), P(n);
+  // Reference (engine/reference/sph_brute_force): O(N^2) over all pairs with the minimum
+  // image, Eq. 28 term by term, at the current positions and the velocities the model used
+  // (its last predicted velocities are not exposed, so the comparison uses a fresh pass on
+  // both sides with the same inputs).
   const EquationOfState eos{1.0, 2.0, 7.0, 0.0};
-  auto image = [&](const Vec3& r) {
-    Vec3 s = r;
-    for (int k = 0; k < 3; ++k) s[k] -= L[k] * std::nearbyint(s[k] / L[k]);
-    return s;
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    double sum = w.w(0);
-    for (std::size_t j = 0; j < n; ++j)
-      if (j != i) sum += w.w(image(Vec3(q.x[i] - q.x[j], q.y[i] - q.y[j], q.z[i] - q.z[j])).norm());
-    d[i] = sum;
-    P[i] = eos.pressure(m.particle_mass() * sum);
-  }
+  const std::vector<double> d = reference::sph_number_density(q, L, w);
+  const std::vector<double> P = reference::sph_pressure(d, m.particle_mass(), eos);
+  const Vec3s a = reference::sph_accelerations(q, L, w, d, P, 0.2, m.particle_mass());
   Particles c = q;  // the fast path on a copy, 2 threads
   const PeriodicBox box(L);
   NeighbourList nl(box, w.rcut, 0.1);
@@ -399,19 +391,7 @@ TEST(SphFluid, ThreadedForcePassMatchesABruteForceSerialReference) {
   double worst = 0;
   for (std::size_t i = 0; i < n; ++i) {
     EXPECT_NEAR(c.d[i], d[i], 1e-12 * d[i]);
-    Vec3 f = Vec3::Zero();
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == i) continue;
-      const Vec3 r = image(Vec3(q.x[i] - q.x[j], q.y[i] - q.y[j], q.z[i] - q.z[j]));
-      const double rn = r.norm();
-      if (rn >= w.rcut) continue;
-      const Vec3 e = r / rn;
-      const Vec3 v(q.vx[i] - q.vx[j], q.vy[i] - q.vy[j], q.vz[i] - q.vz[j]);
-      f += -(P[i] / (d[i] * d[i]) + P[j] / (d[j] * d[j])) * w.dw(rn) * e;
-      f += 5 * 0.2 * (1 / (d[i] * d[i]) + 1 / (d[j] * d[j])) * w.dw(rn) * e.dot(v) / rn * e;
-    }
-    const Vec3 a = f / m.particle_mass();
-    worst = std::max(worst, (Vec3(c.ax[i], c.ay[i], c.az[i]) - a).norm() / (a.norm() + 1e-3));
+    worst = std::max(worst, (Vec3(c.ax[i], c.ay[i], c.az[i]) - a[i]).norm() / (a[i].norm() + 1e-3));
   }
   EXPECT_LT(worst, 1e-9);
 }

@@ -13,9 +13,10 @@
 #include <utility>
 #include <vector>
 
-#include "engine/hydrodynamic_reference.hpp"
 #include "engine/models/sph_model.hpp"
 #include "engine/param_schema.hpp"
+#include "engine/reference/hydrodynamic_reference.hpp"
+#include "engine/reference/sph_brute_force.hpp"
 #include "engine/sph/density_eos.hpp"
 #include "tests/support/bead_hydrodynamics.hpp"
 #include "tests/support/sph_scenes.hpp"
@@ -285,108 +286,26 @@ void expect_force_pass_matches_brute_force(const NoSlipRule& rule) {
   const QuinticKernel w(0.5);
   const EquationOfState eos{1.0, 2.0, 7.0, 0.0};
   const double mass = m.particle_mass(), eta = 0.2, a = 1.0, dx = 0.5;
-  const bool rigid = std::string(rule.reference) == "rigid";
-  std::vector<double> d(n), P(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    double sum = w.w(0);
-    for (std::size_t j = 0; j < n; ++j)
-      if (j != i) sum += w.w(image(pos(q, i) - pos(q, j), L).norm());
-    d[i] = sum;
-    P[i] = eos.pressure(mass * sum);
-  }
-  // Fluid particle f and bead particle c, both taken to the image nearest c's sphere
-  // centre X: f's surface normal, d_f and d_c.
-  struct PairGeometry {
-    Vec3 X, xf, xc, nrm;
-    double df, dc;
-  };
-  auto geometry = [&](std::size_t f, std::size_t c) {
-    const Vec3 X = m.beads()[q.bead[c]].centre();
-    const Vec3 xf = X + image(pos(q, f) - X, L), xc = X + image(pos(q, c) - X, L);
-    const Vec3 nrm = (xf - X).normalized();
-    return PairGeometry{X, xf, xc, nrm, (xf - X).norm() - a, a - (xc - X).dot(nrm)};
-  };
-  // The extrapolation ratio d_c / max(d_f, d_min), capped, of bead particle c seen by f.
-  auto ratio_of = [&](std::size_t f, std::size_t c) {
-    const PairGeometry g = geometry(f, c);
-    const double r = rule.min_distance > 0 ? g.dc / std::max(g.df, rule.min_distance * dx)
-                                           : (g.df > 0 ? g.dc / g.df : 1e300);
-    return std::min(r, rule.beta_max - 1);
-  };
-  // The curvature term's factor on the tangential part: (1 + d_f/a)(1 + d_c/a), or 1.
-  auto curvature_of = [&](std::size_t f, std::size_t c) {
-    if (!rule.curvature) return 1.0;
-    const PairGeometry g = geometry(f, c);
-    return (1 + std::max(g.df, 0.0) / a) * (1 + g.dc / a);
-  };
-  // The limiter's factor of each fluid particle: the viscous terms' drag tensor on its
-  // velocity, A = sum_j 5 eta (1/d_f^2 + 1/d_j^2) |W'|/r e e^T (1 + ratio for bead
-  // particles j), kept at dt lambda_max(A)/m <= stiffness_max by scaling the ratios.
-  auto lambda_max = [](const Mat3& A) {
-    Eigen::SelfAdjointEigenSolver<Mat3> es(A);
-    return es.eigenvalues()(2);
-  };
-  std::vector<double> gamma(n, 1.0);
-  std::size_t limited = 0;
-  for (std::size_t f = 0; f < n && rule.stiffness_max > 0; ++f) {
-    if (q.bead[f] >= 0) continue;
-    Mat3 base = Mat3::Zero(), ext = Mat3::Zero();
-    for (std::size_t j = 0; j < n; ++j) {
-      const Vec3 r = image(pos(q, f) - pos(q, j), L);
-      const double rn = r.norm();
-      if (j == f || rn >= w.rcut) continue;
-      const Vec3 e = r / rn;
-      const double kappa = -5 * eta * (1 / (d[f] * d[f]) + 1 / (d[j] * d[j])) * w.dw(rn) / rn;
-      base += kappa * e * e.transpose();
-      if (q.bead[j] >= 0) ext += kappa * ratio_of(f, j) * curvature_of(f, j) * e * e.transpose();
-    }
-    const double bound = rule.stiffness_max * mass / dt;
-    if (ext.trace() > 0 && lambda_max(base + ext) > bound) {
-      gamma[f] = std::clamp((bound - lambda_max(base)) / lambda_max(ext), 0.0, 1.0);
-      ++limited;
-    }
-  }
+  // Reference (engine/reference/sph_brute_force): every pair, term by term.
+  const std::vector<double> d = reference::sph_number_density(q, L, w);
+  const std::vector<double> P = reference::sph_pressure(d, mass, eos);
+  reference::NoSlipRule ref;
+  ref.rigid_reference = std::string(rule.reference) == "rigid";
+  ref.min_distance = rule.min_distance * dx;
+  ref.beta_max = rule.beta_max;
+  ref.stiffness_max = rule.stiffness_max;
+  ref.curvature = rule.curvature;
+  const reference::NoSlipAccelerations expected =
+      reference::no_slip_accelerations(q, m.beads(), L, w, d, P, eta, mass, a, dt, ref);
   if (rule.stiffness_max > 0) {
-    EXPECT_GT(limited, 10u) << rule.reference;  // the bound is low enough to bind
+    EXPECT_GT(expected.limited, 10u) << rule.reference;  // the bound is low enough to bind
   }
-  // Artificial velocity of bead particle c seen by fluid particle f.
-  auto art = [&](std::size_t f, std::size_t c) {
-    const auto& B = m.beads()[q.bead[c]];
-    const PairGeometry g = geometry(f, c);
-    const double beta = 1 + gamma[f] * ratio_of(f, c);
-    auto rigid_velocity = [&](const Vec3& x) { return Vec3(B.v + B.omega.cross(x - B.com)); };
-    const Vec3 vf(q.vx[f], q.vy[f], q.vz[f]);
-    if (rigid) {  // w_c = -(beta - 1) w_f, w the velocity relative to the rigid motion
-      const Vec3 wf = vf - rigid_velocity(g.xf);
-      const Vec3 normal = g.nrm.dot(wf) * g.nrm, tangential = wf - normal;
-      return Vec3(rigid_velocity(g.xc) - (beta - 1) * (curvature_of(f, c) * tangential + normal));
-    }
-    const Vec3 vs = rigid_velocity(g.X + a * g.nrm);
-    return Vec3(vf - beta * (vf - vs));  // v_f - v_c = beta (v_f - V_s)
-  };
+  // The model counts the particles its limiter scaled in that force pass (StepStats).
+  EXPECT_EQ(m.last_no_slip_limited(), static_cast<std::int64_t>(expected.limited))
+      << rule.reference;
   double worst = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 f = Vec3::Zero();
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == i || (q.bead[i] >= 0 && q.bead[j] >= 0)) continue;  // no solid-solid pairs
-      const Vec3 r = image(pos(q, i) - pos(q, j), L);
-      const double rn = r.norm();
-      if (rn >= w.rcut) continue;
-      Vec3 vi(q.vx[i], q.vy[i], q.vz[i]), vj(q.vx[j], q.vy[j], q.vz[j]);
-      double Pi = P[i], Pj = P[j];
-      if (q.bead[i] < 0 && q.bead[j] >= 0) {
-        vj = art(i, j);
-        Pj = Pi;
-      }
-      if (q.bead[i] >= 0 && q.bead[j] < 0) {
-        vi = art(j, i);
-        Pi = Pj;
-      }
-      const Vec3 e = r / rn;
-      f += -(Pi / (d[i] * d[i]) + Pj / (d[j] * d[j])) * w.dw(rn) * e;
-      f += 5 * eta * (1 / (d[i] * d[i]) + 1 / (d[j] * d[j])) * w.dw(rn) * e.dot(vi - vj) / rn * e;
-    }
-    const Vec3 acc = f / mass;
+    const Vec3& acc = expected.acceleration[i];
     worst = std::max(worst, (Vec3(q.ax[i], q.ay[i], q.az[i]) - acc).norm() / (acc.norm() + 1e-3));
   }
   EXPECT_LT(worst, 1e-9) << rule.reference;

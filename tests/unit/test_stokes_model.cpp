@@ -136,22 +136,24 @@ TEST(StokesModel, OverdampedIntegratorIsSecondOrder) {
 }
 
 TEST(StokesModel, ChainBelowCriticalFollowsWithSteadyLagAndLeadingEnds) {
-  const double lag_ref[2] = {theory::steady_phase_lag(0.4, 1.0), theory::steady_phase_lag(0.8, 1.0)};
+  const double lag_ref[2] = {theory::steady_phase_lag(0.4, 1.0),
+                             theory::steady_phase_lag(0.8, 1.0)};
   double lag[2];
   for (int k = 0; k < 2; ++k) {
     auto sim = make_simulation(scenes::paper_chain(7, k == 0 ? 0.4 : 0.8, 3.0));
     double worst_central = 0;
     bool ends_lead = true;
     int samples = 0;
-    const ChainRunResult r = run_chain(*sim, ChainRunOptions{}, [&](const Simulation& s, const ChainSample& cs) {
-      if (cs.t > 0.5 * s.setup().t_end) {  // after the transient
-        ++samples;
-        worst_central = std::max(worst_central, cs.geometry.central_angle);
-        // S-shape in the direction of rotation: the end bonds lag less than the centre.
-        if (!(cs.geometry.end_lag < cs.geometry.central_angle)) ends_lead = false;
-      }
-      return true;
-    });
+    const ChainRunResult r =
+        run_chain(*sim, ChainRunOptions{}, [&](const Simulation& s, const ChainSample& cs) {
+          if (cs.t > 0.5 * s.setup().t_end) {  // after the transient
+            ++samples;
+            worst_central = std::max(worst_central, cs.geometry.central_angle);
+            // S-shape in the direction of rotation: the end bonds lag less than the centre.
+            if (!(cs.geometry.end_lag < cs.geometry.central_angle)) ends_lead = false;
+          }
+          return true;
+        });
     ASSERT_TRUE(r.completed) << r.error;
     EXPECT_FALSE(r.broke);
     ASSERT_TRUE(std::isfinite(r.steady_phase_lag));
@@ -173,12 +175,13 @@ TEST(StokesModel, ChainAboveCriticalBreaksAtItsCentreAndReattaches) {
   const double theta_c = std::acos(1 / std::sqrt(3.0));
   double max_central_before_break = 0;
   bool broken = false;
-  const ChainRunResult r = run_chain(*sim, ChainRunOptions{}, [&](const Simulation&, const ChainSample& cs) {
-    if (cs.breakups > 0) broken = true;
-    if (!broken && std::isfinite(cs.geometry.central_angle))
-      max_central_before_break = std::max(max_central_before_break, cs.geometry.central_angle);
-    return true;
-  });
+  const ChainRunResult r =
+      run_chain(*sim, ChainRunOptions{}, [&](const Simulation&, const ChainSample& cs) {
+        if (cs.breakups > 0) broken = true;
+        if (!broken && std::isfinite(cs.geometry.central_angle))
+          max_central_before_break = std::max(max_central_before_break, cs.geometry.central_angle);
+        return true;
+      });
   ASSERT_TRUE(r.completed) << r.error;
   ASSERT_TRUE(r.broke);
   EXPECT_TRUE(BreakupTracker::is_central_bond(r.first_breakup_bond, 7)) << r.first_breakup_bond;
@@ -326,4 +329,36 @@ TEST(StokesModel, UnstableOrUnresolvedTimeStepsAreRefused) {
   const auto r = run_chain(*sim, ChainRunOptions{});
   EXPECT_TRUE(r.completed) << r.error;
   EXPECT_GT(sim->stats().max_substeps, 1);
+  // The splits are counted: every substep beyond the first of each step was forced.
+  const StepStats& st = sim->stats();
+  EXPECT_EQ(st.counted_steps, sim->state().step);
+  EXPECT_GT(st.split_steps, 0);
+  EXPECT_LE(st.split_steps, st.counted_steps);
+  EXPECT_EQ(st.forced_substeps, st.substeps - st.counted_steps);
+}
+
+// Two beads at rest at a surface gap s along a static field, lubricated (min_gap 1e-3).
+std::unique_ptr<Simulation> lubricated_pair(double gap) {
+  Params p;
+  p.name = "pair";
+  p.beads.count = 2;
+  p.beads.layout = "positions";
+  p.beads.positions = {Vec3(-1 - gap / 2, 0, 0), Vec3(1 + gap / 2, 0, 0)};
+  p.field.omega_is_ratio = false;
+  p.field.omega = 0;
+  p.time.duration = 1e-3;
+  p.time.dt = 1e-4;
+  return make_simulation(p);
+}
+
+TEST(StokesModel, AGapBelowTheLubricationMinimumIsCountedOncePerStep) {
+  auto close = lubricated_pair(5e-4);  // below lubrication.min_gap = 1e-3: the gap is clamped
+  ASSERT_LT(5e-4, close->params().lubrication.min_gap);
+  for (int k = 0; k < 3; ++k) close->step();
+  EXPECT_EQ(close->stats().counted_steps, 3);
+  EXPECT_EQ(close->stats().min_gap_steps, 3);
+  EXPECT_EQ(close->stats().overlap_steps, 0);
+  auto apart = lubricated_pair(0.05);  // lubricated, above the minimum
+  for (int k = 0; k < 3; ++k) apart->step();
+  EXPECT_EQ(apart->stats().min_gap_steps, 0);
 }

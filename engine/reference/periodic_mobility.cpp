@@ -8,7 +8,7 @@
 //   h = lap f = -erfc(xi r)/(4 pi r) + xi exp(-xi^2 r^2)/(4 pi^1.5)
 // for the a^2/3 lap term. For a radial g, (-I lap + grad grad) g
 //   = -(g'' + g'/r) I + (g'' - g'/r) rhat rhat.
-#include "engine/periodic_mobility.hpp"
+#include "engine/reference/periodic_mobility.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -40,9 +40,10 @@ Mat3 real_space(const Vec3& r, double a, double xi) {
   const double nn = xi * g / (4 * kPi * sp);  // the Gaussian term of h
   const double h = -erfc_ / (4 * kPi * n) + nn;
   const double h1 = (erfc_ / (n * n) + 2 * xi * g / (sp * n)) / (4 * kPi) - 2 * xi * xi * n * nn;
-  const double h2 = (-2 * erfc_ / (n * n * n) - 4 * xi * g / (sp * n * n) - 4 * xi * xi * xi * g / sp) /
-                        (4 * kPi) +
-                    (-2 * xi * xi + 4 * xi * xi * xi * xi * n * n) * nn;
+  const double h2 =
+      (-2 * erfc_ / (n * n * n) - 4 * xi * g / (sp * n * n) - 4 * xi * xi * xi * g / sp) /
+          (4 * kPi) +
+      (-2 * xi * xi + 4 * xi * xi * xi * xi * n * n) * nn;
   const double f1 = -phi1 / (8 * kPi) - q1 / (4 * xi * xi);
   const double f2 = h - 2 * f1 / n;
   return radial_tensor({f1, f2}, r) + a * a / 3 * radial_tensor({h1, h2}, r);
@@ -87,7 +88,8 @@ double default_xi(const Vec3& L) { return std::sqrt(kPi) / std::cbrt(L[0] * L[1]
 
 void check(double a, const Vec3& L, double xi) {
   if (!(a > 0 && xi > 0 && L.minCoeff() >= 4 * a))
-    throw std::invalid_argument("periodic mobility: need radius > 0, xi > 0 and box sides >= 4 radii");
+    throw std::invalid_argument(
+        "periodic mobility: need radius > 0, xi > 0 and box sides >= 4 radii");
 }
 
 }  // namespace
@@ -104,7 +106,8 @@ Mat3 periodic_self_mobility(double a, const Vec3& L, double xi) {
   const double own = xi / (2 * kPi * sp) - 5 * a * a * xi * xi * xi / (9 * kPi * sp);
   const Vec3 o = Vec3::Zero();
   return Mat3::Identity() +
-         6 * kPi * a * (real_sum(o, a, L, xi, true) - own * Mat3::Identity() + wave_sum(o, a, L, xi));
+         6 * kPi * a *
+             (real_sum(o, a, L, xi, true) - own * Mat3::Identity() + wave_sum(o, a, L, xi));
 }
 
 Mat3 periodic_pair_mobility(const Vec3& r, double a, const Vec3& L) {

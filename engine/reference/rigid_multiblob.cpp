@@ -1,5 +1,5 @@
 // The rigid multiblob resistance of spheres (see the header).
-#include "engine/rigid_multiblob.hpp"
+#include "engine/reference/rigid_multiblob.hpp"
 
 #include <array>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "engine/periodic_mobility.hpp"
+#include "engine/reference/periodic_mobility.hpp"
 
 namespace magchain::reference {
 namespace {
@@ -16,13 +16,13 @@ namespace {
 // level (edge midpoints projected onto the sphere).
 Vec3s icosphere(int level) {
   const double t = (1 + std::sqrt(5.0)) / 2;
-  Vec3s v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-             {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  Vec3s v = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+             {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   for (auto& p : v) p.normalize();
   std::vector<std::array<int, 3>> faces = {
-      {0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-      {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-      {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+      {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+      {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int l = 0; l < level; ++l) {
     std::map<std::pair<int, int>, int> midpoint;
     const auto mid = [&](int a, int b) {
@@ -145,11 +145,11 @@ Eigen::MatrixXd with_periodic_images(const Eigen::MatrixXd& R, const Vec3s& cent
           i == j ? Mat3::Identity() : free_pair_mobility(centres[si] - centres[sj], a);
     }
   // The mobilities are in units of 1/(6 pi eta a).
-  const Eigen::MatrixXd D =
-      6 * M_PI * eta * a * (Mbox.inverse() - Mfree.inverse());
+  const Eigen::MatrixXd D = 6 * M_PI * eta * a * (Mbox.inverse() - Mfree.inverse());
   Eigen::MatrixXd out = R;
   for (Eigen::Index i = 0; i < ns; ++i)
-    for (Eigen::Index j = 0; j < ns; ++j) out.block<3, 3>(6 * i, 6 * j) += D.block<3, 3>(3 * i, 3 * j);
+    for (Eigen::Index j = 0; j < ns; ++j)
+      out.block<3, 3>(6 * i, 6 * j) += D.block<3, 3>(3 * i, 3 * j);
   return out;
 }
 

@@ -1,9 +1,9 @@
-#include "engine/hydrodynamic_reference.hpp"
-
-#include "engine/periodic_mobility.hpp"
+#include "engine/reference/hydrodynamic_reference.hpp"
 
 #include <cmath>
 #include <stdexcept>
+
+#include "engine/reference/periodic_mobility.hpp"
 
 namespace magchain::reference {
 
@@ -24,8 +24,9 @@ double approach_lambda(double gap, double radius) {
     const double k = 2 * n + 1;
     if (k * alpha > 600) break;  // the bracket has converged to 0 (terms ~ e^(-k alpha))
     const double ch = std::cosh(0.5 * k * alpha);
-    const double term = static_cast<double>(n) * (n + 1) / ((2.0 * n - 1) * (2.0 * n + 3)) *
-                        ((4 * ch * ch + k * k * sh * sh) / (2 * std::sinh(k * alpha) - k * sh2a) - 1);
+    const double term =
+        static_cast<double>(n) * (n + 1) / ((2.0 * n - 1) * (2.0 * n + 3)) *
+        ((4 * ch * ch + k * k * sh * sh) / (2 * std::sinh(k * alpha) - k * sh2a) - 1);
     sum += term;
     if (std::abs(term) < 1e-15 * std::abs(sum)) break;
   }
