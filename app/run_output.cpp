@@ -89,8 +89,7 @@ void BondWriter::write(const ChainSample& s) {
 }
 
 nlohmann::json warnings_json(const StepStats& s) {
-  return {{"counted_steps", s.counted_steps},
-          {"overlap_steps", s.overlap_steps},
+  return {{"overlap_steps", s.overlap_steps},
           {"repulsion_clamp_steps", s.clamp_steps},
           {"min_gap_steps", s.min_gap_steps},
           {"no_slip_limiter_steps", s.limiter_steps},

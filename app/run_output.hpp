@@ -57,7 +57,8 @@ const char* series_header();
 
 // The clamps that acted (StepStats' warning counters), for summary.json and the `step`
 // protocol's status reply: counts of base steps of this process (a resumed run counts
-// from its checkpoint), all zero in a run where no clamp acted.
+// from its checkpoint: the counters are not in checkpoints), all zero in a run where no
+// clamp acted.
 nlohmann::json warnings_json(const StepStats& stats);
 // The run's console line about them ("  warnings: ..."), or "" when no clamp acted.
 std::string warnings_line(const StepStats& stats);

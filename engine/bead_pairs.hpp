@@ -4,8 +4,7 @@
 // pair law, the loop knows the pairs.
 //
 // for_each_bead_pair visits every pair i < j once, in the order (0,1), (0,2), ...,
-// (1,2), ...: the order of every sum over pairs, so the bits of a run do not depend on
-// which model calls it. The separation r_ij = x_i - x_j comes from a callable: the
+// (1,2), ...: the order of every sum over pairs. The separation r_ij = x_i - x_j comes from a callable: the
 // plain difference (FreeSeparation) for the unbounded stokes model, the minimum image
 // (the periodic sph model) otherwise.
 //

@@ -38,8 +38,8 @@ struct StepStats {
   std::int64_t unconverged = 0;  // dissipative steps whose sweeps hit max_sweeps
 
   // Warnings as state: base steps in which a clamp acted that would otherwise be silent.
-  // They count the steps this process took: not in checkpoints, so a resumed run
-  // counts from its checkpoint's step (docs/resume.md); they change no physics.
+  // They count the steps this process took (counted_steps): they are not in checkpoints
+  // or streams, so a resumed run counts from its checkpoint's step. No physics reads them.
   std::int64_t overlap_steps = 0;    // steps that ended with two beads overlapping
                                      // (centre distance below 2a)
   std::int64_t clamp_steps = 0;      // repulsion taken at its clamped gap (1e-6 ranges) for a

@@ -102,8 +102,8 @@ TEST_F(RunWarnings, BeadsThatOverlapAreCountedAndReported) {
   std::int64_t overlapped = 0;
   for (double g : gaps) overlapped += g < 0 ? 1 : 0;
   ASSERT_GT(overlapped, 0) << "the scenario no longer overlaps";
-  const json w = summary("o")["warnings"];
-  EXPECT_EQ(w["counted_steps"].get<std::int64_t>(), 10);
+  const json s = summary("o"), w = s["warnings"];
+  EXPECT_EQ(s["steps"].get<std::int64_t>(), 10);
   EXPECT_EQ(w["overlap_steps"].get<std::int64_t>(), overlapped);
   EXPECT_EQ(w["repulsion_clamp_steps"].get<std::int64_t>(), 0);  // repulsion is off
   EXPECT_NE(out_.find("warnings: beads overlapped at the end of " + std::to_string(overlapped) +
@@ -117,8 +117,8 @@ TEST_F(RunWarnings, TheRepulsionClampIsCountedWhenAPairReachesContact) {
   // stage: the repulsion is evaluated at its clamped gap (and throws the beads apart).
   std::ofstream(dir_ / "c.toml") << two_beads("[time]\ndt = 1.0\nduration = 4\n", "");
   ASSERT_EQ(magchain("run c.toml --no-frames --out c -q"), 0) << err_;
-  const json w = summary("c")["warnings"];
-  EXPECT_EQ(w["counted_steps"].get<std::int64_t>(), 4);
+  const json s = summary("c"), w = s["warnings"];
+  EXPECT_EQ(s["steps"].get<std::int64_t>(), 4);
   EXPECT_EQ(w["repulsion_clamp_steps"].get<std::int64_t>(), 1);
   EXPECT_NE(out_.find("the repulsion was taken at its clamped gap"), std::string::npos) << out_;
 }
@@ -127,7 +127,7 @@ TEST_F(RunWarnings, ANormalRunReportsZero) {
   ASSERT_EQ(magchain("run quick --no-frames --out q -q"), 0) << err_;
   const json s = summary("q");
   const json w = s["warnings"];
-  EXPECT_EQ(w["counted_steps"].get<std::int64_t>(), s["steps"].get<std::int64_t>());
+  EXPECT_GT(s["steps"].get<std::int64_t>(), 1000);
   for (const char* k :
        {"overlap_steps", "repulsion_clamp_steps", "min_gap_steps", "no_slip_limiter_steps",
         "no_slip_limited_particles", "split_steps", "forced_substeps"})
@@ -143,7 +143,6 @@ TEST_F(RunWarnings, TheStepStatusReplyCarriesTheCounters) {
   std::istringstream lines(out_);
   for (std::string line; std::getline(lines, line);) replies.push_back(json::parse(line));
   ASSERT_GE(replies.size(), 3u) << out_;
-  EXPECT_EQ(replies[0]["warnings"]["counted_steps"].get<std::int64_t>(), 0);
   EXPECT_EQ(replies[0]["warnings"]["overlap_steps"].get<std::int64_t>(), 0);
   // The same steps as the run above: the same count.
   ASSERT_EQ(magchain("run o.toml --no-frames --out o -q"), 0) << err_;
