@@ -20,6 +20,7 @@
 #include "app/commands/commands.hpp"
 #include "app/pipeline/engine_session.hpp"
 #include "app/pipeline/render_worker.hpp"
+#include "app/record/run_output.hpp"
 #include "app/resume/simulation_source.hpp"
 #include "app/scenario/view_overrides.hpp"
 #include "engine/model_traits.hpp"
@@ -362,6 +363,7 @@ class StepSession {
     r["breakups"] = s.status.breakups;
     r["reattachments"] = s.status.reattachments;
     r["failed"] = s.status.failed;
+    r["warnings"] = warnings_json(s.status.stats);
     return true;
   }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "app/commands/commands.hpp"
+#include "app/record/run_output.hpp"
 #include "app/report/movie.hpp"
 #include "app/run/run_plan.hpp"
 #include "engine/model_traits.hpp"
@@ -101,6 +102,7 @@ void print_run_outcome(const RunPlan& plan, const ChainRunResult& r, const nlohm
       resumed_at > 0 ? fmt::format(" ({} after the resume at step {})", steps_now, resumed_at) : "",
       wall, wall > 0 ? static_cast<double>(steps_now) / wall : 0.0);
   print_chain_outcome(plan, r, summary);
+  fmt::print("{}", warnings_line(plan.sim->stats()));
   fmt::print("  outputs: {0}/series.csv{1}, {0}/summary.json\n", dir,
              plan.fluid_only() ? "" : ", " + dir + "/bonds.csv");
   if (!end.streamed) return;

@@ -1,4 +1,4 @@
-// Beads in the SPH fluid (SPEC 1.2, paper Sec. III B-C): construction from the lattice,
+// Beads in the SPH fluid (paper Sec. III B-C): construction from the lattice,
 // rigid motion, conservation, the no-slip force pass against a brute-force reference,
 // thread independence, and the hydrodynamics against exact Stokes-flow results
 // (Hasimoto's drag, the rotating sphere's torque, the squeeze force of two approaching
@@ -7,16 +7,16 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <utility>
 #include <vector>
 
-#include "engine/hydrodynamic_reference.hpp"
 #include "engine/models/sph_model.hpp"
 #include "engine/param_schema.hpp"
+#include "engine/reference/hydrodynamic_reference.hpp"
+#include "engine/reference/sph_brute_force.hpp"
 #include "engine/sph/density_eos.hpp"
 #include "tests/support/bead_hydrodynamics.hpp"
 #include "tests/support/sph_scenes.hpp"
@@ -79,15 +79,13 @@ TEST(SphBeads, TheLatticeParticlesInsideEachSphereBecomeTheBead) {
   EXPECT_LT((B.com - (X + com / static_cast<double>(inside))).norm(), 1e-12);
   EXPECT_LT((B.centre() - X).norm(), 1e-12);
   // Inertia of the particles: close to the solid sphere's 0.4 M a^2 and nearly isotropic.
-  for (int k = 0; k < 3; ++k)
-    EXPECT_NEAR(B.inertia_body(k, k), 0.4 * B.mass, 0.1 * 0.4 * B.mass);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(B.inertia_body(k, k), 0.4 * B.mass, 0.1 * 0.4 * B.mass);
   // The fluid summary counts fluid particles only.
   EXPECT_EQ(sim->fluid_summary()->particles, static_cast<std::int64_t>(q.size() - inside));
   EXPECT_EQ(sim->snapshot().fluid->x.size(), q.size() - inside);
 }
 
-
-// fluid.bead_particles = "shells" (the authors' construction, SPEC 1.6): the lattice sites
+// fluid.bead_particles = "shells" (the authors' construction, docs/physics.md): the lattice sites
 // inside the sphere leave, shells at radii a - (k - 1/2) dx with one particle per dx^2
 // take their place (79 + 28 + 3 = 110 at dx = a/3), and the fluid outside is untouched.
 TEST(SphBeads, ShellBeadsReplaceTheLatticeSitesInsideTheSphere) {
@@ -125,7 +123,8 @@ TEST(SphBeads, ShellBeadsReplaceTheLatticeSitesInsideTheSphere) {
   for (int i = 0; i < 18; ++i)
     for (int j = 0; j < 18; ++j)
       for (int k = 0; k < 18; ++k)
-        if (image(Vec3((i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx) - X, L).norm() < 1.0) ++inside;
+        if (image(Vec3((i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx) - X, L).norm() < 1.0)
+          ++inside;
   EXPECT_EQ(fluid, 18u * 18 * 18 - inside);
   // The ids are renumbered 0 .. n-1 (creation order; the model has since reordered them).
   std::vector<std::int32_t> ids(q.id);
@@ -230,7 +229,7 @@ TEST(SphBeads, MomentumOfFluidPlusBeadsIsConservedToRoundOff) {
   double scale = 0;
   for (int k = 0; k < 300; ++k) sim->step();
   for (const auto& B : m.beads()) scale += B.mass * B.v.norm();
-  EXPECT_GT(scale, 1e-4);  // the beads are moving towards each other
+  EXPECT_GT(scale, 1e-4);             // the beads are moving towards each other
   EXPECT_GT(sim->stats().sweeps, 0);  // and the lubrication sweep ran
   EXPECT_LT((m.total_momentum() - p0).norm(), 1e-12 * scale);
 }
@@ -256,7 +255,7 @@ TEST(SphBeads, OneAndTwoThreadsGiveTheSameBits) {
 
 // The force pass with beads against an O(N^2) serial evaluation of Eq. 28 with the
 // no-slip rule written out independently: the default rule (velocities relative to the
-// rigid motion, d_f bounded below by dx/4) and the authors' (SPEC 1.6).
+// rigid motion, d_f bounded below by dx/4) and the authors' (docs/physics.md).
 namespace {
 
 struct NoSlipRule {
@@ -287,108 +286,26 @@ void expect_force_pass_matches_brute_force(const NoSlipRule& rule) {
   const QuinticKernel w(0.5);
   const EquationOfState eos{1.0, 2.0, 7.0, 0.0};
   const double mass = m.particle_mass(), eta = 0.2, a = 1.0, dx = 0.5;
-  const bool rigid = std::string(rule.reference) == "rigid";
-  std::vector<double> d(n), P(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    double sum = w.w(0);
-    for (std::size_t j = 0; j < n; ++j)
-      if (j != i) sum += w.w(image(pos(q, i) - pos(q, j), L).norm());
-    d[i] = sum;
-    P[i] = eos.pressure(mass * sum);
-  }
-  // Fluid particle f and bead particle c, both taken to the image nearest c's sphere
-  // centre X: f's surface normal, d_f and d_c.
-  struct PairGeometry {
-    Vec3 X, xf, xc, nrm;
-    double df, dc;
-  };
-  auto geometry = [&](std::size_t f, std::size_t c) {
-    const Vec3 X = m.beads()[q.bead[c]].centre();
-    const Vec3 xf = X + image(pos(q, f) - X, L), xc = X + image(pos(q, c) - X, L);
-    const Vec3 nrm = (xf - X).normalized();
-    return PairGeometry{X, xf, xc, nrm, (xf - X).norm() - a, a - (xc - X).dot(nrm)};
-  };
-  // The extrapolation ratio d_c / max(d_f, d_min), capped, of bead particle c seen by f.
-  auto ratio_of = [&](std::size_t f, std::size_t c) {
-    const PairGeometry g = geometry(f, c);
-    const double r = rule.min_distance > 0 ? g.dc / std::max(g.df, rule.min_distance * dx)
-                                           : (g.df > 0 ? g.dc / g.df : 1e300);
-    return std::min(r, rule.beta_max - 1);
-  };
-  // The curvature term's factor on the tangential part: (1 + d_f/a)(1 + d_c/a), or 1.
-  auto curvature_of = [&](std::size_t f, std::size_t c) {
-    if (!rule.curvature) return 1.0;
-    const PairGeometry g = geometry(f, c);
-    return (1 + std::max(g.df, 0.0) / a) * (1 + g.dc / a);
-  };
-  // The limiter's factor of each fluid particle: the viscous terms' drag tensor on its
-  // velocity, A = sum_j 5 eta (1/d_f^2 + 1/d_j^2) |W'|/r e e^T (1 + ratio for bead
-  // particles j), kept at dt lambda_max(A)/m <= stiffness_max by scaling the ratios.
-  auto lambda_max = [](const Mat3& A) {
-    Eigen::SelfAdjointEigenSolver<Mat3> es(A);
-    return es.eigenvalues()(2);
-  };
-  std::vector<double> gamma(n, 1.0);
-  std::size_t limited = 0;
-  for (std::size_t f = 0; f < n && rule.stiffness_max > 0; ++f) {
-    if (q.bead[f] >= 0) continue;
-    Mat3 base = Mat3::Zero(), ext = Mat3::Zero();
-    for (std::size_t j = 0; j < n; ++j) {
-      const Vec3 r = image(pos(q, f) - pos(q, j), L);
-      const double rn = r.norm();
-      if (j == f || rn >= w.rcut) continue;
-      const Vec3 e = r / rn;
-      const double kappa = -5 * eta * (1 / (d[f] * d[f]) + 1 / (d[j] * d[j])) * w.dw(rn) / rn;
-      base += kappa * e * e.transpose();
-      if (q.bead[j] >= 0) ext += kappa * ratio_of(f, j) * curvature_of(f, j) * e * e.transpose();
-    }
-    const double bound = rule.stiffness_max * mass / dt;
-    if (ext.trace() > 0 && lambda_max(base + ext) > bound) {
-      gamma[f] = std::clamp((bound - lambda_max(base)) / lambda_max(ext), 0.0, 1.0);
-      ++limited;
-    }
-  }
+  // Reference (engine/reference/sph_brute_force): every pair, term by term.
+  const std::vector<double> d = reference::sph_number_density(q, L, w);
+  const std::vector<double> P = reference::sph_pressure(d, mass, eos);
+  reference::NoSlipRule ref;
+  ref.rigid_reference = std::string(rule.reference) == "rigid";
+  ref.min_distance = rule.min_distance * dx;
+  ref.beta_max = rule.beta_max;
+  ref.stiffness_max = rule.stiffness_max;
+  ref.curvature = rule.curvature;
+  const reference::NoSlipAccelerations expected =
+      reference::no_slip_accelerations(q, m.beads(), L, w, d, P, eta, mass, a, dt, ref);
   if (rule.stiffness_max > 0) {
-    EXPECT_GT(limited, 10u) << rule.reference;  // the bound is low enough to bind
+    EXPECT_GT(expected.limited, 10u) << rule.reference;  // the bound is low enough to bind
   }
-  // Artificial velocity of bead particle c seen by fluid particle f.
-  auto art = [&](std::size_t f, std::size_t c) {
-    const auto& B = m.beads()[q.bead[c]];
-    const PairGeometry g = geometry(f, c);
-    const double beta = 1 + gamma[f] * ratio_of(f, c);
-    auto rigid_velocity = [&](const Vec3& x) { return Vec3(B.v + B.omega.cross(x - B.com)); };
-    const Vec3 vf(q.vx[f], q.vy[f], q.vz[f]);
-    if (rigid) {  // w_c = -(beta - 1) w_f, w the velocity relative to the rigid motion
-      const Vec3 wf = vf - rigid_velocity(g.xf);
-      const Vec3 normal = g.nrm.dot(wf) * g.nrm, tangential = wf - normal;
-      return Vec3(rigid_velocity(g.xc) - (beta - 1) * (curvature_of(f, c) * tangential + normal));
-    }
-    const Vec3 vs = rigid_velocity(g.X + a * g.nrm);
-    return Vec3(vf - beta * (vf - vs));  // v_f - v_c = beta (v_f - V_s)
-  };
+  // The model counts the particles its limiter scaled in that force pass (StepStats).
+  EXPECT_EQ(m.last_no_slip_limited(), static_cast<std::int64_t>(expected.limited))
+      << rule.reference;
   double worst = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 f = Vec3::Zero();
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == i || (q.bead[i] >= 0 && q.bead[j] >= 0)) continue;  // no solid-solid pairs
-      const Vec3 r = image(pos(q, i) - pos(q, j), L);
-      const double rn = r.norm();
-      if (rn >= w.rcut) continue;
-      Vec3 vi(q.vx[i], q.vy[i], q.vz[i]), vj(q.vx[j], q.vy[j], q.vz[j]);
-      double Pi = P[i], Pj = P[j];
-      if (q.bead[i] < 0 && q.bead[j] >= 0) {
-        vj = art(i, j);
-        Pj = Pi;
-      }
-      if (q.bead[i] >= 0 && q.bead[j] < 0) {
-        vi = art(j, i);
-        Pi = Pj;
-      }
-      const Vec3 e = r / rn;
-      f += -(Pi / (d[i] * d[i]) + Pj / (d[j] * d[j])) * w.dw(rn) * e;
-      f += 5 * eta * (1 / (d[i] * d[i]) + 1 / (d[j] * d[j])) * w.dw(rn) * e.dot(vi - vj) / rn * e;
-    }
-    const Vec3 acc = f / mass;
+    const Vec3& acc = expected.acceleration[i];
     worst = std::max(worst, (Vec3(q.ax[i], q.ay[i], q.az[i]) - acc).norm() / (acc.norm() + 1e-3));
   }
   EXPECT_LT(worst, 1e-9) << rule.reference;
@@ -400,8 +317,8 @@ void expect_force_pass_matches_brute_force(const NoSlipRule& rule) {
 TEST(SphBeads, NoSlipForcePassMatchesABruteForceReference) {
   const Params defaults;
   EXPECT_EQ(defaults.fluid.no_slip_reference, "rigid");
-  expect_force_pass_matches_brute_force({"rigid", defaults.fluid.no_slip_min_distance,
-                                         defaults.fluid.no_slip_beta_max});
+  expect_force_pass_matches_brute_force(
+      {"rigid", defaults.fluid.no_slip_min_distance, defaults.fluid.no_slip_beta_max});
 }
 
 TEST(SphBeads, TheAuthorsNoSlipRuleMatchesABruteForceReference) {
@@ -414,18 +331,18 @@ TEST(SphBeads, TheAuthorsNoSlipRuleMatchesABruteForceReference) {
 // ratios of the fluid particles it limits, on both sides of each pair.
 TEST(SphBeads, TheNoSlipStabilityLimiterMatchesABruteForceReference) {
   const Params defaults;
-  expect_force_pass_matches_brute_force({"rigid", defaults.fluid.no_slip_min_distance,
-                                         defaults.fluid.no_slip_beta_max, 0.25});
+  expect_force_pass_matches_brute_force(
+      {"rigid", defaults.fluid.no_slip_min_distance, defaults.fluid.no_slip_beta_max, 0.25});
   expect_force_pass_matches_brute_force({"surface", 0.0, 1.5, 0.25});
 }
 
 // The curvature term (fluid.no_slip_curvature), without and with the limiter binding.
 TEST(SphBeads, TheCurvatureTermOfTheNoSlipRuleMatchesABruteForceReference) {
   const Params defaults;
-  expect_force_pass_matches_brute_force({"rigid", defaults.fluid.no_slip_min_distance,
-                                         defaults.fluid.no_slip_beta_max, 0, true});
-  expect_force_pass_matches_brute_force({"rigid", defaults.fluid.no_slip_min_distance,
-                                         defaults.fluid.no_slip_beta_max, 0.25, true});
+  expect_force_pass_matches_brute_force(
+      {"rigid", defaults.fluid.no_slip_min_distance, defaults.fluid.no_slip_beta_max, 0, true});
+  expect_force_pass_matches_brute_force(
+      {"rigid", defaults.fluid.no_slip_min_distance, defaults.fluid.no_slip_beta_max, 0.25, true});
 }
 
 // ---------------------------------------------------------------------------------------
@@ -444,7 +361,7 @@ void lattice_beads_linear_rule(Params& p) {
 
 // The defaults (quarter-pattern beads, the no-slip rule with its curvature term) were
 // chosen from these tests, the lubrication correction's normal cut-off from the
-// squeeze-force tests below (README, "Hydrodynamics against exact results"): the issue
+// squeeze-force tests below (docs/validation.md): the issue
 // asks for 3 % at dx = a/3. Measured here: at the tests' placement 0.9899 at a/3 and
 // 1.0076 at a/2, on a lattice site 0.9990 and 1.0264; over five placements 0.990-1.007 at
 // a/3, 1.003-1.026 at a/2 and 0.989-1.005 at a/4 (three; `bead_hydrodynamics`). So the
@@ -539,7 +456,7 @@ TEST(SphFlow, TorqueAndDragHoldOnALatticeSiteAndAFaceCentre) {
 
 // The option fluid.bead_particles = "lattice" (the lattice's own sites inside the sphere,
 // 124 particles here) with the linear rule, the defaults before, at the tests' placement,
-// where it holds 3 % (README, "Beads from the lattice", for the placements where it does
+// where it holds 3 % (docs/decisions/bead-particles.md, for the placements where it does
 // not). Measured: torque 0.977, drag 0.984 (`--long`).
 TEST(SphFlow, LatticeBeadsWithTheLinearRuleHoldTorqueAndDragAtTheTestsPlacement) {
   const double dx = 1.0 / 3.0;
@@ -565,8 +482,9 @@ TEST(SphFlow, LatticeBeadsWithTheLinearRuleHoldTorqueAndDragAtTheTestsPlacement)
 // particles sit, and single runs read 0.88-1.31 there at dx = a/3 (lattice beads with the
 // linear rule: 0.73-1.37). So the tests take the median over 16 placements
 // (scenes::squeeze_placements, the table of `squeeze_force`) at each gap. The default
-// cut-off, 0.625 dx, was fitted to these medians at dx = a/2, a/3 and a/4 (README): one
-// number for each resolution's whole curve, which the 10 % at all twelve gaps then tests.
+// cut-off, 0.625 dx, was fitted to these medians at dx = a/2, a/3 and a/4
+// (docs/decisions/lubrication-cutoffs.md): one number for each resolution's whole curve, which the
+// 10 % at all twelve gaps then tests.
 namespace {
 
 void expect_median_squeeze_force_within_ten_percent(double dx,
@@ -578,12 +496,14 @@ void expect_median_squeeze_force_within_ten_percent(double dx,
   const auto median = got.median_ratios(cut);
   const auto& gaps = scenes::squeeze_gaps();
   for (std::size_t g = 0; g < gaps.size(); ++g) {
-    std::printf("dx = a/%.0f, cut-off %.4f a, gap %.2f a: median of (SPH + correction) / exact "
-                "%.3f\n", 1 / dx, cut, gaps[g], median[g]);
+    std::printf(
+        "dx = a/%.0f, cut-off %.4f a, gap %.2f a: median of (SPH + correction) / exact "
+        "%.3f\n",
+        1 / dx, cut, gaps[g], median[g]);
     EXPECT_NEAR(median[g], 1.0, 0.10) << "gap " << gaps[g];
   }
   for (const auto& run : got.runs) {
-    EXPECT_EQ(run.front().law.cutoff, cut);  // the runs used the default
+    EXPECT_EQ(run.front().law.cutoff, cut);                 // the runs used the default
     EXPECT_LT(run.back().sph, 0.3 * run.back().exact_box);  // the correction carries 0.01 a
   }
 }
