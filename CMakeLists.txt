@@ -63,6 +63,19 @@ find_package(OpenMP REQUIRED)
 find_package(zstd REQUIRED)
 find_package(ZLIB REQUIRED)
 
+# MPI for distributed sweeps (app/sweep_mpi.hpp): on when an MPI (Debian: libopenmpi-dev) is
+# found; -DMAGCHAIN_MPI=OFF builds without it, and then `magchain sweep` runs in one process.
+option(MAGCHAIN_MPI "Distribute `magchain sweep` over MPI ranks when an MPI is found" ON)
+set(MAGCHAIN_HAVE_MPI OFF)
+if(MAGCHAIN_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(MAGCHAIN_HAVE_MPI ON)
+  else()
+    message(WARNING "MAGCHAIN_MPI: no MPI found (install libopenmpi-dev); sweeps run in one process")
+  endif()
+endif()
+
 add_subdirectory(engine)
 add_subdirectory(render)
 add_subdirectory(app)

@@ -4,7 +4,8 @@ add_library(magchain_app STATIC
   run_output.cpp progress.cpp frame_pipeline.cpp stream_pipeline.cpp
   view_overrides.cpp cmd_play.cpp vtk_export.cpp
   checkpoint_file.cpp simulation_source.cpp run_resume.cpp engine_session.cpp render_worker.cpp cmd_step.cpp
-  frequency_charts.cpp resume_frames.cpp stream_view.cpp cmd_serve.cpp)
+  frequency_charts.cpp resume_frames.cpp stream_view.cpp cmd_serve.cpp
+  sweep_trial.cpp sweep_record.cpp sweep_runner.cpp sweep_mpi.cpp)
 magchain_precompile(magchain_app <fmt/core.h>)
 find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint files
 find_package(PkgConfig REQUIRED)
@@ -13,6 +14,11 @@ target_include_directories(magchain_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(magchain_app PRIVATE MAGCHAIN_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(magchain_app PUBLIC magchain_engine magchain_render tomlplusplus::tomlplusplus fmt::fmt
   nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads PRIVATE ZLIB::ZLIB PkgConfig::HTTPLIB magchain_warnings)
+
+if(MAGCHAIN_HAVE_MPI)  # the top-level CMakeLists.txt: option MAGCHAIN_MPI
+  target_link_libraries(magchain_app PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(magchain_app PRIVATE MAGCHAIN_HAVE_MPI=1)
+endif()
 
 add_executable(magchain main.cpp)
 target_link_libraries(magchain PRIVATE magchain_app magchain_warnings)

@@ -1,19 +1,27 @@
-// `magchain sweep SCENARIO --n 4..11 [--csv]`: the simulated critical frequency w_c(N)
-// by bisection on omega (engine/critical_frequency.hpp). Bead counts run in parallel
-// on worker threads; each bisection is serial, so results do not depend on the
-// thread count.
+// `magchain sweep SCENARIO --n 4..11 [--points K] [--out DIR | --resume DIR] [--csv]`: the
+// simulated critical frequency w_c(N) by a k-section on omega (engine/critical_frequency.hpp;
+// bisection with the default --points 1). All bead counts are searched at once; their
+// trials run on worker threads (--threads per process) and, under mpirun, on every rank
+// (app/sweep_mpi.hpp). The table depends on neither the threads nor the ranks.
+// --out DIR records every trial as it ends (app/sweep_record.hpp); --resume DIR continues
+// such a sweep, with any number of ranks, skipping the trials recorded.
 #include <fmt/core.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
-#include <mutex>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
 #include <thread>
 
 #include "app/commands.hpp"
 #include "app/frequency_charts.hpp"
 #include "app/scenario_loader.hpp"
+#include "app/sweep_mpi.hpp"
+#include "app/sweep_record.hpp"
+#include "app/sweep_runner.hpp"
 #include "engine/critical_frequency.hpp"
 #include "engine/param_schema.hpp"
 #include "engine/simulation.hpp"
@@ -21,6 +29,8 @@
 namespace magchain {
 
 namespace {
+namespace fs = std::filesystem;
+
 bool parse_range(const std::string& text, int& lo, int& hi) {
   try {
     const auto dots = text.find("..");
@@ -38,81 +48,340 @@ bool parse_range(const std::string& text, int& lo, int& hi) {
     return false;
   }
 }
+
+nlohmann::json param_json(const ParamValue& v) {
+  return std::visit(
+      [](const auto& x) -> nlohmann::json {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, Vec3s>) {
+          nlohmann::json a = nlohmann::json::array();
+          for (const auto& p : x) a.push_back({p.x(), p.y(), p.z()});
+          return a;
+        } else {
+          return x;
+        }
+      },
+      v);
+}
+
+// Every scenario key at the value the sweep uses.
+nlohmann::json params_json(const Params& p) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& spec : param_schema()) j[spec.key] = param_json(spec.get(p));
+  return j;
+}
+
+bool given(const SweepOptions& o, const std::string& name) {
+  return std::find(o.given.begin(), o.given.end(), name) != o.given.end();
+}
+
+// What one invocation sweeps, as recorded in DIR/sweep.json.
+struct Plan {
+  std::string scenario;  // as resolved (a path)
+  std::vector<std::string> overrides;
+  std::string n_range;
+  int points = 1;
+  double lo = 0, hi = 0, tolerance = 0, rotations = 0;
+  int max_expansions = 6;
+};
+
+nlohmann::json sweep_json(const Plan& p) {
+  return {{"n", p.n_range},
+          {"points", p.points},
+          {"lo", p.lo},
+          {"hi", p.hi},
+          {"tol", p.tolerance},
+          {"rotations", p.rotations},
+          {"max-expansions", p.max_expansions}};
+}
+
+struct Refusal {
+  int code = kExitBadInput;
+  std::vector<std::string> messages;
+};
+
+int cores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+std::string full_table(const std::vector<CriticalSweepResult>& results) {
+  std::string csv = "N,wc_sim,wc_eq27,ratio_lo,ratio_hi,trials,rounds,error\n";
+  for (const auto& r : results)
+    csv += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{}\n", r.N, r.omega_c_sim,
+                       r.omega_c_eq27, r.lo, r.hi, r.trials, r.rounds,
+                       r.error.empty() ? "" : "\"" + r.error + "\"");
+  return csv;
+}
 }  // namespace
 
 int cmd_sweep(const SweepOptions& o) {
-  int n_lo = 0, n_hi = 0;
-  if (!parse_range(o.n_range, n_lo, n_hi) || n_lo < 2 || n_hi < n_lo || n_hi > 1000) {
-    fmt::print(stderr, "error: --n {}: expected A..B with 2 <= A <= B <= 1000\n", o.n_range);
-    return kExitBadInput;
-  }
-  if (!(o.lo < o.hi)) {
-    fmt::print(stderr, "error: --lo {} must be below --hi {}\n", o.lo, o.hi);
-    return kExitBadInput;
-  }
-  if (!o.plot.empty()) {
-    if (const std::string problem = chart_request_problem(o.plot, o.plot_size); !problem.empty()) {
-      fmt::print(stderr, "error: {}\n", problem);
-      return kExitBadInput;
+  const bool launched = launched_by_mpi();
+  const bool speaks = launcher_rank() == 0;  // only rank 0 prints refusals
+  auto refuse = [&](const std::vector<std::string>& messages, int code = kExitBadInput) {
+    if (speaks)
+      for (const auto& m : messages) fmt::print(stderr, "error: {}\n", m);
+    return code;
+  };
+
+  // The plan: from the command line, and for --resume from the record where the command
+  // line is silent. Rank 0 reads the record; the others get the plan from it.
+  Plan plan;
+  plan.scenario = o.scenario;
+  plan.overrides = o.overrides;
+  plan.n_range = o.n_range;
+  plan.points = o.points;
+  plan.lo = o.lo;
+  plan.hi = o.hi;
+  plan.tolerance = o.tolerance;
+  plan.rotations = o.rotations;
+
+  std::unique_ptr<MpiSweep> mpi;
+  if (launched) {
+    try {
+      mpi = std::make_unique<MpiSweep>(nullptr, nullptr);
+    } catch (const std::exception& e) {
+      return refuse({e.what()});
     }
   }
-  Scenario sc;
-  try {
-    sc = load_scenario(resolve_scenario_path(o.scenario), o.overrides);
-    Params probe = sc.params;
-    probe.beads.count = n_lo;
-    probe.field.omega_is_ratio = true;
-    probe.field.omega_ratio = 1;
-    resolve_run(probe);
-  } catch (const ScenarioError& e) {
-    for (const auto& m : e.messages()) fmt::print(stderr, "error: {}\n", m);
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}: {}\n", sc.source, e.what());
-    return kExitBadInput;
-  }
+  const int rank = mpi ? mpi->rank() : 0;
+  const int ranks = mpi ? mpi->size() : 1;
+  const int on_node = mpi ? mpi->ranks_on_node() : 1;
 
-  CriticalSweepOptions opt;
-  opt.lo = o.lo;
-  opt.hi = o.hi;
-  opt.tolerance = o.tolerance;
-  opt.rotations = o.rotations;
-  // A trial of an SPH sweep can run for many minutes: each one is reported on stderr as
-  // it ends (stdout keeps only the table or the CSV).
-  std::mutex report;
-  const auto start = std::chrono::steady_clock::now();
-  opt.on_trial = [&](const SweepTrial& t) {
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const std::lock_guard<std::mutex> lock(report);
-    fmt::print(stderr, "sweep: N = {}, trial {}: omega/w_c(Eq. 27) = {:.6f} {} ({:.1f} s)\n",
-               t.N, t.trial, t.ratio, t.broke ? "breaks" : "follows", s);
-    std::fflush(stderr);
-  };
+  std::unique_ptr<SweepRecord> record;
+  std::vector<std::string> notes;
+  std::string refusal;  // rank 0: why the sweep cannot start
+  nlohmann::json recorded_header;
+  if (rank == 0 && !o.resume.empty()) {
+    try {
+      record = std::make_unique<SweepRecord>(SweepRecord::open(o.resume));
+      recorded_header = record->header();
+      notes = record->notes();
+      const auto& s = recorded_header["sweep"];
+      try {
+        if (o.scenario.empty()) {
+          plan.scenario = recorded_header.at("scenario").get<std::string>();
+          // --set given now applies on top (and is refused below when it changes a key).
+          plan.overrides = recorded_header.at("overrides").get<std::vector<std::string>>();
+          plan.overrides.insert(plan.overrides.end(), o.overrides.begin(), o.overrides.end());
+        }
+        if (!given(o, "n")) plan.n_range = s.at("n").get<std::string>();
+        if (!given(o, "points")) plan.points = s.at("points").get<int>();
+        if (!given(o, "lo")) plan.lo = s.at("lo").get<double>();
+        if (!given(o, "hi")) plan.hi = s.at("hi").get<double>();
+        if (!given(o, "tol")) plan.tolerance = s.at("tol").get<double>();
+        if (!given(o, "rotations")) plan.rotations = s.at("rotations").get<double>();
+      } catch (const nlohmann::json::exception& e) {
+        throw SweepRecordError(fmt::format("{}: not a magchain sweep record ({})",
+                                           record->header_path().string(), e.what()));
+      }
+    } catch (const SweepRecordError& e) {
+      refusal = e.what();
+    }
+  } else if (o.scenario.empty()) {
+    refusal = "sweep: give a SCENARIO, or --resume DIR";
+  }
+  // Trials save checkpoints beside the record (a folder every rank sees).
+  std::string record_dir = o.resume.empty() ? o.out : o.resume;
+  if (mpi) {
+    const nlohmann::json shared = {{"refusal", refusal},    {"scenario", plan.scenario},
+                                   {"record", record_dir},  {"overrides", plan.overrides},
+                                   {"n", plan.n_range},     {"points", plan.points},
+                                   {"lo", plan.lo},         {"hi", plan.hi},
+                                   {"tol", plan.tolerance}, {"rotations", plan.rotations}};
+    const auto j = nlohmann::json::parse(mpi->broadcast(shared.dump()));
+    refusal = j["refusal"].get<std::string>();
+    record_dir = j["record"].get<std::string>();
+    plan.scenario = j["scenario"].get<std::string>();
+    plan.overrides = j["overrides"].get<std::vector<std::string>>();
+    plan.n_range = j["n"].get<std::string>();
+    plan.points = j["points"].get<int>();
+    plan.lo = j["lo"].get<double>();
+    plan.hi = j["hi"].get<double>();
+    plan.tolerance = j["tol"].get<double>();
+    plan.rotations = j["rotations"].get<double>();
+  }
+  if (!refusal.empty()) return refuse({refusal});
+
+  // Every rank loads the scenario (a shared file system, as mpirun's working folder is)
+  // and says whether it could: none waits for a rank that gave up.
+  std::vector<std::string> problems;
+  int n_lo = 0, n_hi = 0;
+  Scenario sc;
+  if (!parse_range(plan.n_range, n_lo, n_hi) || n_lo < 2 || n_hi < n_lo || n_hi > 1000)
+    problems.push_back(fmt::format("--n {}: expected A..B with 2 <= A <= B <= 1000", plan.n_range));
+  else if (!(plan.lo < plan.hi))
+    problems.push_back(fmt::format("--lo {} must be below --hi {}", plan.lo, plan.hi));
+  else if (!o.plot.empty() && !chart_request_problem(o.plot, o.plot_size).empty())
+    problems.push_back(chart_request_problem(o.plot, o.plot_size));
+  else
+    try {
+      sc = load_scenario(resolve_scenario_path(plan.scenario), plan.overrides);
+      Params probe = sc.params;
+      probe.beads.count = n_lo;
+      probe.field.omega_is_ratio = true;
+      probe.field.omega_ratio = 1;
+      resolve_run(probe);
+    } catch (const ScenarioError& e) {
+      problems = e.messages();
+    } catch (const std::exception& e) {
+      problems.push_back(
+          fmt::format("{}: {}", sc.source.empty() ? plan.scenario : sc.source, e.what()));
+    }
+
   std::vector<int> ns;
   for (int n = n_lo; n <= n_hi; ++n) ns.push_back(n);
-  std::vector<CriticalSweepResult> results(ns.size());
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const unsigned threads = std::min<unsigned>(o.threads > 0 ? static_cast<unsigned>(o.threads) : cores,
-                                              static_cast<unsigned>(ns.size()));
+  // Threads of this rank: one trial each. Alone, as many as the trials a round offers
+  // (today's default: one per bead count); under mpirun, the node's cores shared.
+  const int useful = std::max(1, static_cast<int>(ns.size()) * std::max(2, plan.points));
+  const int threads = o.threads > 0 ? o.threads
+                      : mpi         ? std::max(1, cores() / on_node)
+                                    : std::min(cores(), useful);
+  const bool sph = sc.params.fluid.model == "sph";
+  const int per_trial = sph ? (sc.params.fluid.threads > 0 ? sc.params.fluid.threads : cores()) : 1;
+
+  TrialCheckpoints checkpoints;
+  if (!record_dir.empty() && o.checkpoint_every > 0) {
+    checkpoints.dir = (fs::path(record_dir) / "checkpoints").string();
+    checkpoints.every_s = o.checkpoint_every;
+  }
+
+  if (rank > 0) {  // a worker: serve trials until the coordinator stops
+    mpi->gather(problems.empty() ? threads : -1);
+    const std::string go = mpi->broadcast("");
+    if (!problems.empty()) {
+      for (const auto& m : problems) fmt::print(stderr, "error: rank {}: {}\n", rank, m);
+      return kExitBadInput;
+    }
+    if (go != "go") return kExitBadInput;
+    LocalTrialPool local(sc.params, plan.rotations, threads, rank, checkpoints);
+    mpi->serve(local);
+    return kExitOk;
+  }
+  std::vector<int> slots =
+      mpi ? mpi->gather(problems.empty() ? threads : -1) : std::vector<int>{threads};
+  if (problems.empty())
+    for (std::size_t r = 1; r < slots.size(); ++r)
+      if (slots[r] < 0)
+        problems.push_back(fmt::format("rank {} cannot run this sweep (its message above)", r));
+  if (!problems.empty()) {
+    if (mpi) mpi->broadcast("stop");
+    return refuse(problems);
+  }
+
+  // Rank 0 (or the only process): check the record, then coordinate.
+  nlohmann::json header = {
+      {"format", kSweepFormat},
+      {"version", kSweepFormatVersion},
+      {"scenario", fs::absolute(resolve_scenario_path(plan.scenario)).string()},
+      {"overrides", plan.overrides},
+      {"sweep", sweep_json(plan)},
+      {"params", params_json(sc.params)}};
+  if (record) {
+    const std::string d =
+        header_difference(header, recorded_header, record->header_path().string());
+    if (!d.empty())
+      problems.push_back("--resume " + o.resume + ": " + d +
+                         "; a resumed sweep keeps its parameters");
+  } else if (!o.out.empty()) {
+    try {
+      record = std::make_unique<SweepRecord>(SweepRecord::create(o.out, header));
+    } catch (const SweepRecordError& e) {
+      problems.push_back(e.what());
+    }
+  }
+  if (mpi) mpi->broadcast(problems.empty() ? "go" : "stop");
+  if (!problems.empty()) return refuse(problems);
+  LocalTrialPool local(sc.params, plan.rotations, threads, 0, checkpoints);
+  for (const auto& n : notes) fmt::print(stderr, "note: {}\n", n);
+  if (!checkpoints.dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(checkpoints.dir, ec);
+    if (ec) {
+      fmt::print(stderr, "error: {}: cannot create the folder: {}\n", checkpoints.dir,
+                 ec.message());
+      if (mpi) mpi->abort(kExitFailure);
+      return kExitFailure;
+    }
+  }
+  if (threads * on_node * per_trial > cores())
+    fmt::print(
+        stderr,
+        "warning: --threads {} x {} rank{} on this node{} = {} threads, above the {} cores: trials "
+        "will run slower than they could (the results are the same)\n",
+        threads, on_node, on_node == 1 ? "" : "s",
+        sph ? fmt::format(" x {} OpenMP threads per trial (fluid.threads)", per_trial) : "",
+        threads * on_node * per_trial, cores());
+
+  CriticalSweepOptions search;
+  search.lo = plan.lo;
+  search.hi = plan.hi;
+  search.tolerance = plan.tolerance;
+  search.rotations = plan.rotations;
+  search.points = plan.points;
+  search.max_expansions = plan.max_expansions;
+  int total_slots = 0;
+  for (int s : slots) total_slots += s;
   if (!o.csv)
-    fmt::print("Sweep of {}: bisection on omega/w_c(Eq. 27) from [{}, {}] to a relative width of "
-               "{}; a trial breaks when a bond gap reaches {} x the equilibrium gap within {} "
-               "field rotations from the straight chain; {} threads\n",
-               sc.source, o.lo, o.hi, o.tolerance, sc.params.diagnostics.breakup_factor,
-               o.rotations, threads);
-  // Larger N run longest: hand them out first.
-  std::atomic<int> next{static_cast<int>(ns.size()) - 1};
-  auto worker = [&] {
-    for (int i = next--; i >= 0; i = next--) results[i] = find_critical_frequency(sc.params, ns[i], opt);
+    fmt::print(
+        "Sweep of {}: {} on omega/w_c(Eq. 27) from [{}, {}] to a relative width of {}; a trial "
+        "breaks "
+        "when a bond gap reaches {} x the equilibrium gap within {} field rotations from the "
+        "straight "
+        "chain; {} trial slot{} ({} rank{} x {} threads)\n",
+        sc.source, plan.points == 1 ? "bisection" : fmt::format("{}-section", plan.points + 1),
+        plan.lo, plan.hi, plan.tolerance, sc.params.diagnostics.breakup_factor, plan.rotations,
+        total_slots, total_slots == 1 ? "" : "s", ranks, ranks == 1 ? "" : "s", threads);
+  std::fflush(stdout);
+
+  // A trial's report on stderr as it ends (stdout keeps only the table or the CSV); the
+  // record gets it before the report.
+  const auto start = std::chrono::steady_clock::now();
+  long kill_after =
+      0;  // tests: MAGCHAIN_SWEEP_KILL_AFTER=n sends SIGKILL to this process after n records
+  if (const char* k = std::getenv("MAGCHAIN_SWEEP_KILL_AFTER")) kill_after = std::atol(k);
+  long appended = 0;
+  SweepProgress progress;
+  progress.on_trial = [&](const TrialOutcome& t, int trial, bool was_recorded) {
+    if (!was_recorded && record) {
+      record->append(t);
+      if (kill_after > 0 && ++appended >= kill_after) std::raise(SIGKILL);
+    }
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::string from =
+        t.resumed_at >= 0
+            ? fmt::format(", continued from its checkpoint at t = {:.6g}", t.resumed_at)
+            : "";
+    const std::string where = was_recorded ? "recorded"
+                              : ranks > 1  ? fmt::format("{:.1f} s, rank {}{}", s, t.rank, from)
+                                           : fmt::format("{:.1f} s{}", s, from);
+    const std::string which = fmt::format("trial {}", trial);
+    if (t.failed)
+      fmt::print(stderr, "sweep: N = {}, {}: omega/w_c(Eq. 27) = {:.6f} failed ({}): {}\n", t.N,
+                 which, t.ratio, where, t.error);
+    else
+      fmt::print(stderr, "sweep: N = {}, {}: omega/w_c(Eq. 27) = {:.6f} {} ({})\n", t.N, which,
+                 t.ratio, t.broke ? "breaks" : "follows", where);
+    std::fflush(stderr);
   };
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+
+  std::vector<CriticalSweepResult> results;
+  try {
+    std::unique_ptr<TrialPool> remote = mpi ? mpi->pool(local, slots) : nullptr;
+    TrialPool& pool = remote ? *remote : static_cast<TrialPool&>(local);
+    results = run_sweep(sc.params, ns, search, pool,
+                        record ? record->trials() : std::vector<TrialOutcome>{}, progress);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: sweep: {}\n", e.what());
+    if (mpi) mpi->abort(kExitFailure);
+    return kExitFailure;
+  }
+  if (mpi) mpi->stop_workers();
 
   int failures = 0;
-  if (o.csv) fmt::print("N,wc_sim,wc_eq27,ratio,ratio_lo,ratio_hi,trials\n");
-  else fmt::print("{:>4} {:>12} {:>12} {:>8} {:>17} {:>6}\n", "N", "wc_sim", "wc_eq27", "ratio", "bracket", "trials");
+  if (o.csv)
+    fmt::print("N,wc_sim,wc_eq27,ratio,ratio_lo,ratio_hi,trials\n");
+  else
+    fmt::print("{:>4} {:>12} {:>12} {:>8} {:>17} {:>6}\n", "N", "wc_sim", "wc_eq27", "ratio",
+               "bracket", "trials");
   for (const auto& r : results) {
     if (!r.error.empty()) {
       ++failures;
@@ -125,6 +394,24 @@ int cmd_sweep(const SweepOptions& o) {
     else
       fmt::print("{:>4} {:>12.5e} {:>12.5e} {:>8.4f}  [{:.4f}, {:.4f}] {:>6}\n", r.N, r.omega_c_sim,
                  r.omega_c_eq27, ratio, r.lo, r.hi, r.trials);
+  }
+  if (failures)
+    fmt::print(
+        stderr,
+        "error: {} of {} bead counts have no critical frequency (above); the other searches "
+        "went on{}\n",
+        failures, results.size(),
+        record
+            ? fmt::format("; every finished trial is in {}",
+                          (fs::path(o.resume.empty() ? o.out : o.resume) / "trials.jsonl").string())
+            : "");
+  if (record) {
+    try {
+      record->write_table(full_table(results));
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: {}\n", e.what());
+      return kExitFailure;
+    }
   }
   if (!o.plot.empty()) {
     const std::string subtitle = fmt::format("{}, {} model", sc.params.name, sc.params.fluid.model);

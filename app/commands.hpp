@@ -14,7 +14,8 @@ class Simulation;
 struct ViewOptions {
   bool no_overlay = false, whole_box = false;
   std::string view, size, colormap;  // size: WxH
-  double slab = std::numeric_limits<double>::quiet_NaN(), color_max = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
+  double slab = std::numeric_limits<double>::quiet_NaN(),
+         color_max = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
 };
 
 struct RunOptions : ViewOptions {
@@ -24,7 +25,7 @@ struct RunOptions : ViewOptions {
   bool quiet = false;
   // Rendering options: each becomes an override of a render.* key (applied after --set).
   bool frames = false, no_frames = false, movie = false;
-  int frame_every = std::numeric_limits<int>::min();   // min: not given
+  int frame_every = std::numeric_limits<int>::min();  // min: not given
   // Drop stream frames and PNG frames that find their queue full instead of waiting
   // (counted and reported); by default the engine waits and nothing is lost.
   bool drop_frames = false;
@@ -42,15 +43,16 @@ int cmd_run(const RunOptions& options);
 struct PlayOptions : ViewOptions {
   std::string stream;
   bool info = false, json = false;
-  std::string out;   // PNG frames into this folder
-  std::string vtk;   // VTK XML PolyData (.vtp) per frame plus series.pvd into this folder
-  std::vector<std::string> overrides;  // render.* keys
-  std::int64_t frame = -1;  // one frame
+  std::string out;  // PNG frames into this folder
+  std::string vtk;  // VTK XML PolyData (.vtp) per frame plus series.pvd into this folder
+  std::vector<std::string> overrides;                      // render.* keys
+  std::int64_t frame = -1;                                 // one frame
   double time = std::numeric_limits<double>::quiet_NaN();  // the frame at this time
-  std::int64_t from = -1, to = -1;  // a range of frames (inclusive)
-  double from_time = std::numeric_limits<double>::quiet_NaN(), to_time = std::numeric_limits<double>::quiet_NaN();
-  bool follow = false;     // keep reading a stream still being written
-  double timeout = 60;     // follow: give up after this long without a new frame [s]
+  std::int64_t from = -1, to = -1;                         // a range of frames (inclusive)
+  double from_time = std::numeric_limits<double>::quiet_NaN(),
+         to_time = std::numeric_limits<double>::quiet_NaN();
+  bool follow = false;  // keep reading a stream still being written
+  double timeout = 60;  // follow: give up after this long without a new frame [s]
   bool quiet = false;
 };
 int cmd_play(const PlayOptions& options);
@@ -82,7 +84,14 @@ struct SweepOptions {
   double tolerance = 0.01;
   double rotations = 4;
   double lo = 0.5, hi = 2.0;
-  int threads = 0;  // 0: all cores
+  int threads =
+      0;  // trials at once per process (rank); 0: one per trial a round offers, at most the cores
+  int points = 1;      // frequencies per round: 1 = bisection, K = (K + 1)-section
+  std::string out;     // record the trials in this folder (app/sweep_record.hpp)
+  std::string resume;  // continue the sweep recorded in this folder
+  double checkpoint_every =
+      600;  // with a record: trials save a checkpoint this often [s of wall time]; 0 = never
+  std::vector<std::string> given;  // the options given on the command line ("n", "tol", ...)
   std::string plot, plot_size = "1280x720";  // PNG chart of w_c(N) against Eq. 27 (empty: none)
 };
 int cmd_sweep(const SweepOptions& options);
@@ -98,8 +107,8 @@ int cmd_step(const StepOptions& options);
 
 // Exit codes.
 constexpr int kExitOk = 0;
-constexpr int kExitFailure = 1;     // the run failed (blow-up)
-constexpr int kExitBadInput = 2;    // bad scenario, option or output folder
+constexpr int kExitFailure = 1;   // the run failed (blow-up)
+constexpr int kExitBadInput = 2;  // bad scenario, option or output folder
 constexpr int kExitInterrupted = 130;
 
 }  // namespace magchain

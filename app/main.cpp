@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
 
   SweepOptions sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "simulated critical frequency w_c(N) by bisection on omega");
-  sweep_cmd->add_option("scenario", sweep.scenario, "scenario file or name")->required();
+  sweep_cmd->add_option("scenario", sweep.scenario, "scenario file or name (--resume: the recorded one by default)");
   sweep_cmd->add_option("--set", sweep.overrides, "override a scenario key: --set key=value")->take_all()->allow_extra_args(false);
   sweep_cmd->add_option("--n", sweep.n_range, "bead counts, A..B or A")->capture_default_str();
   sweep_cmd->add_flag("--csv", sweep.csv, "CSV: N,wc_sim,wc_eq27,...");
@@ -116,7 +116,11 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--rotations", sweep.rotations, "field rotations per trial")->capture_default_str()->check(CLI::Range(0.5, 1e4));
   sweep_cmd->add_option("--lo", sweep.lo, "initial bracket low end, multiple of Eq. 27's w_c")->capture_default_str()->check(kPositive);
   sweep_cmd->add_option("--hi", sweep.hi, "initial bracket high end, multiple of Eq. 27's w_c")->capture_default_str()->check(kPositive);
-  sweep_cmd->add_option("--threads", sweep.threads, "worker threads (0: all cores)")->capture_default_str()->check(CLI::Range(0, 256));
+  sweep_cmd->add_option("--threads", sweep.threads, "trials at once per process (MPI rank); 0: one per trial ready, at most the cores (the node's share of them under mpirun)")->capture_default_str()->check(CLI::Range(0, 256));
+  sweep_cmd->add_option("--points", sweep.points, "frequencies tried per round: 1 = bisection, K = (K+1)-section (the table depends on it, not on threads or ranks)")->capture_default_str()->check(CLI::Range(1, 64));
+  auto* sweep_out = sweep_cmd->add_option("--out", sweep.out, "record every trial in DIR as it ends (DIR/sweep.json, DIR/trials.jsonl, DIR/table.csv)")->check(kNotEmpty);
+  sweep_cmd->add_option("--resume", sweep.resume, "continue the sweep recorded in DIR (any number of ranks); options not given are the recorded ones")->check(kNotEmpty)->excludes(sweep_out);
+  sweep_cmd->add_option("--checkpoint-every", sweep.checkpoint_every, "with --out/--resume: each trial saves its exact state to DIR/checkpoints this often (seconds of wall time; 0: never), and a trial cut off continues from it")->capture_default_str()->check(CLI::Range(0.0, 1e7));
   auto* sweep_plot = sweep_cmd->add_option("--plot", sweep.plot, "draw the simulated w_c(N) and Eq. 27 to this PNG (Fig. 5)")
                          ->check(kNotEmpty);
   sweep_cmd->add_option("--plot-size", sweep.plot_size, "--plot: image size WxH")->capture_default_str()->needs(sweep_plot);
@@ -164,6 +168,9 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitBadInput;
   }
+  if (*sweep_cmd)
+    for (const char* name : {"n", "tol", "rotations", "lo", "hi", "points"})
+      if (sweep_cmd->get_option(std::string("--") + name)->count() > 0) sweep.given.emplace_back(name);
   if (*run_cmd && run.scenario.empty() == run.resume.empty()) {
     std::cerr << (run.scenario.empty() ? "error: run: give a SCENARIO, or --resume STREAM|CHECKPOINT\n"
                                        : "error: run: give a SCENARIO or --resume STREAM|CHECKPOINT, not both\n");

@@ -12,6 +12,10 @@ target_compile_definitions(magchain_cli_tests PRIVATE
 # magchain_render: read_png, to look at the frames `magchain step` renders.
 target_link_libraries(magchain_cli_tests PRIVATE magchain_render nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main magchain_warnings)
 add_dependencies(magchain_cli_tests magchain)
+# The distributed-sweep tests run mpirun when the program is built with MPI (app/CMakeLists.txt).
+if(MAGCHAIN_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(magchain_cli_tests PRIVATE MAGCHAIN_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 gtest_discover_tests(magchain_cli_tests DISCOVERY_TIMEOUT 60)
 add_subdirectory(render)
 add_subdirectory(pipeline)
