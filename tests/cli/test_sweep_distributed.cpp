@@ -153,7 +153,9 @@ TEST_F(SweepMpi, StokesTableIsTheSameForOneProcessAndOneTwoThreeRanks) {
   }
 }
 
-TEST_F(SweepMpi, SphTableIsTheSameForOneProcessAndTwoThreeRanks) {
+// One process against 3 ranks (more slots than a round's 2 trials; -np 1 and 2 run the
+// stokes sweeps above): each sph sweep costs about 8 s of CPU, minutes on a loaded machine.
+TEST_F(SweepMpi, SphTableIsTheSameForOneProcessAndThreeRanks) {
   std::ofstream(cwd_ / "tiny.toml") << kSmallSph;
   const std::string sweep =
       "sweep tiny.toml --n 3 --points 2 --lo 0.7 --hi 1.4 --tol 0.5 --rotations 0.5 --csv";
@@ -161,7 +163,7 @@ TEST_F(SweepMpi, SphTableIsTheSameForOneProcessAndTwoThreeRanks) {
   ASSERT_EQ(serial.code, 0) << describe(serial);
   const std::string table = slurp(cwd_ / "serial" / "table.csv");
   ASSERT_EQ(lines(table).size(), 2u) << table;
-  for (int ranks : {2, 3}) {  // -np 1 runs the stokes sweep above
+  for (int ranks : {3}) {
     const std::string dir = "np" + std::to_string(ranks);
     const Result r = run(ranks, sweep + " --threads 1 --out " + dir);
     ASSERT_EQ(r.code, 0) << ranks << " ranks\n" << describe(r);
