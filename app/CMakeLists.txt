@@ -15,7 +15,8 @@ add_library(magchain_app STATIC
   pipeline/engine_session.cpp pipeline/frame_pipeline.cpp pipeline/stream_pipeline.cpp
   pipeline/render_worker.cpp pipeline/progress.cpp
   play/stream_view.cpp play/vtk_export.cpp play/stream_info.cpp play/frame_selection.cpp play/stream_player.cpp
-  scenario/scenario_loader.cpp scenario/view_overrides.cpp)
+  scenario/scenario_loader.cpp scenario/view_overrides.cpp
+  sweep/sweep_trial.cpp sweep/sweep_record.cpp sweep/sweep_runner.cpp sweep/sweep_mpi.cpp)
 magchain_precompile(magchain_app <fmt/core.h>)
 find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint files
 find_package(PkgConfig REQUIRED)
@@ -24,6 +25,11 @@ target_include_directories(magchain_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(magchain_app PRIVATE MAGCHAIN_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(magchain_app PUBLIC magchain_engine magchain_render tomlplusplus::tomlplusplus fmt::fmt
   nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads PRIVATE ZLIB::ZLIB PkgConfig::HTTPLIB magchain_warnings)
+
+if(MAGCHAIN_HAVE_MPI)  # the top-level CMakeLists.txt: option MAGCHAIN_MPI
+  target_link_libraries(magchain_app PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(magchain_app PRIVATE MAGCHAIN_HAVE_MPI=1)
+endif()
 
 add_executable(magchain main.cpp)
 target_link_libraries(magchain PRIVATE magchain_app magchain_warnings)
