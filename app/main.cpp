@@ -8,8 +8,16 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "engine/sph/simd_target.hpp"
 
 namespace {
+
+std::string compiled_simd_list() {
+  std::string s;
+  for (const auto t : magchain::sph::compiled_simd_targets())
+    s += (s.empty() ? "" : ", ") + magchain::sph::simd_target_name(t);
+  return s;
+}
 // NaN stands for "not given" in the options' defaults, so a NaN given is refused here.
 const CLI::Validator kNotNaN(
     [](std::string& s) -> std::string {
@@ -68,11 +76,16 @@ int main(int argc, char** argv) {
   using namespace magchain;
   CLI::App app{"magchain: chains of superparamagnetic beads in a rotating magnetic field"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "magchain 0.1.0");
+  // The version and the SIMD targets of the SPH pair passes (fluid.simd = "auto" takes
+  // the first this CPU runs).
+  app.set_version_flag("--version", "magchain 0.1.0\nSPH pair passes (fluid.simd): auto = " +
+                                        sph::simd_target_name(sph::best_simd_target()) +
+                                        "; this CPU runs " + sph::available_simd_names() +
+                                        "; compiled: " + compiled_simd_list());
 
   RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "simulate a scenario; writes DIR/series.csv and DIR/summary.json");
-  run_cmd->add_option("scenario", run.scenario, "scenario file or name in assets/scenarios");
+  run_cmd->add_option("scenario", run.scenario, "scenario file or name in the scenario library (assets/scenarios, installed in share/magchain/scenarios)");
   run_cmd->add_option("--resume", run.resume,
                       "continue from a state stream (DIR/run.mcs: its last checkpoint frame, in place) or a "
                       "checkpoint file (magchain step's save)");

@@ -151,7 +151,8 @@ nlohmann::json run_summary(const Simulation& sim, const ChainRunResult& r, doubl
                   {"kinetic_energy", f->kinetic_energy},
                   {"max_speed", f->max_speed},
                   {"density_error_max", f->density_error_max},
-                  {"momentum", {f->momentum.x(), f->momentum.y(), f->momentum.z()}}};
+                  {"momentum", {f->momentum.x(), f->momentum.y(), f->momentum.z()}},
+                  {"simd", f->simd}};
   }
   if (p.units.given) {
     const units::Physical phys{p.units.B0, p.units.a, p.units.chi, p.units.f, p.units.eta};

@@ -5,12 +5,16 @@
 // 20 timed steps, no output while timing. Prints, per nx and thread count: particle-steps
 // per second, neighbour evaluations per second (list entries visited by the density and
 // force passes), CPU core-seconds per particle-step, peak memory per particle, and the
-// correctness guard: max|u| against exp(-3 nu k^2 t) (must agree within 1 %; else exit 1). Then runs the
-// same case in PySPH (bench/pysph_tgv.py, TVF scheme, QuinticSpline h = dx, --openmp) and
+// correctness guard: max|u| against exp(-3 nu k^2 t) (must agree within 1 %; else exit 1). Then
+// runs the same case in PySPH (bench/pysph_tgv.py, TVF scheme, QuinticSpline h = dx, --openmp) and
 // prints the ratio.
+// --simd all runs every SIMD target this CPU has (engine/sph/simd_target.hpp) side by
+// side, one after the other for each case, so a loaded machine weighs on all alike.
 //   ./build/bench/bench_sph_throughput [--nx 31,46,64,100] [--threads 1,2] [--steps 20]
-//                                      [--skin S] [--no-pysph]
+//                                      [--skin S] [--simd auto|all|avx2,scalar,...]
+//                                      [--no-pysph]
 #include <fmt/core.h>
+#include <fmt/format.h>
 #include <sys/resource.h>
 
 #include <chrono>
@@ -24,6 +28,7 @@
 
 #include "bench/bench_cli.hpp"
 #include "engine/models/sph_model.hpp"
+#include "engine/sph/simd_target.hpp"
 #include "tests/support/sph_scenes.hpp"
 
 using namespace magchain;
@@ -46,12 +51,13 @@ double cpu_seconds() {
 
 double g_skin = -1;  // --skin: neighbour-list skin in dx (default: the model's)
 
-Params case_params(int nx, int threads) {
+Params case_params(int nx, int threads, const std::string& simd) {
   const double dx = 1.0 / nx, U = 1.0, c0 = 10.0;
   Params p = scenes::sph_box(1, 1, 1, dx, 1.0);
   p.fluid.viscosity = 0.01;
   p.fluid.sound_speed = c0;
   p.fluid.threads = threads;
+  p.fluid.simd = simd;
   if (g_skin >= 0) p.fluid.skin = g_skin;
   p.flow.initial = "taylor_green_3d";
   p.flow.velocity = U;
@@ -62,12 +68,12 @@ Params case_params(int nx, int threads) {
 }
 
 struct Result {
-  double pps = 0;    // particle-steps per second
-  bool guard = true; // max|u| within 1 % of the analytic decay
+  double pps = 0;     // particle-steps per second
+  bool guard = true;  // max|u| within 1 % of the analytic decay
 };
 
-Result measure(int nx, int threads, int timed) {
-  const Params p = case_params(nx, threads);
+Result measure(int nx, int threads, int timed, const std::string& simd) {
+  const Params p = case_params(nx, threads, simd);
   auto sim = make_simulation(p);
   auto& m = dynamic_cast<SphModel&>(*sim);
   const double n = static_cast<double>(m.particles().size());
@@ -88,10 +94,11 @@ Result measure(int nx, int threads, int timed) {
   Result r;
   r.pps = n * timed / wall;
   r.guard = std::abs(guard) < 0.01;
-  fmt::print("{:>4} {:>9.0f} {:>3} {:>10.3f} {:>12.1f} {:>12.3e} {:>8.0f} {:>6.1f} {:>+9.4f}% {}\n",
-             nx, n, threads, r.pps / 1e6, entries / wall / 1e6, cpu / (n * timed),
-             peak_rss_bytes() / n, entries / (2 * timed * n), 100 * guard,
-             r.guard ? "ok" : "GUARD FAILED");
+  fmt::print(
+      "{:>4} {:>9.0f} {:>3} {:>7} {:>10.3f} {:>12.1f} {:>12.3e} {:>8.0f} {:>6.1f} {:>+9.4f}% {}\n",
+      nx, n, threads, sph::simd_target_name(m.simd()), r.pps / 1e6, entries / wall / 1e6,
+      cpu / (n * timed), peak_rss_bytes() / n, entries / (2 * timed * n), 100 * guard,
+      r.guard ? "ok" : "GUARD FAILED");
   std::fflush(stdout);
   return r;
 }
@@ -120,32 +127,61 @@ int main(int argc, char** argv) {
   std::vector<int> nxs = {31, 46, 64, 100}, threads = {1, 2};
   bool no_pysph = false;
   int timed = 20;
+  std::string simd_arg = "auto";
   CLI::App app{"SPH throughput on the peers' case: 3D Taylor-Green in a periodic unit cube"};
   bench::add_list(app, "--nx", nxs, "lattice particles across the cube", CLI::Range(9, 1000));
   bench::add_list(app, "--threads", threads, "thread counts", bench::kCount);
   app.add_option("--steps", timed, "timed steps (after 5 warm-up steps)")->check(bench::kCount);
   app.add_option("--skin", g_skin, "neighbour-list skin in dx (default: the model's)")
       ->check(bench::kNonNegative);
+  app.add_option("--simd", simd_arg,
+                 "SIMD targets: auto, all (every one this CPU runs), or a comma-separated list");
   app.add_flag("--no-pysph", no_pysph, "skip the PySPH comparison");
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
+  std::vector<std::string> simds;
+  if (simd_arg == "all") {
+    for (const auto t : sph::available_simd_targets()) simds.push_back(sph::simd_target_name(t));
+  } else {
+    for (std::size_t a = 0; a <= simd_arg.size();) {
+      const std::size_t b = std::min(simd_arg.find(',', a), simd_arg.size());
+      simds.push_back(simd_arg.substr(a, b - a));
+      a = b + 1;
+    }
+  }
+  for (const auto& s : simds) {
+    try {
+      sph::simd_target_from_name(s);
+    } catch (const std::invalid_argument& e) {
+      fmt::print(stderr, "--simd: {}\n", e.what());
+      return 2;
+    }
+  }
   const bool pysph = !no_pysph;
-  fmt::print("magchain SPH, 3D Taylor-Green in a periodic unit cube, c0 = 10, nu = 0.01, h = dx, "
-             "cut-off 3 dx, dt = 0.25 dx/(c0+U), 5 warm-up + {} timed steps\n", timed);
-  fmt::print("{:>4} {:>9} {:>3} {:>10} {:>12} {:>12} {:>8} {:>6} {:>10}\n", "nx", "particles",
-             "thr", "Mpart-st/s", "Mneigh-ev/s", "core-s/p-st", "B/part", "neigh", "guard");
-  std::vector<std::vector<double>> ours(nxs.size());
+  fmt::print(
+      "magchain SPH, 3D Taylor-Green in a periodic unit cube, c0 = 10, nu = 0.01, h = dx, "
+      "cut-off 3 dx, dt = 0.25 dx/(c0+U), 5 warm-up + {} timed steps\n",
+      timed);
+  fmt::print("{:>4} {:>9} {:>3} {:>7} {:>10} {:>12} {:>12} {:>8} {:>6} {:>10}\n", "nx", "particles",
+             "thr", "simd", "Mpart-st/s", "Mneigh-ev/s", "core-s/p-st", "B/part", "neigh", "guard");
+  // ours[a][b][s]: nx a, thread count b, SIMD target s.
+  std::vector<std::vector<std::vector<double>>> ours(nxs.size());
   bool guards = true;  // a failed guard makes the exit code 1: the figures are not of a valid run
   for (std::size_t a = 0; a < nxs.size(); ++a)
     for (int t : threads) {
-      const Result r = measure(nxs[a], t, timed);
-      ours[a].push_back(r.pps);
-      guards = guards && r.guard;
+      ours[a].emplace_back();
+      for (const auto& s : simds) {
+        const Result r = measure(nxs[a], t, timed, s);
+        ours[a].back().push_back(r.pps);
+        guards = guards && r.guard;
+      }
     }
   const int code = guards ? 0 : 1;
   if (!pysph) return code;
-  fmt::print("\nPySPH (TVF scheme, QuinticSpline h = dx, --openmp; solve() only, after a "
-             "compile run)\n");
-  fmt::print("{:>4} {:>3} {:>12} {:>10} {:>14}\n", "nx", "thr", "Mpart-st/s", "max|u|", "magchain/PySPH");
+  fmt::print(
+      "\nPySPH (TVF scheme, QuinticSpline h = dx, --openmp; solve() only, after a "
+      "compile run)\n");
+  fmt::print("{:>4} {:>3} {:>12} {:>10}  magchain/PySPH ({})\n", "nx", "thr", "Mpart-st/s",
+             "max|u|", fmt::join(simds, ", "));
   for (std::size_t a = 0; a < nxs.size(); ++a) {
     if (nxs[a] > 64) continue;  // PySPH at 1M particles takes too long here
     for (std::size_t b = 0; b < threads.size(); ++b) {
@@ -160,8 +196,10 @@ int main(int argc, char** argv) {
       // Per-step time without the first 5 steps: (25 s25 - 5 s5) / 20.
       const double per_step = (25 * s25 - 5 * s5) / 20;
       const double pps = std::pow(nxs[a], 3) / per_step;
-      fmt::print("{:>4} {:>3} {:>12.3f} {:>10.4f} {:>14.2f}\n", nxs[a], threads[b], pps / 1e6,
-                 umax, ours[a][b] / pps);
+      std::vector<std::string> ratios;
+      for (const double v : ours[a][b]) ratios.push_back(fmt::format("{:.2f}", v / pps));
+      fmt::print("{:>4} {:>3} {:>12.3f} {:>10.4f}  {}\n", nxs[a], threads[b], pps / 1e6, umax,
+                 fmt::join(ratios, ", "));
       std::fflush(stdout);
     }
   }

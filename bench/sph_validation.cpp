@@ -3,7 +3,10 @@
 //   Kolmogorov flow: amplitude of u_x against F/(nu k^2) after 3 decay times from the
 //   steady profile; Taylor-Green (2D) vortex: amplitude after one decay time against
 //   U exp(-2 nu k^2 t). One wavelength of 12 a, eta0 = 0.2, rho0 = 1, cs = 2, U = 0.05.
+// --viscous-operator paper,espanol_revenga,morris gives the table of each
+// (fluid.viscous_operator, docs/viscous-operators.md).
 //   ./build/bench/sph_validation [--dx 0.5,0.3333333333333333,0.25] [--h-over-dx 1,1.5]
+//                                [--viscous-operator paper,espanol_revenga,morris]
 #include <fmt/core.h>
 
 #include <chrono>
@@ -31,10 +34,11 @@ double amplitude(const SphModel& m, double k, bool tg) {
   return num / den;
 }
 
-double error(double dx, double ratio, bool tg, std::size_t* particles) {
+double error(double dx, double ratio, bool tg, const std::string& op, std::size_t* particles) {
   const double L = 12, U = 0.05, nu = 0.2, k = 2 * M_PI / L;
-  const Params p = tg ? scenes::taylor_green_2d(dx, L, U, 1 / (2 * nu * k * k), ratio)
-                      : scenes::kolmogorov(dx, L, U, 3 / (nu * k * k), ratio, true);
+  Params p = tg ? scenes::taylor_green_2d(dx, L, U, 1 / (2 * nu * k * k), ratio)
+                : scenes::kolmogorov(dx, L, U, 3 / (nu * k * k), ratio, true);
+  p.fluid.viscous_operator = op;
   auto sim = make_simulation(p);
   while (sim->state().step < sim->setup().steps) sim->step();
   const auto& m = dynamic_cast<SphModel&>(*sim);
@@ -47,21 +51,27 @@ double error(double dx, double ratio, bool tg, std::size_t* particles) {
 
 int main(int argc, char** argv) {
   std::vector<double> dxs = {0.5, 1.0 / 3.0, 0.25}, ratios = {1.0, 1.5};
+  std::vector<std::string> ops = {"paper"};
   CLI::App app{"Viscous SPH flows against their analytic solutions: errors against dx"};
   bench::add_list(app, "--dx", dxs, "lattice spacings", CLI::Range(0.05, 2.0));
   bench::add_list(app, "--h-over-dx", ratios, "kernel h / dx", CLI::Range(0.5, 4.0));
+  app.add_option("--viscous-operator", ops, "fluid.viscous_operator values")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"paper", "espanol_revenga", "morris"}));
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
-  fmt::print("{:>8} {:>5} {:>16} {:>16} {:>9}\n", "dx", "h/dx", "Kolmogorov err", "TaylorGreen err",
-             "seconds");
-  for (double ratio : ratios)
-    for (double dx : dxs) {
-      const auto t0 = std::chrono::steady_clock::now();
-      std::size_t n1 = 0, n2 = 0;
-      const double ek = error(dx, ratio, false, &n1), et = error(dx, ratio, true, &n2);
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      fmt::print("{:>8.4f} {:>5.1f} {:>+15.3f}% {:>+15.3f}% {:>9.1f}\n", dx, ratio, 100 * ek,
-                 100 * et, s);
-      std::fflush(stdout);
-    }
+  fmt::print("{:>16} {:>8} {:>5} {:>16} {:>16} {:>9}\n", "operator", "dx", "h/dx", "Kolmogorov err",
+             "TaylorGreen err", "seconds");
+  for (const std::string& op : ops)
+    for (double ratio : ratios)
+      for (double dx : dxs) {
+        const auto t0 = std::chrono::steady_clock::now();
+        std::size_t n1 = 0, n2 = 0;
+        const double ek = error(dx, ratio, false, op, &n1), et = error(dx, ratio, true, op, &n2);
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        fmt::print("{:>16} {:>8.4f} {:>5.1f} {:>+15.3f}% {:>+15.3f}% {:>9.1f}\n", op, dx, ratio,
+                   100 * ek, 100 * et, s);
+        std::fflush(stdout);
+      }
   return 0;
 }

@@ -12,7 +12,13 @@ target_include_directories(magchain_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(magchain_engine PRIVATE -fno-math-errno -fno-trapping-math)
 # The state stream (engine/io): zstd frames, CRC-32 of zlib for the index and footer.
 target_link_libraries(magchain_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE zstd::libzstd_shared ZLIB::ZLIB magchain_warnings)
+  PRIVATE zstd::libzstd_shared ZLIB::ZLIB hwy::hwy magchain_warnings)
+# Highway: every target of the architecture is compiled into the pair passes, the
+# portable one (EMU128, fluid.simd = "scalar") included even when the baseline is higher
+# (MAGCHAIN_NATIVE); SSSE3 is left out (SSE4 supersedes it on every CPU that has it).
+# The same definitions in every file, so that all agree on the list of targets.
+target_compile_definitions(magchain_engine PRIVATE HWY_COMPILE_ALL_ATTAINABLE
+  HWY_DISABLED_TARGETS=HWY_SSSE3)
 # GCC 12 at -O1 (the sanitizer builds) takes its own _mm512_undefined_pd, inlined into
 # Eigen's AVX-512 transpose in the dense Cholesky of rigid_multiblob.cpp, for a use of an
 # uninitialized value (-Wuninitialized, an error with -Werror); that intrinsic returns an

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/sph/simd_target.hpp"
+
 namespace magchain {
 
 const char* kind_name(ParamKind kind) {
@@ -125,6 +127,18 @@ std::vector<ParamSpec> make_schema() {
                       1, 1 << 20, [](Params& p) -> int& { return p.fluid.reorder_every; }));
   t.push_back(integer("fluid.threads", "SPH OpenMP threads; 0 = all cores", 0, 1024,
                       [](Params& p) -> int& { return p.fluid.threads; }));
+  t.push_back(text("fluid.simd",
+                   "SPH pair passes' SIMD instruction set: auto = the best this CPU runs "
+                   "(`magchain --version` lists them); a set the CPU lacks is refused",
+                   sph::simd_key_choices(),
+                   [](Params& p) -> std::string& { return p.fluid.simd; }));
+  t.push_back(text("fluid.viscous_operator",
+                   "SPH viscous term: Eq. 28 as printed (central, bulk viscosity 5/3 eta0), "
+                   "Espanol-Revenga with zero bulk viscosity (central + along v_ij), or "
+                   "Morris et al. 1997 (along v_ij only); only \"paper\" is central and "
+                   "conserves angular momentum",
+                   {"paper", "espanol_revenga", "morris"},
+                   [](Params& p) -> std::string& { return p.fluid.viscous_operator; }));
   t.push_back(real("fluid.dt_acoustic", "", "SPH: dt <= this * h/cs (h/sqrt(cs^2 + pb/rho0) with a background pressure pb)", 0, true, 1,
                    [](Params& p) -> double& { return p.fluid.dt_acoustic; }));
   t.push_back(real("fluid.dt_viscous", "", "SPH: dt <= this * rho0 h^2/eta0", 0, true, 1,
@@ -423,6 +437,11 @@ namespace {
 template <class Err>
 void validate_sph(const Params& p, Err&& err) {
   const double dx = p.fluid.dx, rcut = 3 * dx * p.fluid.h_over_dx;
+  try {
+    sph::simd_target_from_name(p.fluid.simd);
+  } catch (const std::invalid_argument& e) {
+    err("fluid.simd", e.what());
+  }
   if (p.fluid.no_slip_curvature && p.fluid.no_slip_reference != "rigid")
     err("fluid.no_slip_curvature",
         "the curvature term extrapolates the velocity relative to the rigid motion: it needs "

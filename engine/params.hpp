@@ -33,6 +33,12 @@ struct FluidParams {
   double skin = 0.1;             // neighbour-list skin, in units of dx (README: bench_sph_chain)
   int reorder_every = 10;        // reorder particles every this many list rebuilds
   int threads = 0;               // OpenMP threads; 0 = all cores
+  // SIMD instruction set of the pair passes: "auto" (the CPU's best), "scalar", "sse4",
+  // "avx2", "avx512" (engine/sph/simd_target.hpp, docs/simd.md).
+  std::string simd = "auto";
+  // Viscous term of the pair forces: "paper" (Eq. 28), "espanol_revenga", "morris"
+  // (engine/sph/forces_eq28.hpp, docs/viscous-operators.md).
+  std::string viscous_operator = "paper";
   double dt_acoustic = 0.25;     // dt <= dt_acoustic h / cs
   double dt_viscous = 0.125;     // dt <= dt_viscous rho0 h^2 / eta0 (the authors' rule)
   double dt_force = 0.25;        // dt <= dt_force sqrt(h / |g|max), g the body force

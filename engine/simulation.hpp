@@ -45,6 +45,7 @@ struct FluidSummary {
   double density_error_max = 0;  // max |rho/rho0 - 1|
   double density_error_rms = 0;
   Vec3 momentum = Vec3::Zero();  // sum m v
+  std::string simd;              // SIMD target of the pair passes (fluid.simd resolved)
 };
 
 // A blow-up (non-finite state, stability limit beyond max_substeps, a fluid at half the

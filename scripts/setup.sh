@@ -19,6 +19,8 @@ packages=(
   libcpp-httplib-dev       # magchain serve: the live view over HTTP
   zlib1g-dev zstd          # state stream: CRC-32 of its index; the zstd tool reads streams
   ffmpeg                   # run --movie / render.movie: MP4 from the frames (optional at run time)
+  libhwy-dev               # SPH pair passes: Google Highway SIMD with run-time dispatch
+  dpkg-dev                 # cpack -G DEB: dpkg-shlibdeps for the package's dependencies
 )
 if [ "${1:-}" = "--bench" ]; then
   packages+=(python3-pysph)  # bench_sph_throughput runs the same case in PySPH

@@ -31,6 +31,15 @@ class PhaseTimer {
   double t0_;
 };
 
+// fluid.simd, refused (naming the CPU's targets) when this CPU cannot run it.
+sph::SimdTarget simd_of(const Params& p) {
+  try {
+    return sph::simd_target_from_name(p.fluid.simd);
+  } catch (const std::invalid_argument& e) {
+    throw ParamException("fluid.simd", e.what());
+  }
+}
+
 }  // namespace
 
 SphModel::SphModel(const Params& p, const RunSetup& setup, SimState initial)
@@ -40,11 +49,19 @@ SphModel::SphModel(const Params& p, const RunSetup& setup, SimState initial)
       eos_{p.fluid.density, p.fluid.sound_speed, p.fluid.gamma, p.fluid.background_pressure},
       mass_(p.fluid.density * p.fluid.dx * p.fluid.dx * p.fluid.dx),
       threads_(thread_count(p.fluid.threads)),
+      simd_(simd_of(p)),
+      viscous_(sph::viscous_operator_from_name(p.fluid.viscous_operator)),
       rep_{p.repulsion.F, p.repulsion.range, p.repulsion.cutoff_ranges, p.repulsion.shifted},
       lub_{p.fluid.viscosity, effective_sph_cutoff(p), p.lubrication.min_gap, true,
            p.lubrication.sph_cutoff_tangential} {
   const double dx = p.fluid.dx;
   no_slip_settings_.eta = p.fluid.viscosity;
+  {
+    const auto vc = sph::viscous_coefficients(viscous_, 1.0);
+    no_slip_settings_.central = vc.central;
+    no_slip_settings_.velocity = vc.velocity;
+    no_slip_settings_.regulariser2 = vc.regulariser * kernel_.h * kernel_.h;
+  }
   no_slip_settings_.mass = mass_;
   no_slip_settings_.beta_max = p.fluid.no_slip_beta_max;
   no_slip_settings_.min_distance = p.fluid.no_slip_min_distance * dx;
@@ -101,7 +118,8 @@ SphModel::SphModel(const Params& p, const RunSetup& setup, SimState initial)
   no_slip_settings_.dt = setup.dt_auto ? dt_limit_ : setup.dt;
 
   try {
-    list_ = std::make_unique<sph::NeighbourList>(box_, kernel_.rcut, p.fluid.skin * dx, threads_);
+    list_ = std::make_unique<sph::NeighbourList>(box_, kernel_.rcut, p.fluid.skin * dx, threads_,
+                                                 simd_);
   } catch (const std::invalid_argument& e) {
     throw ParamException("fluid.dx", e.what());
   }
@@ -285,15 +303,15 @@ void SphModel::compute_forces() {
   auto& q = particles_;
   {
     PhaseTimer timer(timings_.density);
-    sph::compute_density(q, *list_, box_, kernel_, threads_);
+    sph::compute_density(q, *list_, box_, kernel_, threads_, simd_);
     sph::compute_pressure(q, mass_, eos_, threads_);
   }
   const bool with_beads = !beads_.empty();
   {
     PhaseTimer timer(timings_.forces);
-    sph::compute_accelerations(q, q.vx, q.vy, q.vz, *list_, box_, kernel_,
-                               params_.fluid.viscosity, mass_, threads_,
-                               with_beads ? row_mask_.data() : nullptr);
+    sph::compute_accelerations(q, q.vx, q.vy, q.vz, *list_, box_, kernel_, params_.fluid.viscosity,
+                               mass_, threads_, with_beads ? row_mask_.data() : nullptr, simd_,
+                               viscous_);
   }
   if (with_beads) {
     PhaseTimer timer(timings_.no_slip);
@@ -429,7 +447,8 @@ std::string SphModel::describe() const {
   os << "SPH: " << particles_.size() << " particles, m = " << mass_ << ", p0 = " << eos_.p0()
      << ", dt limits: acoustic " << dt_acoustic_ << ", viscous " << dt_viscous_ << ", force "
      << dt_force_ << "; " << threads_ << " threads, cells " << list_->cells(0) << "x"
-     << list_->cells(1) << "x" << list_->cells(2) << ", skin " << list_->skin();
+     << list_->cells(1) << "x" << list_->cells(2) << ", skin " << list_->skin() << ", simd "
+     << sph::simd_target_name(simd_) << ", viscous operator " << params_.fluid.viscous_operator;
   if (!beads_.empty()) {
     // Where each centre sits on the lattice decides its particle count (README, "Beads
     // from the lattice"), so the range is given when the beads differ.
@@ -454,6 +473,7 @@ std::optional<FluidSummary> SphModel::fluid_summary() const {
   // Serial sums in particle order: the same bits for any thread count.
   const auto& q = particles_;
   FluidSummary s;
+  s.simd = sph::simd_target_name(simd_);
   double ke = 0, vmax2 = 0, emax = 0, e2 = 0;
   Vec3 mom = Vec3::Zero();
   const double rho0 = params_.fluid.density;

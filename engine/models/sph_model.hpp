@@ -31,6 +31,7 @@
 
 #include "engine/simulation.hpp"
 #include "engine/sph/density_eos.hpp"
+#include "engine/sph/forces_eq28.hpp"
 #include "engine/sph/neighbour_list.hpp"
 #include "engine/sph/no_slip_forces.hpp"
 #include "engine/sph/particles.hpp"
@@ -60,6 +61,7 @@ class SphModel final : public Simulation {
   double dt_viscous() const { return dt_viscous_; }
   double dt_force() const { return dt_force_; }
   int threads() const { return threads_; }
+  sph::SimdTarget simd() const { return simd_; }
   // Wall time spent in each phase of the steps so far (s), for benchmarks.
   struct Timings {
     double total = 0, list = 0, density = 0, forces = 0, no_slip = 0, beads = 0;
@@ -114,6 +116,8 @@ class SphModel final : public Simulation {
   std::vector<std::int32_t> rows_;
   sph::NoSlipSettings no_slip_settings_;
   int threads_;
+  sph::SimdTarget simd_;
+  sph::ViscousOperator viscous_;
   RepulsionLaw rep_;
   LubricationLaw lub_;
   std::int64_t builds_ = 0;

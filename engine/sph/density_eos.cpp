@@ -5,7 +5,68 @@
 #include <limits>
 #include <vector>
 
-#include "engine/sph/simd_avx512.hpp"
+#include "engine/sph/pair_pass_jobs.hpp"
+
+// The density pass, compiled once per SIMD target (engine/sph/simd_target.hpp).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "engine/sph/density_eos.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace magchain::sph::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Rows [i0, i1): d_i = w0 + sigma sum_j w(q_ij), lanes of up to 8 neighbours (list rows
+// are padded to NeighbourList::kRowPad = 8 entries, a multiple of every lane count).
+void DensityRows(const DensityJob& job, std::int64_t i0, std::int64_t i1) {
+  const hn::CappedTag<double, NeighbourList::kRowPad> d;
+  const hn::Rebind<std::int64_t, decltype(d)> di;
+  const hn::Rebind<std::int32_t, decltype(d)> di32;
+  const std::int64_t lanes = static_cast<std::int64_t>(hn::Lanes(d));
+  const double* X = job.pos;
+  const std::int32_t* nb = job.list->neighbours().data();
+  const auto Lx = hn::Set(d, job.L[0]), Ly = hn::Set(d, job.L[1]), Lz = hn::Set(d, job.L[2]);
+  const auto Ix = hn::Set(d, job.inv_L[0]), Iy = hn::Set(d, job.inv_L[1]),
+             Iz = hn::Set(d, job.inv_L[2]);
+  const auto rc2 = hn::Set(d, job.rc2), inv_h = hn::Set(d, job.inv_h);
+  const auto zero = hn::Zero(d), c1 = hn::Set(d, 1.0), c2 = hn::Set(d, 2.0), c3 = hn::Set(d, 3.0),
+             m6 = hn::Set(d, -6.0), p15 = hn::Set(d, 15.0);
+  for (std::int64_t i = i0; i < i1; ++i) {
+    const auto xi = hn::Set(d, X[4 * i]), yi = hn::Set(d, X[4 * i + 1]),
+               zi = hn::Set(d, X[4 * i + 2]);
+    auto acc = zero;
+    const std::int64_t kb = job.list->begin(i), ke = job.list->padded_end(i);
+    for (std::int64_t k = kb; k < ke; k += lanes) {
+      const auto j = hn::ShiftLeft<2>(hn::PromoteTo(di, hn::LoadU(di32, nb + k)));
+      // Minimum image (PeriodicBox::image): d - L nearbyint(d / L).
+      auto dx = hn::Sub(xi, hn::GatherIndex(d, X, j));
+      auto dy = hn::Sub(yi, hn::GatherIndex(d, X + 1, j));
+      auto dz = hn::Sub(zi, hn::GatherIndex(d, X + 2, j));
+      dx = hn::NegMulAdd(Lx, hn::Round(hn::Mul(dx, Ix)), dx);
+      dy = hn::NegMulAdd(Ly, hn::Round(hn::Mul(dy, Iy)), dy);
+      dz = hn::NegMulAdd(Lz, hn::Round(hn::Mul(dz, Iz)), dz);
+      const auto r2 = hn::MulAdd(dz, dz, hn::MulAdd(dy, dy, hn::Mul(dx, dx)));
+      const auto q = hn::Mul(hn::Sqrt(r2), inv_h);
+      // Branch-free quintic: each bracket clamped at zero.
+      const auto a = hn::Max(hn::Sub(c3, q), zero), b = hn::Max(hn::Sub(c2, q), zero),
+                 c = hn::Max(hn::Sub(c1, q), zero);
+      const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(c, c);
+      const auto w =
+          hn::MulAdd(p15, hn::Mul(hn::Mul(cc, cc), c),
+                     hn::MulAdd(m6, hn::Mul(hn::Mul(b2, b2), b), hn::Mul(hn::Mul(a2, a2), a)));
+      // Entries in the skin and padding entries (NaN) add nothing.
+      acc = hn::Add(acc, hn::IfThenElseZero(hn::Lt(r2, rc2), w));
+    }
+    job.d[i] = job.w0 + job.sigma * hn::GetLane(hn::SumOfLanes(d, acc));
+  }
+}
+
+}  // namespace magchain::sph::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include "engine/sph/simd_dispatch.hpp"
 
 namespace magchain::sph {
 
@@ -23,88 +84,39 @@ double EquationOfState::pressure(double rho) const {
 }
 
 void compute_density(Particles& p, const NeighbourList& nl, const PeriodicBox& box,
-                     const QuinticKernel& kernel, int threads) {
+                     const QuinticKernel& kernel, int threads, SimdTarget simd) {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
-  const std::int32_t* nb = nl.neighbours().data();
-  // Positions packed per particle (one 32-byte record a neighbour instead of three loads
-  // from three arrays), and one record for the padding entries of the list rows: NaN,
-  // so that the r < rcut test drops them.
-  struct alignas(32) Pos {
-    double x, y, z, pad;
-  };
-  std::vector<Pos> pos(static_cast<std::size_t>(n) + 1);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::int64_t i = 0; i < n; ++i) pos[i] = {p.x[i], p.y[i], p.z[i], 0.0};
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  pos[nl.pad_index()] = {nan, nan, nan, 0.0};
-  const double rc2 = kernel.rcut * kernel.rcut;
-  const Pos* X = pos.data();
-  const double Lx = box.L[0], Ly = box.L[1], Lz = box.L[2];
-  const double ix = box.inv[0], iy = box.inv[1], iz = box.inv[2];
-  const double inv_h = kernel.inv_h, sigma = kernel.sigma, w0 = kernel.w0();
+  // Positions packed per particle (one 32-byte record a neighbour instead of loads from
+  // three arrays), and one record for the padding entries of the list rows: NaN, so
+  // that the r < rcut test drops them.
+  std::vector<double> pos(4 * (static_cast<std::size_t>(n) + 1));
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t i = 0; i < n; ++i) {
-    const double xi = X[i].x, yi = X[i].y, zi = X[i].z;
-    double sum = 0;
-    const std::int64_t kb = nl.begin(i), ke = nl.padded_end(i);
-#if defined(__AVX512F__)
-    // The same sum eight neighbours at a time (rows are padded to kRowPad = 8), the
-    // eight 32-byte records transposed into x, y, z vectors with 11 shuffles instead of
-    // the 24 scalar loads and inserts of the compiler's vectorisation.
-    static_assert(NeighbourList::kRowPad == 8);
-    {
-      const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vzi = _mm512_set1_pd(zi);
-      const __m512d vL[3] = {_mm512_set1_pd(Lx), _mm512_set1_pd(Ly), _mm512_set1_pd(Lz)};
-      const __m512d vI[3] = {_mm512_set1_pd(ix), _mm512_set1_pd(iy), _mm512_set1_pd(iz)};
-      const __m512d vrc2 = _mm512_set1_pd(rc2), vinv_h = _mm512_set1_pd(inv_h);
-      const __m512d zero = _mm512_setzero_pd(), c1 = _mm512_set1_pd(1.0),
-                    c2 = _mm512_set1_pd(2.0), c3 = _mm512_set1_pd(3.0);
-      const __m512d m6 = _mm512_set1_pd(-6.0), p15 = _mm512_set1_pd(15.0);
-      const __m512i even = _mm512_setr_epi64(0, 4, 1, 5, 8, 12, 9, 13);
-      const __m512i odd = _mm512_setr_epi64(2, 6, 3, 7, 10, 14, 11, 15);
-      __m512d acc = zero;
-      for (std::int64_t k = kb; k < ke; k += 8) {
-        __m512d z[4];
-        for (int l = 0; l < 4; ++l)
-          z[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(&X[nb[k + 2 * l]].x)),
-                                    _mm256_load_pd(&X[nb[k + 2 * l + 1]].x), 1);
-        const __m512d t0 = _mm512_unpacklo_pd(z[0], z[1]), t1 = _mm512_unpackhi_pd(z[0], z[1]);
-        const __m512d t2 = _mm512_unpacklo_pd(z[2], z[3]), t3 = _mm512_unpackhi_pd(z[2], z[3]);
-        const __m512d dx = simd::image8(_mm512_sub_pd(vxi, _mm512_permutex2var_pd(t0, even, t2)), vL[0], vI[0]);
-        const __m512d dy = simd::image8(_mm512_sub_pd(vyi, _mm512_permutex2var_pd(t1, even, t3)), vL[1], vI[1]);
-        const __m512d dz = simd::image8(_mm512_sub_pd(vzi, _mm512_permutex2var_pd(t0, odd, t2)), vL[2], vI[2]);
-        const __m512d r2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
-        const __m512d q = _mm512_mul_pd(_mm512_mul_pd(r2, simd::inv_sqrt8(r2)), vinv_h);
-        const __m512d a = _mm512_max_pd(_mm512_sub_pd(c3, q), zero);
-        const __m512d b = _mm512_max_pd(_mm512_sub_pd(c2, q), zero);
-        const __m512d c = _mm512_max_pd(_mm512_sub_pd(c1, q), zero);
-        const __m512d a2 = _mm512_mul_pd(a, a), b2 = _mm512_mul_pd(b, b), cc = _mm512_mul_pd(c, c);
-        const __m512d w = _mm512_fmadd_pd(
-            p15, _mm512_mul_pd(_mm512_mul_pd(cc, cc), c),
-            _mm512_fmadd_pd(m6, _mm512_mul_pd(_mm512_mul_pd(b2, b2), b), _mm512_mul_pd(_mm512_mul_pd(a2, a2), a)));
-        // Entries in the skin and padding entries (NaN) add nothing.
-        acc = _mm512_mask_add_pd(acc, _mm512_cmp_pd_mask(r2, vrc2, _CMP_LT_OQ), acc, w);
-      }
-      sum = _mm512_reduce_add_pd(acc);
-    }
-#else
-#pragma omp simd reduction(+ : sum)
-    for (std::int64_t k = kb; k < ke; ++k) {
-      const std::int32_t j = nb[k];
-      const double dx = PeriodicBox::image(xi - X[j].x, Lx, ix);
-      const double dy = PeriodicBox::image(yi - X[j].y, Ly, iy);
-      const double dz = PeriodicBox::image(zi - X[j].z, Lz, iz);
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      const double q = std::sqrt(r2) * inv_h;
-      // Branch-free quintic: each bracket clamped at zero.
-      const double a = std::max(3 - q, 0.0), b = std::max(2 - q, 0.0), c = std::max(1 - q, 0.0);
-      const double a2 = a * a, b2 = b * b, c2 = c * c;
-      const double w = a2 * a2 * a - 6 * (b2 * b2 * b) + 15 * (c2 * c2 * c);
-      sum += r2 < rc2 ? w : 0.0;
-    }
-#endif
-    p.d[i] = w0 + sigma * sum;
+    pos[4 * i] = p.x[i];
+    pos[4 * i + 1] = p.y[i];
+    pos[4 * i + 2] = p.z[i];
+    pos[4 * i + 3] = 0.0;
   }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::int64_t pad = nl.pad_index();
+  for (int k = 0; k < 4; ++k) pos[4 * pad + k] = nan;
+  const DensityJob job{pos.data(),
+                       &nl,
+                       {box.L[0], box.L[1], box.L[2]},
+                       {box.inv[0], box.inv[1], box.inv[2]},
+                       kernel.rcut * kernel.rcut,
+                       kernel.inv_h,
+                       kernel.sigma,
+                       kernel.w0(),
+                       p.d.data()};
+  static const SimdEntry<decltype(HWY_STATIC_DISPATCH(DensityRows))> table[] =
+      MAGCHAIN_SIMD_TABLE(DensityRows);
+  const auto rows = pick_simd(simd, table);
+  // Blocks of rows; each row's sum is in list order whatever the block boundaries.
+  constexpr std::int64_t kBlock = 64;
+  const std::int64_t blocks = (n + kBlock - 1) / kBlock;
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t b = 0; b < blocks; ++b) rows(job, b * kBlock, std::min(n, (b + 1) * kBlock));
 }
 
 void compute_pressure(Particles& p, double mass, const EquationOfState& eos, int threads) {
@@ -114,3 +126,4 @@ void compute_pressure(Particles& p, double mass, const EquationOfState& eos, int
 }
 
 }  // namespace magchain::sph
+#endif  // HWY_ONCE

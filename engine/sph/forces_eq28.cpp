@@ -3,171 +3,189 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
-#include "engine/sph/simd_avx512.hpp"
+#include "engine/sph/pair_pass_jobs.hpp"
 
-namespace magchain::sph {
+// The force pass, compiled once per SIMD target (engine/sph/simd_target.hpp).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "engine/sph/forces_eq28.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
 
-namespace {
+HWY_BEFORE_NAMESPACE();
+namespace magchain::sph::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
 
-// One neighbour's record: position, velocity, P/d^2, 1/d^2 (64 bytes, one cache line).
-struct alignas(64) Rec {
-  double x, y, z, vx, vy, vz, pd2, id2;
-};
-
-#if defined(__AVX512F__)
-// The records of eight neighbours, one per vector, into eight vectors of one field each
-// (f[0] = the eight x, ..., f[7] = the eight 1/d^2): an 8 x 8 transpose in 24 shuffles.
-// The compiler's own vectorisation of the loop below builds each field vector from
-// eight scalar loads (64 loads and 56 inserts per eight neighbours); this loads each
-// record once (bench_sph_throughput, README "Tests and benchmarks").
-inline void transpose8(const __m512d r[8], __m512d f[8]) {
-  __m512d t[8];
-  for (int k = 0; k < 4; ++k) {
-    t[2 * k] = _mm512_unpacklo_pd(r[2 * k], r[2 * k + 1]);      // fields 0 2 4 6 of rows 2k, 2k+1
-    t[2 * k + 1] = _mm512_unpackhi_pd(r[2 * k], r[2 * k + 1]);  // fields 1 3 5 7
-  }
-  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
-  const __m512i hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  // u[0]: fields 0|4 of rows 0-3; u[1]: 2|6; u[2]: 1|5; u[3]: 3|7; u[4..7]: rows 4-7.
-  __m512d u[8];
-  for (int h = 0; h < 2; ++h) {
-    u[4 * h + 0] = _mm512_permutex2var_pd(t[4 * h + 0], lo, t[4 * h + 2]);
-    u[4 * h + 1] = _mm512_permutex2var_pd(t[4 * h + 0], hi, t[4 * h + 2]);
-    u[4 * h + 2] = _mm512_permutex2var_pd(t[4 * h + 1], lo, t[4 * h + 3]);
-    u[4 * h + 3] = _mm512_permutex2var_pd(t[4 * h + 1], hi, t[4 * h + 3]);
-  }
-  const __m512i first = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11);
-  const __m512i second = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
-  const int field_of[4][2] = {{0, 4}, {2, 6}, {1, 5}, {3, 7}};
-  for (int k = 0; k < 4; ++k) {
-    f[field_of[k][0]] = _mm512_permutex2var_pd(u[k], first, u[k + 4]);
-    f[field_of[k][1]] = _mm512_permutex2var_pd(u[k], second, u[k + 4]);
+// Rows [i0, i1) of the force pass, lanes of up to 8 neighbours (rows are padded to
+// NeighbourList::kRowPad = 8). kVelocityTerm: the viscous operator has a term along
+// v_ij (Espanol-Revenga, Morris) besides the central one.
+template <bool kVelocityTerm>
+void ForceRowsT(const ForceJob& job, std::int64_t i0, std::int64_t i1) {
+  const hn::CappedTag<double, NeighbourList::kRowPad> d;
+  const hn::Rebind<std::int64_t, decltype(d)> di;
+  const hn::Rebind<std::int32_t, decltype(d)> di32;
+  const std::int64_t lanes = static_cast<std::int64_t>(hn::Lanes(d));
+  const double* R = job.rec;
+  const std::int32_t* nb = job.list->neighbours().data();
+  const auto Lx = hn::Set(d, job.L[0]), Ly = hn::Set(d, job.L[1]), Lz = hn::Set(d, job.L[2]);
+  const auto Ix = hn::Set(d, job.inv_L[0]), Iy = hn::Set(d, job.inv_L[1]),
+             Iz = hn::Set(d, job.inv_L[2]);
+  const auto rc2 = hn::Set(d, job.rc2), inv_h = hn::Set(d, job.inv_h);
+  const auto dw_scale = hn::Set(d, job.dw_scale), central = hn::Set(d, job.central),
+             velocity = hn::Set(d, job.velocity), eps2 = hn::Set(d, job.eps2);
+  const auto zero = hn::Zero(d), one = hn::Set(d, 1.0), tiny = hn::Set(d, 1e-300);
+  const auto c1 = hn::Set(d, 1.0), c2 = hn::Set(d, 2.0), c3 = hn::Set(d, 3.0);
+  const auto m5 = hn::Set(d, -5.0), p30 = hn::Set(d, 30.0), m75 = hn::Set(d, -75.0);
+  for (std::int64_t i = i0; i < i1; ++i) {
+    if (job.skip && job.skip[i]) continue;
+    const double* ri = R + 8 * i;
+    const auto xi = hn::Set(d, ri[0]), yi = hn::Set(d, ri[1]), zi = hn::Set(d, ri[2]);
+    const auto vxi = hn::Set(d, ri[3]), vyi = hn::Set(d, ri[4]), vzi = hn::Set(d, ri[5]);
+    const auto Pi = hn::Set(d, ri[6]), Ii = hn::Set(d, ri[7]);
+    auto sx = zero, sy = zero, sz = zero;
+    const std::int64_t kb = job.list->begin(i), ke = job.list->padded_end(i);
+    for (std::int64_t k = kb; k < ke; k += lanes) {
+      const auto j = hn::ShiftLeft<3>(hn::PromoteTo(di, hn::LoadU(di32, nb + k)));
+      auto dx = hn::Sub(xi, hn::GatherIndex(d, R, j));
+      auto dy = hn::Sub(yi, hn::GatherIndex(d, R + 1, j));
+      auto dz = hn::Sub(zi, hn::GatherIndex(d, R + 2, j));
+      dx = hn::NegMulAdd(Lx, hn::Round(hn::Mul(dx, Ix)), dx);
+      dy = hn::NegMulAdd(Ly, hn::Round(hn::Mul(dy, Iy)), dy);
+      dz = hn::NegMulAdd(Lz, hn::Round(hn::Mul(dz, Iz)), dz);
+      const auto r2 = hn::MulAdd(dz, dz, hn::MulAdd(dy, dy, hn::Mul(dx, dx)));
+      // 1/r (coincident particles, r2 = 0, give W'(0) = 0 and so zero, not a NaN).
+      const auto inv_r = hn::Div(one, hn::Sqrt(hn::Max(r2, tiny)));
+      const auto q = hn::Mul(hn::Mul(r2, inv_r), inv_h);
+      const auto a = hn::Max(hn::Sub(c3, q), zero), b = hn::Max(hn::Sub(c2, q), zero),
+                 c = hn::Max(hn::Sub(c1, q), zero);
+      const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(c, c);
+      const auto poly = hn::MulAdd(m75, hn::Mul(cc, cc),
+                                   hn::MulAdd(p30, hn::Mul(b2, b2), hn::Mul(m5, hn::Mul(a2, a2))));
+      const auto dw_over_r = hn::Mul(hn::Mul(dw_scale, poly), inv_r);  // W'(r)/r
+      const auto dvx = hn::Sub(vxi, hn::GatherIndex(d, R + 3, j));
+      const auto dvy = hn::Sub(vyi, hn::GatherIndex(d, R + 4, j));
+      const auto dvz = hn::Sub(vzi, hn::GatherIndex(d, R + 5, j));
+      const auto Pj = hn::GatherIndex(d, R + 6, j), Ij = hn::GatherIndex(d, R + 7, j);
+      const auto ev_over_r = hn::Mul(hn::MulAdd(dz, dvz, hn::MulAdd(dy, dvy, hn::Mul(dx, dvx))),
+                                     hn::Mul(inv_r, inv_r));
+      const auto Iij = hn::Add(Ii, Ij);
+      // Along r_ij = (dx, dy, dz): (central (1/d_i^2 + 1/d_j^2) (e.v)/r - (P_i/d_i^2 +
+      // P_j/d_j^2)) W'/r.
+      const auto coef =
+          hn::Mul(hn::MulSub(hn::Mul(central, Iij), ev_over_r, hn::Add(Pi, Pj)), dw_over_r);
+      // Pairs in the skin (rcut <= r) and padding entries (NaN) contribute nothing.
+      const auto in = hn::Lt(r2, rc2);
+      if constexpr (kVelocityTerm) {
+        // B (1/d_i^2 + 1/d_j^2) W'/r, times r^2/(r^2 + e h^2) (1 without a regulariser).
+        const auto rr = hn::Max(r2, tiny);
+        const auto cv =
+            hn::Mul(hn::Mul(hn::Mul(velocity, Iij), dw_over_r), hn::Div(rr, hn::Add(rr, eps2)));
+        sx = hn::Add(sx, hn::IfThenElseZero(in, hn::MulAdd(cv, dvx, hn::Mul(coef, dx))));
+        sy = hn::Add(sy, hn::IfThenElseZero(in, hn::MulAdd(cv, dvy, hn::Mul(coef, dy))));
+        sz = hn::Add(sz, hn::IfThenElseZero(in, hn::MulAdd(cv, dvz, hn::Mul(coef, dz))));
+      } else {
+        (void)velocity;
+        (void)eps2;
+        sx = hn::Add(sx, hn::IfThenElseZero(in, hn::Mul(coef, dx)));
+        sy = hn::Add(sy, hn::IfThenElseZero(in, hn::Mul(coef, dy)));
+        sz = hn::Add(sz, hn::IfThenElseZero(in, hn::Mul(coef, dz)));
+      }
+    }
+    job.ax[i] = hn::GetLane(hn::SumOfLanes(d, sx)) * job.inv_m;
+    job.ay[i] = hn::GetLane(hn::SumOfLanes(d, sy)) * job.inv_m;
+    job.az[i] = hn::GetLane(hn::SumOfLanes(d, sz)) * job.inv_m;
   }
 }
 
-#endif
+void ForceRowsCentral(const ForceJob& job, std::int64_t i0, std::int64_t i1) {
+  ForceRowsT<false>(job, i0, i1);
+}
+void ForceRowsWithVelocity(const ForceJob& job, std::int64_t i0, std::int64_t i1) {
+  ForceRowsT<true>(job, i0, i1);
+}
 
-}  // namespace
+}  // namespace magchain::sph::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include "engine/sph/simd_dispatch.hpp"
+
+namespace magchain::sph {
+
+ViscousOperator viscous_operator_from_name(const std::string& name) {
+  if (name == "paper") return ViscousOperator::Paper;
+  if (name == "espanol_revenga") return ViscousOperator::EspanolRevenga;
+  if (name == "morris") return ViscousOperator::Morris;
+  throw std::invalid_argument("unknown viscous operator \"" + name +
+                              "\" (paper, espanol_revenga, morris)");
+}
+
+ViscousCoefficients viscous_coefficients(ViscousOperator op, double eta) {
+  switch (op) {
+    case ViscousOperator::Paper:
+      return {(3 + 2) * eta, 0.0, 0.0};
+    case ViscousOperator::EspanolRevenga:
+      return {5.0 / 6.0 * eta, 5.0 / 6.0 * eta, 0.0};
+    case ViscousOperator::Morris:
+      return {0.0, eta, 0.01};
+  }
+  return {(3 + 2) * eta, 0.0, 0.0};
+}
 
 void compute_accelerations(Particles& p, const std::vector<double>& vxs,
                            const std::vector<double>& vys, const std::vector<double>& vzs,
                            const NeighbourList& nl, const PeriodicBox& box,
                            const QuinticKernel& kernel, double eta, double mass, int threads,
-                           const std::uint8_t* skip) {
+                           const std::uint8_t* skip, SimdTarget simd, ViscousOperator op) {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
   // Everything a neighbour contributes, packed in one 64-byte record per particle (one
   // cache line per neighbour). Record n is the one of the padding entries of the list
   // rows: NaN, so that the r < rcut test drops them.
-  std::vector<Rec> rec(static_cast<std::size_t>(n) + 1);
+  std::vector<double> rec(8 * (static_cast<std::size_t>(n) + 1));
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t i = 0; i < n; ++i) {
     const double id2 = 1.0 / (p.d[i] * p.d[i]);
-    rec[i] = {p.x[i], p.y[i], p.z[i], vxs[i], vys[i], vzs[i], p.p[i] * id2, id2};
+    double* r = &rec[8 * i];
+    r[0] = p.x[i];
+    r[1] = p.y[i];
+    r[2] = p.z[i];
+    r[3] = vxs[i];
+    r[4] = vys[i];
+    r[5] = vzs[i];
+    r[6] = p.p[i] * id2;
+    r[7] = id2;
   }
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  rec[nl.pad_index()] = {nan, nan, nan, nan, nan, nan, nan, nan};
-  const std::int32_t* nb = nl.neighbours().data();
-  const Rec* R = rec.data();
-  const double Lx = box.L[0], Ly = box.L[1], Lz = box.L[2];
-  const double ix = box.inv[0], iy = box.inv[1], iz = box.inv[2];
-  const double rc2 = kernel.rcut * kernel.rcut;
-  const double inv_h = kernel.inv_h;
-  const double dw_scale = kernel.sigma * kernel.inv_h;  // W'(r) = dw_scale * s(q)
-  const double visc = (3 + 2) * eta;                    // (D + 2) eta0
-  const double inv_m = 1.0 / mass;
+  const std::int64_t pad = nl.pad_index();
+  for (int k = 0; k < 8; ++k) rec[8 * pad + k] = std::numeric_limits<double>::quiet_NaN();
+  const ViscousCoefficients vc = viscous_coefficients(op, eta);
+  const ForceJob job{rec.data(),
+                     &nl,
+                     skip,
+                     {box.L[0], box.L[1], box.L[2]},
+                     {box.inv[0], box.inv[1], box.inv[2]},
+                     kernel.rcut * kernel.rcut,
+                     kernel.inv_h,
+                     kernel.sigma * kernel.inv_h,  // W'(r) = dw_scale * s(q)
+                     vc.central,
+                     vc.velocity,
+                     vc.regulariser * kernel.h * kernel.h,
+                     1.0 / mass,
+                     p.ax.data(),
+                     p.ay.data(),
+                     p.az.data()};
+  using Fn = decltype(HWY_STATIC_DISPATCH(ForceRowsCentral));
+  static const SimdEntry<Fn> central_table[] = MAGCHAIN_SIMD_TABLE(ForceRowsCentral);
+  static const SimdEntry<Fn> velocity_table[] = MAGCHAIN_SIMD_TABLE(ForceRowsWithVelocity);
+  const auto rows =
+      vc.velocity != 0 ? pick_simd(simd, velocity_table) : pick_simd(simd, central_table);
+  // Blocks of rows; each row's sum is in list order whatever the block boundaries, so
+  // the result does not depend on the thread count.
+  constexpr std::int64_t kBlock = 64;
+  const std::int64_t blocks = (n + kBlock - 1) / kBlock;
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::int64_t i = 0; i < n; ++i) {
-    if (skip && skip[i]) continue;
-    const double xi = R[i].x, yi = R[i].y, zi = R[i].z;
-    const double vxi = R[i].vx, vyi = R[i].vy, vzi = R[i].vz;
-    const double Pi = R[i].pd2, Ii = R[i].id2;
-    double fx = 0, fy = 0, fz = 0;
-    // SIMD reduction: the lanes' order is fixed by the binary, so each particle's sum is
-    // the same for any thread count.
-    const std::int64_t kb = nl.begin(i), ke = nl.padded_end(i);
-#if defined(__AVX512F__)
-    // The same arithmetic, eight neighbours at a time (rows are padded to kRowPad = 8).
-    static_assert(NeighbourList::kRowPad == 8);
-    {
-      const __m512d vxi8 = _mm512_set1_pd(xi), vyi8 = _mm512_set1_pd(yi), vzi8 = _mm512_set1_pd(zi);
-      const __m512d vvx = _mm512_set1_pd(vxi), vvy = _mm512_set1_pd(vyi), vvz = _mm512_set1_pd(vzi);
-      const __m512d vPi = _mm512_set1_pd(Pi), vIi = _mm512_set1_pd(Ii);
-      const __m512d vLx = _mm512_set1_pd(Lx), vLy = _mm512_set1_pd(Ly), vLz = _mm512_set1_pd(Lz);
-      const __m512d vix = _mm512_set1_pd(ix), viy = _mm512_set1_pd(iy), viz = _mm512_set1_pd(iz);
-      const __m512d vrc2 = _mm512_set1_pd(rc2), vinv_h = _mm512_set1_pd(inv_h);
-      const __m512d vdw = _mm512_set1_pd(dw_scale), vvisc = _mm512_set1_pd(visc);
-      const __m512d zero = _mm512_setzero_pd();
-      const __m512d c1 = _mm512_set1_pd(1.0), c2 = _mm512_set1_pd(2.0), c3 = _mm512_set1_pd(3.0);
-      const __m512d m5 = _mm512_set1_pd(-5.0), p30 = _mm512_set1_pd(30.0), m75 = _mm512_set1_pd(-75.0);
-      __m512d sx = zero, sy = zero, sz = zero;
-      for (std::int64_t k = kb; k < ke; k += 8) {
-        __m512d r[8], f[8];
-        for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(&R[nb[k + l]].x);
-        transpose8(r, f);
-        const __m512d dx = simd::image8(_mm512_sub_pd(vxi8, f[0]), vLx, vix);
-        const __m512d dy = simd::image8(_mm512_sub_pd(vyi8, f[1]), vLy, viy);
-        const __m512d dz = simd::image8(_mm512_sub_pd(vzi8, f[2]), vLz, viz);
-        const __m512d r2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
-        const __m512d inv_r = simd::inv_sqrt8(r2);
-        const __m512d q = _mm512_mul_pd(_mm512_mul_pd(r2, inv_r), vinv_h);
-        const __m512d a = _mm512_max_pd(_mm512_sub_pd(c3, q), zero);
-        const __m512d b = _mm512_max_pd(_mm512_sub_pd(c2, q), zero);
-        const __m512d c = _mm512_max_pd(_mm512_sub_pd(c1, q), zero);
-        const __m512d a2 = _mm512_mul_pd(a, a), b2 = _mm512_mul_pd(b, b), c2v = _mm512_mul_pd(c, c);
-        const __m512d poly = _mm512_fmadd_pd(
-            m75, _mm512_mul_pd(c2v, c2v),
-            _mm512_fmadd_pd(p30, _mm512_mul_pd(b2, b2), _mm512_mul_pd(m5, _mm512_mul_pd(a2, a2))));
-        const __m512d dw = _mm512_mul_pd(vdw, poly);  // W'(r)
-        const __m512d dvx = _mm512_sub_pd(vvx, f[3]), dvy = _mm512_sub_pd(vvy, f[4]),
-                      dvz = _mm512_sub_pd(vvz, f[5]);
-        const __m512d ev_over_r = _mm512_mul_pd(
-            _mm512_fmadd_pd(dz, dvz, _mm512_fmadd_pd(dy, dvy, _mm512_mul_pd(dx, dvx))),
-            _mm512_mul_pd(inv_r, inv_r));
-        const __m512d coef = _mm512_mul_pd(
-            _mm512_fmsub_pd(_mm512_mul_pd(vvisc, _mm512_add_pd(vIi, f[7])), ev_over_r,
-                            _mm512_add_pd(vPi, f[6])),
-            _mm512_mul_pd(dw, inv_r));
-        // Pairs in the skin (rcut <= r) and padding entries (NaN) contribute nothing.
-        const __mmask8 in = _mm512_cmp_pd_mask(r2, vrc2, _CMP_LT_OQ);
-        sx = _mm512_mask3_fmadd_pd(coef, dx, sx, in);
-        sy = _mm512_mask3_fmadd_pd(coef, dy, sy, in);
-        sz = _mm512_mask3_fmadd_pd(coef, dz, sz, in);
-      }
-      fx = _mm512_reduce_add_pd(sx);
-      fy = _mm512_reduce_add_pd(sy);
-      fz = _mm512_reduce_add_pd(sz);
-    }
-#else
-#pragma omp simd reduction(+ : fx, fy, fz)
-    for (std::int64_t k = kb; k < ke; ++k) {
-      const std::int32_t j = nb[k];
-      const Rec& nj = R[j];
-      const double dx = PeriodicBox::image(xi - nj.x, Lx, ix);
-      const double dy = PeriodicBox::image(yi - nj.y, Ly, iy);
-      const double dz = PeriodicBox::image(zi - nj.z, Lz, iz);
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      // Pairs in the skin (rcut <= r) and padding entries contribute exactly zero.
-      // (Coincident particles, r2 = 0, contribute zero instead of a NaN.)
-      const double inv_r = inv_sqrt(r2);
-      const double q = r2 * inv_r * inv_h;
-      const double a = std::max(3 - q, 0.0), b = std::max(2 - q, 0.0), c = std::max(1 - q, 0.0);
-      const double a2 = a * a, b2 = b * b, c2 = c * c;
-      const double dw = dw_scale * (-5 * (a2 * a2) + 30 * (b2 * b2) - 75 * (c2 * c2));  // W'(r)
-      const double dvx = vxi - nj.vx, dvy = vyi - nj.vy, dvz = vzi - nj.vz;
-      const double ev_over_r = (dx * dvx + dy * dvy + dz * dvz) * (inv_r * inv_r);  // (e.v)/r
-      // Force along e_ij = (dx, dy, dz)/r; divide by r once for both terms.
-      const double coef = (-(Pi + nj.pd2) + visc * (Ii + nj.id2) * ev_over_r) * (dw * inv_r);
-      const bool in = r2 < rc2;
-      fx += in ? coef * dx : 0.0;
-      fy += in ? coef * dy : 0.0;
-      fz += in ? coef * dz : 0.0;
-    }
-#endif
-    p.ax[i] = fx * inv_m;
-    p.ay[i] = fy * inv_m;
-    p.az[i] = fz * inv_m;
-  }
+  for (std::int64_t b = 0; b < blocks; ++b) rows(job, b * kBlock, std::min(n, (b + 1) * kBlock));
 }
 
 }  // namespace magchain::sph
+#endif  // HWY_ONCE

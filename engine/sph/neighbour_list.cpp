@@ -1,19 +1,76 @@
 #include "engine/sph/neighbour_list.hpp"
 
 #include <omp.h>
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+// The distance filter of the build, compiled once per SIMD target
+// (engine/sph/simd_target.hpp).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "engine/sph/neighbour_list.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace magchain::sph::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Writes the candidates j of i (j != i) with squared distance below r2 to out, in
+// candidate order; returns how many. out has room for m + kRowPad entries. The squared
+// distance is (dx^2 + dy^2) + dz^2 without fused multiply-adds on every target, so all
+// targets keep the same candidates.
+int CompactWithin(double xi, double yi, double zi, std::int32_t i, const double* cx,
+                  const double* cy, const double* cz, const std::int32_t* cj, int m, double r2,
+                  std::int32_t* out) {
+  const hn::CappedTag<double, NeighbourList::kRowPad> d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const auto vx = hn::Set(d, xi), vy = hn::Set(d, yi), vz = hn::Set(d, zi), vr2 = hn::Set(d, r2);
+  int cnt = 0, k = 0;
+  std::uint8_t bits[8] = {};
+  for (; k + lanes <= m; k += lanes) {
+    const auto dx = hn::Sub(vx, hn::LoadU(d, cx + k));
+    const auto dy = hn::Sub(vy, hn::LoadU(d, cy + k));
+    const auto dz = hn::Sub(vz, hn::LoadU(d, cz + k));
+    const auto d2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
+    hn::StoreMaskBits(d, hn::Lt(d2, vr2), bits);
+    unsigned keep = bits[0];
+    // Each kept lane's candidate is written; the count advances when it is not i.
+    while (keep != 0) {
+      const int l = __builtin_ctz(keep);
+      keep &= keep - 1;
+      const std::int32_t j = cj[k + l];
+      out[cnt] = j;
+      cnt += j != i;
+    }
+  }
+  // The same test, one candidate at a time.
+  for (; k < m; ++k) {
+    const double dx = xi - cx[k], dy = yi - cy[k], dz = zi - cz[k];
+    const double d2 = (dx * dx + dy * dy) + dz * dz;
+    out[cnt] = cj[k];
+    cnt += (d2 < r2) & (cj[k] != i);
+  }
+  return cnt;
+}
+
+}  // namespace magchain::sph::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include "engine/sph/simd_dispatch.hpp"
+
 namespace magchain::sph {
 
-NeighbourList::NeighbourList(const PeriodicBox& box, double rcut, double skin, int threads)
-    : box_(box), rcut_(rcut), skin_(skin), threads_(threads > 0 ? threads : omp_get_max_threads()) {
+NeighbourList::NeighbourList(const PeriodicBox& box, double rcut, double skin, int threads,
+                             SimdTarget simd)
+    : box_(box),
+      rcut_(rcut),
+      skin_(skin),
+      threads_(threads > 0 ? threads : omp_get_max_threads()),
+      simd_(resolve(simd)) {
   for (int k = 0; k < 3; ++k) {
     if (box.L[k] < 3 * rcut * (1 - 1e-12))
       throw std::invalid_argument("box length " + std::to_string(box.L[k]) +
@@ -29,8 +86,8 @@ NeighbourList::NeighbourList(const PeriodicBox& box, double rcut, double skin, i
     if (std::floor(box.L[k] / (0.5 * radius_) * (1 + 1e-12)) < 5) reach_ = 1;
   const double min_cell = radius_ / reach_;
   for (int k = 0; k < 3; ++k) {
-    n_[k] = std::max(2 * reach_ + 1,
-                     static_cast<int>(std::floor(box.L[k] / min_cell * (1 + 1e-12))));
+    n_[k] =
+        std::max(2 * reach_ + 1, static_cast<int>(std::floor(box.L[k] / min_cell * (1 + 1e-12))));
     cell_size_[k] = box.L[k] / n_[k];
   }
 }
@@ -61,43 +118,6 @@ std::vector<std::int32_t> NeighbourList::cell_order(const std::vector<double>& x
   return order;
 }
 
-namespace {
-
-// Writes the candidates j of i (j != i) with squared distance below r2 to out, in
-// candidate order; returns how many. out has room for m + kRowPad entries.
-int compact_within(double xi, double yi, double zi, std::int32_t i, const double* cx,
-                   const double* cy, const double* cz, const std::int32_t* cj, int m, double r2,
-                   std::int32_t* out) {
-  int cnt = 0, k = 0;
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-  const __m512d vx = _mm512_set1_pd(xi), vy = _mm512_set1_pd(yi), vz = _mm512_set1_pd(zi);
-  const __m512d vr2 = _mm512_set1_pd(r2);
-  const __m256i vi = _mm256_set1_epi32(i);
-  for (; k + 8 <= m; k += 8) {
-    const __m512d dx = _mm512_sub_pd(vx, _mm512_loadu_pd(cx + k));
-    const __m512d dy = _mm512_sub_pd(vy, _mm512_loadu_pd(cy + k));
-    const __m512d dz = _mm512_sub_pd(vz, _mm512_loadu_pd(cz + k));
-    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
-                                     _mm512_mul_pd(dz, dz));
-    const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(cj + k));
-    const __mmask8 keep = _mm512_cmp_pd_mask(d2, vr2, _CMP_LT_OQ) & ~_mm256_cmpeq_epi32_mask(j, vi);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + cnt), _mm256_maskz_compress_epi32(keep, j));
-    cnt += __builtin_popcount(keep);
-  }
-#endif
-  // The same test as above, one candidate at a time (branch-free: every candidate is
-  // written, the count advances only for the ones kept).
-  for (; k < m; ++k) {
-    const double dx = xi - cx[k], dy = yi - cy[k], dz = zi - cz[k];
-    const double d2 = (dx * dx + dy * dy) + dz * dz;
-    out[cnt] = cj[k];
-    cnt += (d2 < r2) & (cj[k] != i);
-  }
-  return cnt;
-}
-
-}  // namespace
-
 void NeighbourList::build(const std::vector<double>& x, const std::vector<double>& y,
                           const std::vector<double>& z) {
   const std::int64_t n = static_cast<std::int64_t>(x.size());
@@ -113,7 +133,8 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
   cell_particles_.resize(n);
   {
     std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::int64_t i = 0; i < n; ++i) cell_particles_[fill[cell[i]]++] = static_cast<std::int32_t>(i);
+    for (std::int64_t i = 0; i < n; ++i)
+      cell_particles_[fill[cell[i]]++] = static_cast<std::int32_t>(i);
   }
   pad_index_ = static_cast<std::int32_t>(n);
   const double r2 = radius_ * radius_;
@@ -140,6 +161,9 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
   // grow the stride and redo.
   count_.assign(n, 0);
   if (stride_ == 0) stride_ = 64;
+  static const SimdEntry<decltype(HWY_STATIC_DISPATCH(CompactWithin))> table[] =
+      MAGCHAIN_SIMD_TABLE(CompactWithin);
+  const auto compact_within = pick_simd(simd_, table);
   for (;;) {
     neighbours_.resize(static_cast<std::size_t>(n) * stride_);
     int longest = 0;
@@ -176,8 +200,11 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
             for (int oz = -reach_; oz <= reach_;) {
               const int nz0 = (iz + oz + n_[2]) % n_[2];
               int len = 1;
-              while (oz + len <= reach_ && nz0 + len < n_[2] && (iz + oz + len + n_[2]) % n_[2] == nz0 + len) ++len;
-              take(cell_start_[row + nz0], cell_start_[row + nz0 + len], shx, shy, shift(iz, oz, 2));
+              while (oz + len <= reach_ && nz0 + len < n_[2] &&
+                     (iz + oz + len + n_[2]) % n_[2] == nz0 + len)
+                ++len;
+              take(cell_start_[row + nz0], cell_start_[row + nz0 + len], shx, shy,
+                   shift(iz, oz, 2));
               oz += len;
             }
           }
@@ -190,7 +217,8 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
           const int kept = std::min(cnt, stride_);
           const int padded = std::min((cnt + kRowPad - 1) / kRowPad * kRowPad, stride_);
           std::copy(found.begin(), found.begin() + kept, neighbours_.begin() + i * stride_);
-          std::fill(neighbours_.begin() + i * stride_ + kept, neighbours_.begin() + i * stride_ + padded, pad_index_);
+          std::fill(neighbours_.begin() + i * stride_ + kept,
+                    neighbours_.begin() + i * stride_ + padded, pad_index_);
           count_[i] = cnt;
           longest = std::max(longest, cnt);
         }
@@ -220,3 +248,4 @@ std::int64_t NeighbourList::pairs() const {
 }
 
 }  // namespace magchain::sph
+#endif  // HWY_ONCE

@@ -17,14 +17,17 @@
 #include <vector>
 
 #include "engine/sph/periodic_box.hpp"
+#include "engine/sph/simd_target.hpp"
 
 namespace magchain::sph {
 
 class NeighbourList {
  public:
   // Throws std::invalid_argument when the box has fewer than 3 cells of size rcut.
-  // threads: OpenMP threads of the build (0 = the OpenMP default).
-  NeighbourList(const PeriodicBox& box, double rcut, double skin, int threads = 0);
+  // threads: OpenMP threads of the build (0 = the OpenMP default); simd: the instruction
+  // set of the distance filter (engine/sph/simd_target.hpp; the list is the same for all).
+  NeighbourList(const PeriodicBox& box, double rcut, double skin, int threads = 0,
+                SimdTarget simd = kSimdAuto);
 
   // Builds the list for positions (x, y, z) (wrapped into the box).
   void build(const std::vector<double>& x, const std::vector<double>& y,
@@ -54,6 +57,7 @@ class NeighbourList {
   void build_positions(std::vector<double>& x, std::vector<double>& y,
                        std::vector<double>& z) const;
   int reach() const { return reach_; }
+  SimdTarget simd() const { return simd_; }
 
  private:
   int cell_of(double x, double y, double z) const;
@@ -63,6 +67,7 @@ class NeighbourList {
   int n_[3];
   int reach_ = 1;  // stencil half-width in cells
   int threads_ = 0;
+  SimdTarget simd_ = kSimdAuto;
   double cell_size_[3];
   int stride_ = 0;
   std::int32_t pad_index_ = 0;

@@ -112,7 +112,7 @@ void compute_no_slip_accelerations(Particles& p, const std::vector<std::int32_t>
   const std::int32_t* nb = nl.neighbours().data();
   const double rc2 = kernel.rcut * kernel.rcut;
   const double inv_h = kernel.inv_h, dw_scale = kernel.sigma * kernel.inv_h;
-  const double visc = (3 + 2) * s.eta;
+  const double visc = s.central * s.eta, visc_v = s.velocity * s.eta;
   const double inv_m = 1.0 / s.mass;
   const std::int64_t nrows = static_cast<std::int64_t>(rows.size());
   const bool bead_bead = s.bead_bead_pairs;
@@ -165,16 +165,20 @@ void compute_no_slip_accelerations(Particles& p, const std::vector<std::int32_t>
         const double coef =
             (-(Pi * Ii + Pj * Ij) + visc * (Ii + Ij) * ev_over_r) * (dw * inv_r);
         f += coef * Vec3(dx, dy, dz);
+        // The term along v_ij of the Espanol-Revenga and Morris operators (0 for Eq. 28).
+        const double kv =
+            visc_v != 0 ? -visc_v * (Ii + Ij) * dw * inv_r * (r2 / (r2 + s.regulariser2)) : 0.0;
+        if (visc_v != 0) f -= kv * Vec3(dvx, dvy, dvz);
         if (limit && bi < 0) {
           // The viscous pair term as a drag on v_i: kappa r r^T (1 + ratio) (kappa carries
           // the 1/|r|^2 of e e^T).
           const Vec3 rv(dx, dy, dz);
           const double kappa = -visc * (Ii + Ij) * dw * inv_r * (inv_r * inv_r);
           const Mat3 ee = rv * rv.transpose();
-          A_base += kappa * ee;
+          A_base += kappa * ee + kv * Mat3::Identity();
           if (bj >= 0) {
-            A_ext += (kappa * ratio) * ee;
-            f_ext -= (kappa * rv.dot(ext)) * rv;
+            A_ext += (kappa * ratio) * ee + (kv * ratio) * Mat3::Identity();
+            f_ext -= (kappa * rv.dot(ext)) * rv + kv * ext;
           }
         }
       }

@@ -68,6 +68,10 @@ std::vector<std::int32_t> no_slip_rows(const Particles& p, const NeighbourList& 
 
 struct NoSlipSettings {
   double eta = 0;
+  // The viscous operator's coefficients (forces_eq28.hpp): A of (e.v) e and B of v, in
+  // units of eta; Eq. 28 (fluid.viscous_operator = "paper") is A = D + 2 = 5, B = 0.
+  double central = 5, velocity = 0;
+  double regulariser2 = 0;  // e h^2 of the B term's r W'/(r^2 + e h^2) (absolute)
   double mass = 0;
   double beta_max = 1.5;
   double min_distance = 0;      // d_f >= this in the ratio d_c/d_f (absolute); 0 = no bound

@@ -1,0 +1,34 @@
+// The inputs of the vectorised SPH pair passes (density_eos.cpp, forces_eq28.cpp), one
+// struct per pass, handed to the pass compiled for the chosen SIMD target.
+#pragma once
+#include <cstdint>
+
+#include "engine/sph/neighbour_list.hpp"
+
+namespace magchain::sph {
+
+// Number density: d_i = w0 + sigma sum_j w(q_ij) over the list row of i.
+struct DensityJob {
+  const double* pos;  // 4 doubles a particle: x, y, z, unused; record pad_index() is NaN
+  const NeighbourList* list;
+  double L[3], inv_L[3];
+  double rc2, inv_h, sigma, w0;
+  double* d;  // out
+};
+
+// Pair forces of Eq. 28 (and the other viscous operators of fluid.viscous_operator).
+struct ForceJob {
+  // 8 doubles a particle: x, y, z, vx, vy, vz, P/d^2, 1/d^2; record pad_index() is NaN.
+  const double* rec;
+  const NeighbourList* list;
+  const std::uint8_t* skip;  // rows left alone, or null
+  double L[3], inv_L[3];
+  double rc2, inv_h, dw_scale;
+  double central;   // coefficient of (e.v_ij) e_ij W'/r (1/d_i^2 + 1/d_j^2)
+  double velocity;  // coefficient of v_ij W'/r (1/d_i^2 + 1/d_j^2)
+  double eps2;      // that term's W'/r is r W'/(r^2 + eps2) (Morris's regulariser)
+  double inv_m;
+  double *ax, *ay, *az;  // out
+};
+
+}  // namespace magchain::sph
