@@ -13,7 +13,11 @@ option(MAGCHAIN_TESTS "Build the test suite" ON)
 option(MAGCHAIN_BENCH "Build the benchmarks" ON)
 option(MAGCHAIN_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(MAGCHAIN_TSAN "Build with ThreadSanitizer (scripts/test.sh: the pipeline tests)" OFF)
-option(MAGCHAIN_NATIVE "Optimise for the building machine's processor (-march=native)" ON)
+# Off by default: the SPH pair passes carry every SIMD target and pick the CPU's best at
+# run time (engine/sph/simd_target.hpp, docs/simd.md), so the default binary runs on any
+# x86-64 machine. On, the rest of the code is also tuned for this machine (and may not
+# run on an older one).
+option(MAGCHAIN_NATIVE "Optimise for the building machine's processor (-march=native)" OFF)
 if(MAGCHAIN_NATIVE)
   add_compile_options(-march=native)
 endif()
@@ -62,10 +66,48 @@ find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(zstd REQUIRED)
 find_package(ZLIB REQUIRED)
+# Google Highway (Debian libhwy-dev): the SIMD pair passes and their run-time dispatch.
+find_package(hwy REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(render)
 add_subdirectory(app)
+
+# The data files the program finds at run time beside its folder (render/data_dir.hpp):
+# share/magchain/shaders and share/magchain/scenarios, in the build tree (for
+# build/app/magchain) as in an installed prefix (for PREFIX/bin/magchain). Copied at
+# configure time; an edited or added file re-runs the configuration (CONFIGURE_DEPENDS).
+file(GLOB MAGCHAIN_SHADER_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.vert
+  ${PROJECT_SOURCE_DIR}/shaders/*.frag)
+file(GLOB MAGCHAIN_SCENARIO_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/scenarios/*.toml)
+foreach(f ${MAGCHAIN_SHADER_FILES})
+  get_filename_component(name ${f} NAME)
+  configure_file(${f} ${PROJECT_BINARY_DIR}/share/magchain/shaders/${name} COPYONLY)
+endforeach()
+foreach(f ${MAGCHAIN_SCENARIO_FILES})
+  get_filename_component(name ${f} NAME)
+  configure_file(${f} ${PROJECT_BINARY_DIR}/share/magchain/scenarios/${name} COPYONLY)
+endforeach()
+
+# Installation (docs/install.md): the program, its shaders and the scenario library. The
+# program finds them relative to itself, so the prefix can be moved or copied.
+include(GNUInstallDirs)
+install(TARGETS magchain RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${MAGCHAIN_SHADER_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/magchain/shaders)
+install(FILES ${MAGCHAIN_SCENARIO_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/magchain/scenarios)
+# CPack: `cpack -G DEB` and `cpack -G TGZ` in the build folder.
+set(CPACK_PACKAGE_NAME magchain)
+set(CPACK_PACKAGE_VENDOR "magchain")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+  "Chains of superparamagnetic beads in a rotating magnetic field (bead-level and SPH)")
+set(CPACK_PACKAGE_CONTACT "magchain developers <magchain@localhost>")
+set(CPACK_GENERATOR "DEB;TGZ")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+# dpkg-shlibdeps (Debian package dpkg-dev) writes Depends from the linked libraries.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+include(CPack)
 
 if(MAGCHAIN_TESTS)
   enable_testing()

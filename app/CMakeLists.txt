@@ -10,7 +10,6 @@ find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint files
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # magchain serve
 target_include_directories(magchain_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(magchain_app PRIVATE MAGCHAIN_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(magchain_app PUBLIC magchain_engine magchain_render tomlplusplus::tomlplusplus fmt::fmt
   nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads PRIVATE ZLIB::ZLIB PkgConfig::HTTPLIB magchain_warnings)
 

@@ -9,10 +9,7 @@
 #include <toml++/toml.h>
 
 #include "engine/param_schema.hpp"
-
-#ifndef MAGCHAIN_ASSETS_DIR
-#define MAGCHAIN_ASSETS_DIR "assets"
-#endif
+#include "render/data_dir.hpp"
 
 namespace magchain {
 
@@ -362,14 +359,14 @@ ScenarioError::ScenarioError(std::vector<std::string> messages)
 std::string resolve_scenario_path(const std::string& name) {
   namespace fs = std::filesystem;
   if (fs::is_regular_file(name)) return name;
+  // The scenario library: share/magchain/scenarios beside the executable's folder
+  // (render/data_dir.hpp), installed with the program.
+  const std::string library = data_path("scenarios");
   if (name.find('/') == std::string::npos) {
-    for (const std::string& candidate :
-         {std::string(MAGCHAIN_ASSETS_DIR) + "/scenarios/" + name,
-          std::string(MAGCHAIN_ASSETS_DIR) + "/scenarios/" + name + ".toml"})
+    for (const std::string& candidate : {library + "/" + name, library + "/" + name + ".toml"})
       if (fs::is_regular_file(candidate)) return candidate;
   }
-  throw ScenarioError({name + ": no such scenario file (nor in " MAGCHAIN_ASSETS_DIR
-                              "/scenarios)"});
+  throw ScenarioError({name + ": no such scenario file (nor in " + library + ")"});
 }
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {

@@ -34,7 +34,8 @@ struct Scenario {
 };
 
 // A scenario name without a path (e.g. "quick") is looked up in the installed
-// assets/scenarios folder. Throws ScenarioError.
+// scenario library (share/magchain/scenarios, render/data_dir.hpp: assets/scenarios of
+// the source tree, copied by the build and installed). Throws ScenarioError.
 std::string resolve_scenario_path(const std::string& name_or_path);
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 Scenario parse_scenario(std::string_view text, std::string_view source,

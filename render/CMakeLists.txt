@@ -29,11 +29,13 @@ set_target_properties(magchain_imgui_gl3 PROPERTIES POSITION_INDEPENDENT_CODE ON
 
 add_library(magchain_render STATIC
   render_settings.cpp image.cpp colormap.cpp implied_flow.cpp osmesa_context.cpp framebuffer.cpp renderer.cpp chart.cpp
+  data_dir.cpp
   $<TARGET_OBJECTS:magchain_imgui_gl3>)
 magchain_precompile(magchain_render)
 target_include_directories(magchain_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(magchain_render SYSTEM PRIVATE ${IMGUI_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIRS})
-target_compile_definitions(magchain_render PRIVATE MAGCHAIN_SHADERS_DIR="${PROJECT_SOURCE_DIR}/shaders")
+# The shaders are found at run time in share/magchain/shaders beside the executable's
+# folder (render/data_dir.hpp); the top-level CMakeLists.txt copies them there.
 # libOSMesa exports the whole GL API; do not also link libGL.
 target_link_libraries(magchain_render PUBLIC magchain_engine PRIVATE PkgConfig::OSMESA PkgConfig::IMGUI PNG::PNG
   fmt::fmt magchain_warnings)

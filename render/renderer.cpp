@@ -12,14 +12,11 @@
 #include <stdexcept>
 
 #include "render/colormap.hpp"
+#include "render/data_dir.hpp"
 #include "render/framebuffer.hpp"
 #include "render/gl.hpp"
 #include "render/gl_context.hpp"
 #include "render/implied_flow.hpp"
-
-#ifndef MAGCHAIN_SHADERS_DIR
-#define MAGCHAIN_SHADERS_DIR "shaders"
-#endif
 
 namespace magchain {
 
@@ -166,7 +163,7 @@ ImU32 im_color(int r, int g, int b, int a = 255) { return IM_COL32(r, g, b, a); 
 
 std::string default_shader_dir() {
   if (const char* env = std::getenv("MAGCHAIN_SHADER_DIR"); env && *env) return env;
-  return MAGCHAIN_SHADERS_DIR;
+  return data_path("shaders");
 }
 
 struct Renderer::Gl {

@@ -36,7 +36,7 @@ struct ViewGeometry {
   double y0 = 0;          // the slice plane y = y0
 };
 
-std::string default_shader_dir();  // $MAGCHAIN_SHADER_DIR, else the source tree's shaders/
+std::string default_shader_dir();  // $MAGCHAIN_SHADER_DIR, else data_path("shaders") (data_dir.hpp)
 
 class Renderer {
  public:

@@ -2,7 +2,8 @@ include(GoogleTest)
 file(GLOB MAGCHAIN_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(magchain_unit_tests ${MAGCHAIN_UNIT_TESTS})
 magchain_precompile(magchain_unit_tests <gtest/gtest.h>)
-target_link_libraries(magchain_unit_tests PRIVATE magchain_app GTest::gtest GTest::gtest_main magchain_warnings)
+# hwy: the tests of the SIMD targets mock the CPU's targets (hwy::SetSupportedTargetsForTest).
+target_link_libraries(magchain_unit_tests PRIVATE magchain_app hwy::hwy GTest::gtest GTest::gtest_main magchain_warnings)
 gtest_discover_tests(magchain_unit_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB MAGCHAIN_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
@@ -35,3 +36,17 @@ gtest_discover_tests(magchain_stream_tests DISCOVERY_TIMEOUT 60)
 add_custom_target(magchain_tests)
 add_dependencies(magchain_tests magchain magchain_unit_tests magchain_cli_tests magchain_render_tests
   magchain_pipeline_tests magchain_stream_tests)
+
+# Install and relocate (docs/install.md): `cmake --install` into a temporary prefix, the
+# prefix copied elsewhere, `magchain run quick --frames` from the copy against the build
+# tree's program.
+add_test(NAME Install.ARelocatedPrefixRunsQuickBitIdenticalToTheBuildTree
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/relocated_prefix.sh ${PROJECT_BINARY_DIR}
+    $<TARGET_FILE:magchain> ${PROJECT_SOURCE_DIR})
+
+# The default build runs on any x86-64 machine (docs/simd.md): no instruction beyond
+# SSE2 outside Highway's per-target functions. Only for the baseline build.
+if(NOT MAGCHAIN_NATIVE AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_test(NAME Install.TheDefaultBinaryNeedsOnlyTheX86_64BaselineOutsideTheSimdTargets
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/baseline_isa.sh $<TARGET_FILE:magchain>)
+endif()
