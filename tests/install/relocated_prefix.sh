@@ -24,8 +24,10 @@ done
 [ -f "$tmp/moved/share/magchain/shaders/disc.vert" ] || { echo "FAIL: shaders not installed" >&2; exit 1; }
 [ -f "$tmp/moved/share/magchain/scenarios/quick.toml" ] || { echo "FAIL: scenarios not installed" >&2; exit 1; }
 # A quarter rotation of the quick scenario, small frames, no movie (ffmpeg): 26 frames.
+# Without the overlay: it prints the measured steps/s, a wall-clock figure that differs
+# from run to run even for one program in one folder.
 args=(run quick --frames --quiet --set time.rotations=0.25 --set render.movie=false
-      --set render.width=320 --set render.height=180)
+      --set render.width=320 --set render.height=180 --set render.overlay.enabled=false)
 cd "$tmp"
 env -u MAGCHAIN_SHADER_DIR -u MAGCHAIN_DATA_DIR "$installed" "${args[@]}" --out "$tmp/installed_run"
 env -u MAGCHAIN_SHADER_DIR -u MAGCHAIN_DATA_DIR "$built" "${args[@]}" --out "$tmp/build_run"
