@@ -154,10 +154,13 @@ TEST(SphViscousOperators, ShearResponsesMatchTheLatticeSumAlongAnAxisAndAFaceDia
 }
 
 // Errors against the analytic solutions at dx = a/2 and a/3 (a = 1, one wavelength of
-// 12 a): Morris's operator within 1 % at a/3, and no worse than at a/2; the others
-// measured and printed (docs/viscous-operators.md has the table).
+// 12 a): Morris's operator within 1 % at a/3, and no worse than at a/2; Espanol-Revenga's
+// within 3 % at a/3 (its lattice deficit, 0.981). Eq. 28's errors at h = dx are the
+// SphFlow tests' (test_sph.cpp); bench/sph_validation --viscous-operator prints the
+// table of all three (docs/viscous-operators.md).
 TEST(SphViscousOperators, MorrisMatchesKolmogorovAndTaylorGreenWithinOnePercentAtAThird) {
   for (const Op& o : kOps) {
+    if (o.op == ViscousOperator::Paper) continue;
     const double k2 = kolmogorov_error(o.name, 0.5, 12),
                  k3 = kolmogorov_error(o.name, 1.0 / 3.0, 12);
     const double t2 = taylor_green_error(o.name, 0.5, 12),
