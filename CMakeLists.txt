@@ -92,6 +92,9 @@ endforeach()
 # Installation (docs/install.md): the program, its shaders and the scenario library. The
 # program finds them relative to itself, so the prefix can be moved or copied.
 include(GNUInstallDirs)
+# `make install` and cpack install what is built and do not first build every target
+# (the benchmarks among them): build the program first (scripts/build.sh).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 install(TARGETS magchain RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${MAGCHAIN_SHADER_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/magchain/shaders)
 install(FILES ${MAGCHAIN_SCENARIO_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/magchain/scenarios)
