@@ -12,6 +12,12 @@ target_include_directories(magchain_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(magchain_engine PRIVATE -fno-math-errno -fno-trapping-math)
 # The state stream (engine/io): zstd frames, CRC-32 of zlib for the index and footer.
 target_link_libraries(magchain_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE zstd::libzstd_shared ZLIB::ZLIB magchain_warnings)
+  PRIVATE zstd::libzstd_shared ZLIB::ZLIB hwy::hwy magchain_warnings)
+# Highway: every target of the architecture is compiled into the pair passes, the
+# portable one (EMU128, fluid.simd = "scalar") included even when the baseline is higher
+# (MAGCHAIN_NATIVE); SSSE3 is left out (SSE4 supersedes it on every CPU that has it).
+# The same definitions in every file, so that all agree on the list of targets.
+target_compile_definitions(magchain_engine PRIVATE HWY_COMPILE_ALL_ATTAINABLE
+  HWY_DISABLED_TARGETS=HWY_SSSE3)
 # The exact and brute-force solutions the tests and benchmarks check the engine against.
 add_subdirectory(reference)

@@ -30,12 +30,18 @@ struct FluidParams {
   double sound_speed = 2.0;          // cs = sqrt(gamma p0 / rho0)
   double gamma = 7.0;                // exponent of the equation of state
   double background_pressure = 0.0;  // pb
-  double skin = 0.1;       // neighbour-list skin, in units of dx (docs/decisions/neighbour-skin.md)
-  int reorder_every = 10;  // reorder particles every this many list rebuilds
-  int threads = 0;         // OpenMP threads; 0 = all cores
-  double dt_acoustic = 0.25;  // dt <= dt_acoustic h / cs
-  double dt_viscous = 0.125;  // dt <= dt_viscous rho0 h^2 / eta0 (the authors' rule)
-  double dt_force = 0.25;     // dt <= dt_force sqrt(h / |g|max), g the body force
+  double skin = 0.1;             // neighbour-list skin, in units of dx (docs/decisions/neighbour-skin.md)
+  int reorder_every = 10;        // reorder particles every this many list rebuilds
+  int threads = 0;               // OpenMP threads; 0 = all cores
+  // SIMD instruction set of the pair passes: "auto" (the CPU's best), "scalar", "sse4",
+  // "avx2", "avx512" (engine/sph/simd_target.hpp, docs/simd.md).
+  std::string simd = "auto";
+  // Viscous term of the pair forces: "paper" (Eq. 28), "espanol_revenga", "morris"
+  // (engine/sph/forces_eq28.hpp, docs/viscous-operators.md).
+  std::string viscous_operator = "paper";
+  double dt_acoustic = 0.25;     // dt <= dt_acoustic h / cs
+  double dt_viscous = 0.125;     // dt <= dt_viscous rho0 h^2 / eta0 (the authors' rule)
+  double dt_force = 0.25;        // dt <= dt_force sqrt(h / |g|max), g the body force
   // No-slip extrapolation (engine/sph/no_slip_forces.hpp;
   // docs/decisions/no-slip-reference-and-curvature.md). The authors' rule (docs/physics.md) is
   // reference "surface", min_distance 0, beta_max 1.5.

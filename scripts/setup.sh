@@ -20,6 +20,8 @@ packages=(
   zlib1g-dev zstd          # state stream: CRC-32 of its index; the zstd tool reads streams
   ffmpeg                   # run --movie / render.movie: MP4 from the frames (optional at run time)
   libopenmpi-dev openmpi-bin  # sweep over MPI ranks (CMake option MAGCHAIN_MPI), mpirun for its tests
+  libhwy-dev               # SPH pair passes: Google Highway SIMD with run-time dispatch
+  dpkg-dev                 # cpack -G DEB: dpkg-shlibdeps for the package's dependencies
 )
 if [ "${1:-}" = "--bench" ]; then
   packages+=(python3-pysph)  # bench_sph_throughput runs the same case in PySPH
