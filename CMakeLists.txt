@@ -20,6 +20,10 @@ option(MAGCHAIN_TSAN "Build with ThreadSanitizer (scripts/test.sh: the pipeline 
 option(MAGCHAIN_NATIVE "Optimise for the building machine's processor (-march=native)" OFF)
 if(MAGCHAIN_NATIVE)
   add_compile_options(-march=native)
+  # Highway 1.0.3 refuses to compile (detect_targets.h: "best baseline should be included in
+  # dynamic targets") when -march=native reaches AVX3_DL (Ice Lake, Zen 4) unless that
+  # target is wanted; it is compiled then, but fluid.simd never picks it (avx512 is AVX3).
+  add_compile_definitions(HWY_WANT_AVX3_DL)
 endif()
 
 # Warnings are errors for the project's own code; third-party headers are SYSTEM.
