@@ -13,6 +13,8 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "engine/sph/record_transpose-inl.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace magchain::sph::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
@@ -21,8 +23,6 @@ namespace hn = hwy::HWY_NAMESPACE;
 // are padded to NeighbourList::kRowPad = 8 entries, a multiple of every lane count).
 void DensityRows(const DensityJob& job, std::int64_t i0, std::int64_t i1) {
   const hn::CappedTag<double, NeighbourList::kRowPad> d;
-  const hn::Rebind<std::int64_t, decltype(d)> di;
-  const hn::Rebind<std::int32_t, decltype(d)> di32;
   const std::int64_t lanes = static_cast<std::int64_t>(hn::Lanes(d));
   const double* X = job.pos;
   const std::int32_t* nb = job.list->neighbours().data();
@@ -38,11 +38,12 @@ void DensityRows(const DensityJob& job, std::int64_t i0, std::int64_t i1) {
     auto acc = zero;
     const std::int64_t kb = job.list->begin(i), ke = job.list->padded_end(i);
     for (std::int64_t k = kb; k < ke; k += lanes) {
-      const auto j = hn::ShiftLeft<2>(hn::PromoteTo(di, hn::LoadU(di32, nb + k)));
+      hn::Vec<decltype(d)> xj[4];  // the neighbours' positions, coordinate by coordinate
+      LoadRecordsTransposed<4>(d, X, nb + k, xj);
       // Minimum image (PeriodicBox::image): d - L nearbyint(d / L).
-      auto dx = hn::Sub(xi, hn::GatherIndex(d, X, j));
-      auto dy = hn::Sub(yi, hn::GatherIndex(d, X + 1, j));
-      auto dz = hn::Sub(zi, hn::GatherIndex(d, X + 2, j));
+      auto dx = hn::Sub(xi, xj[0]);
+      auto dy = hn::Sub(yi, xj[1]);
+      auto dz = hn::Sub(zi, xj[2]);
       dx = hn::NegMulAdd(Lx, hn::Round(hn::Mul(dx, Ix)), dx);
       dy = hn::NegMulAdd(Ly, hn::Round(hn::Mul(dy, Iy)), dy);
       dz = hn::NegMulAdd(Lz, hn::Round(hn::Mul(dz, Iz)), dz);

@@ -13,6 +13,8 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "engine/sph/record_transpose-inl.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace magchain::sph::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
@@ -23,8 +25,6 @@ namespace hn = hwy::HWY_NAMESPACE;
 template <bool kVelocityTerm>
 void ForceRowsT(const ForceJob& job, std::int64_t i0, std::int64_t i1) {
   const hn::CappedTag<double, NeighbourList::kRowPad> d;
-  const hn::Rebind<std::int64_t, decltype(d)> di;
-  const hn::Rebind<std::int32_t, decltype(d)> di32;
   const std::int64_t lanes = static_cast<std::int64_t>(hn::Lanes(d));
   const double* R = job.rec;
   const std::int32_t* nb = job.list->neighbours().data();
@@ -46,10 +46,11 @@ void ForceRowsT(const ForceJob& job, std::int64_t i0, std::int64_t i1) {
     auto sx = zero, sy = zero, sz = zero;
     const std::int64_t kb = job.list->begin(i), ke = job.list->padded_end(i);
     for (std::int64_t k = kb; k < ke; k += lanes) {
-      const auto j = hn::ShiftLeft<3>(hn::PromoteTo(di, hn::LoadU(di32, nb + k)));
-      auto dx = hn::Sub(xi, hn::GatherIndex(d, R, j));
-      auto dy = hn::Sub(yi, hn::GatherIndex(d, R + 1, j));
-      auto dz = hn::Sub(zi, hn::GatherIndex(d, R + 2, j));
+      hn::Vec<decltype(d)> rj[8];  // the neighbours' records, field by field
+      LoadRecordsTransposed<8>(d, R, nb + k, rj);
+      auto dx = hn::Sub(xi, rj[0]);
+      auto dy = hn::Sub(yi, rj[1]);
+      auto dz = hn::Sub(zi, rj[2]);
       dx = hn::NegMulAdd(Lx, hn::Round(hn::Mul(dx, Ix)), dx);
       dy = hn::NegMulAdd(Ly, hn::Round(hn::Mul(dy, Iy)), dy);
       dz = hn::NegMulAdd(Lz, hn::Round(hn::Mul(dz, Iz)), dz);
@@ -63,10 +64,10 @@ void ForceRowsT(const ForceJob& job, std::int64_t i0, std::int64_t i1) {
       const auto poly = hn::MulAdd(m75, hn::Mul(cc, cc),
                                    hn::MulAdd(p30, hn::Mul(b2, b2), hn::Mul(m5, hn::Mul(a2, a2))));
       const auto dw_over_r = hn::Mul(hn::Mul(dw_scale, poly), inv_r);  // W'(r)/r
-      const auto dvx = hn::Sub(vxi, hn::GatherIndex(d, R + 3, j));
-      const auto dvy = hn::Sub(vyi, hn::GatherIndex(d, R + 4, j));
-      const auto dvz = hn::Sub(vzi, hn::GatherIndex(d, R + 5, j));
-      const auto Pj = hn::GatherIndex(d, R + 6, j), Ij = hn::GatherIndex(d, R + 7, j);
+      const auto dvx = hn::Sub(vxi, rj[3]);
+      const auto dvy = hn::Sub(vyi, rj[4]);
+      const auto dvz = hn::Sub(vzi, rj[5]);
+      const auto Pj = rj[6], Ij = rj[7];
       const auto ev_over_r = hn::Mul(hn::MulAdd(dz, dvz, hn::MulAdd(dy, dvy, hn::Mul(dx, dvx))),
                                      hn::Mul(inv_r, inv_r));
       const auto Iij = hn::Add(Ii, Ij);

@@ -1,0 +1,71 @@
+// Loads the records of a vector's worth of neighbours and transposes them, for the SIMD pair
+// passes (density_eos.cpp, forces_eq28.cpp): field f of the neighbour in lane r ends up in
+// lane r of out[f]. One contiguous load per record (or per part of it) and log2(F) rounds of
+// ConcatEven/ConcatOdd, instead of one gather per field: a record is a cache line (F = 8) or
+// half of one (F = 4), so the loads touch what the gathers touched, in fewer instructions.
+//
+// Why it is right for a lane count N that divides F or is 2F: the N records, laid end to
+// end, form an array A[r F + f]; the loads fill out[0..F) with consecutive pieces of A, N
+// elements each. Each round splits the whole array into its even and then its odd elements,
+// keeping their order; round k sorts on bit k of f, so after log2(F) rounds element (r, f)
+// sits at position f N + r: vector f, lane r. (tests/unit/test_sph_simd.cpp compares every
+// target's passes with the portable one's.)
+//
+// Per-target code (included inside HWY_NAMESPACE of a file compiled through
+// foreach_target.h), hence the toggle guard instead of #pragma once.
+#if defined(MAGCHAIN_SPH_RECORD_TRANSPOSE_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MAGCHAIN_SPH_RECORD_TRANSPOSE_INL_H
+#undef MAGCHAIN_SPH_RECORD_TRANSPOSE_INL_H
+#else
+#define MAGCHAIN_SPH_RECORD_TRANSPOSE_INL_H
+#endif
+
+#include <hwy/highway.h>
+
+#include <cstddef>
+#include <cstdint>
+
+HWY_BEFORE_NAMESPACE();
+namespace magchain::sph::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// out[f] = field f of records R + F idx[r], r = 0..Lanes(d)-1. F is 4 or 8.
+template <std::size_t F, class D>
+HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
+                                      const std::int32_t* HWY_RESTRICT idx, hn::Vec<D> (&out)[F]) {
+  static_assert(F == 4 || F == 8, "records of 4 or 8 doubles");
+  constexpr std::size_t N = hn::MaxLanes(D());
+  static_assert(N <= 2 * F && (F % N == 0 || N == 2 * F), "lanes divide the record or hold two");
+#if HWY_TARGET == HWY_SCALAR  // one lane: the record's fields one by one
+  (void)d;
+  for (std::size_t f = 0; f < F; ++f)
+    out[f] = hn::Set(d, R[F * static_cast<std::int64_t>(idx[0]) + f]);
+#else
+  if constexpr (N == 2 * F) {
+    const hn::Half<D> dh;
+    for (std::size_t m = 0; m < F; ++m)
+      out[m] = hn::Combine(d, hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[2 * m + 1])),
+                           hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[2 * m])));
+  } else {
+    for (std::size_t m = 0; m < F; ++m) {
+      const std::size_t e = m * N;  // first element of A in out[m]
+      out[m] = hn::LoadU(d, R + F * static_cast<std::int64_t>(idx[e / F]) + e % F);
+    }
+  }
+  {
+    for (std::size_t round = 1; round < F; round *= 2) {
+      hn::Vec<D> w[F];
+      for (std::size_t p = 0; p < F / 2; ++p) {
+        w[p] = hn::ConcatEven(d, out[2 * p + 1], out[2 * p]);
+        w[F / 2 + p] = hn::ConcatOdd(d, out[2 * p + 1], out[2 * p]);
+      }
+      for (std::size_t f = 0; f < F; ++f) out[f] = w[f];
+    }
+  }
+#endif
+}
+
+}  // namespace magchain::sph::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // MAGCHAIN_SPH_RECORD_TRANSPOSE_INL_H
