@@ -23,6 +23,7 @@
 #include "app/sweep/sweep_record.hpp"
 #include "app/sweep/sweep_runner.hpp"
 #include "engine/critical_frequency.hpp"
+#include "engine/model_traits.hpp"
 #include "engine/param_schema.hpp"
 #include "engine/simulation.hpp"
 
@@ -234,8 +235,11 @@ int cmd_sweep(const SweepOptions& o) {
   const int threads = o.threads > 0 ? o.threads
                       : mpi         ? std::max(1, cores() / on_node)
                                     : std::min(cores(), useful);
-  const bool sph = sc.params.fluid.model == "sph";
-  const int per_trial = sph ? (sc.params.fluid.threads > 0 ? sc.params.fluid.threads : cores()) : 1;
+  // A model with fluid particles runs each trial on fluid.threads OpenMP threads.
+  const ModelTraits* model = find_model(sc.params.fluid.model);
+  const bool threaded = model != nullptr && model->fluid_particles;
+  const int per_trial =
+      threaded ? (sc.params.fluid.threads > 0 ? sc.params.fluid.threads : cores()) : 1;
 
   TrialCheckpoints checkpoints;
   if (!record_dir.empty() && o.checkpoint_every > 0) {
@@ -307,7 +311,7 @@ int cmd_sweep(const SweepOptions& o) {
         "warning: --threads {} x {} rank{} on this node{} = {} threads, above the {} cores: trials "
         "will run slower than they could (the results are the same)\n",
         threads, on_node, on_node == 1 ? "" : "s",
-        sph ? fmt::format(" x {} OpenMP threads per trial (fluid.threads)", per_trial) : "",
+        threaded ? fmt::format(" x {} OpenMP threads per trial (fluid.threads)", per_trial) : "",
         threads * on_node * per_trial, cores());
 
   CriticalSweepOptions search;
