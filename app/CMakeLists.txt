@@ -15,7 +15,7 @@ add_library(magchain_app STATIC
   pipeline/engine_session.cpp pipeline/frame_pipeline.cpp pipeline/stream_pipeline.cpp
   pipeline/render_worker.cpp pipeline/progress.cpp
   play/stream_view.cpp play/vtk_export.cpp play/stream_info.cpp play/frame_selection.cpp play/stream_player.cpp
-  scenario/scenario_loader.cpp scenario/view_overrides.cpp
+  scenario/scenario_loader.cpp scenario/view_overrides.cpp scenario/toml_depth_guard.cpp
   sweep/sweep_trial.cpp sweep/sweep_record.cpp sweep/sweep_runner.cpp sweep/sweep_mpi.cpp)
 magchain_precompile(magchain_app <fmt/core.h>)
 find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint files

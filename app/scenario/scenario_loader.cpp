@@ -8,6 +8,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "app/scenario/toml_depth_guard.hpp"
 #include "engine/param_schema.hpp"
 #include "render/data_dir.hpp"
 
@@ -185,6 +186,10 @@ class Loader {
     toml::table snippet;
     try {
       const std::string doc = "v = " + value;
+      if (!toml_depth_problem(doc, "--set").empty()) {
+        errors_.push_back("--set " + key + ": " + toml_depth_problem(value, "the value"));
+        return;
+      }
       snippet = toml::parse(std::string_view(doc), std::string_view("--set"));
     } catch (const toml::parse_error&) {
       snippet = toml::table{{"v", value}};  // bare words are strings: --set fluid.model=stokes
@@ -308,6 +313,8 @@ class Loader {
   }
 
   Scenario run(std::string_view text, const std::vector<std::string>& overrides) {
+    if (std::string why = toml_depth_problem(text, source_); !why.empty())
+      throw ScenarioError({why});
     try {
       root_ = toml::parse(text, std::string_view(source_));
     } catch (const toml::parse_error& e) {
@@ -373,6 +380,12 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   std::ifstream in(path, std::ios::binary);
   if (!std::filesystem::is_regular_file(path) || !in) throw ScenarioError({path + ": cannot open the scenario file"});
   std::stringstream ss;
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxScenarioBytes)
+    throw ScenarioError({path + ": " + std::to_string(bytes) +
+                         " bytes, more than a scenario may have (" +
+                         std::to_string(kMaxScenarioBytes) + ")"});
   ss << in.rdbuf();
   return parse_scenario(ss.str(), path, overrides);
 }

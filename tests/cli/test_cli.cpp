@@ -359,6 +359,29 @@ TEST_F(CliBadInput, UnknownKeyInSet) {
   EXPECT_TRUE(listing(cwd_).empty());
 }
 
+// A dotted key 50 000 segments deep (100 KB) made toml++ recurse until the stack ran out
+// (exit 139, no message); it is refused before parsing, naming the line.
+TEST_F(CliBadInput, DeepDottedKeyIsRefusedNotACrash) {
+  std::string key = "x";
+  for (int i = 1; i < 50000; ++i) key += ".x";
+  const fs::path file = root_ / "deep.toml";
+  write_file(file, "name = \"deep\"\n" + key + " = 1\n");
+  const std::string expected =
+      file.string() + ":2: a dotted key or table header of more than 64 segments";
+  for (const std::string cmd : {"run", "theory"}) {
+    const fs::path out = root_ / ("o_" + cmd);
+    const Result r = run(cmd + " " + quote(file.string()) +
+                         (cmd == "run" ? " --no-frames --out " + quote(out.string()) : ""));
+    EXPECT_EQ(r.code, 2) << cmd << ": " << describe(r);
+    EXPECT_TRUE(contains(r.err, expected)) << cmd << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  write_file(file, "name = \"deep\"\n[" + key + "]\n");
+  const Result r = run("theory " + quote(file.string()));
+  EXPECT_EQ(r.code, 2) << describe(r);
+  EXPECT_TRUE(contains(r.err, expected)) << r.err;
+}
+
 TEST_F(CliBadInput, NegativeViscosity) {
   const fs::path out = root_ / "o";
   const Result r = run("run quick --no-frames --set fluid.viscosity=-0.2 --out " + quote(out.string()));

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "app/scenario/scenario_loader.hpp"
+#include "app/scenario/toml_depth_guard.hpp"
 #include "engine/param_schema.hpp"
 #include "engine/params.hpp"
 
@@ -892,4 +893,67 @@ TEST(ScenarioBug, OverrideDoesNotHideAnErrorInTheFile) {
   const Strings m = errors_of(std::string("fluid = 3\n") + kMinimal, {"fluid.viscosity=0.5"});
   ASSERT_FALSE(m.empty());
   EXPECT_TRUE(contains(m[0], "fluid")) << joined(m);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hostile input: keys and headers too deep for the parser (toml++ recurses once per segment)
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+// `x.x. ... .x` of `segments` segments.
+std::string dotted(std::size_t segments) {
+  std::string s = "x";
+  for (std::size_t i = 1; i < segments; ++i) s += ".x";
+  return s;
+}
+
+}  // namespace
+
+TEST(ScenarioHostile, DeepDottedKeyIsRefusedNamingItsLine) {
+  expect_single(errors_of(std::string(kMinimal) + "name = \"deep\"\n" + dotted(50000) + " = 1\n"),
+                "test.toml:6: a dotted key or table header of more than 64 segments (refused "
+                "before parsing)");
+}
+
+TEST(ScenarioHostile, DeepTableHeaderIsRefusedNamingItsLine) {
+  expect_single(errors_of(std::string(kMinimal) + "[" + dotted(50000) + "]\n"),
+                "test.toml:5: a dotted key or table header of more than 64 segments (refused "
+                "before parsing)");
+  expect_single(errors_of(std::string(kMinimal) + "[[" + dotted(65) + "]]\n"),
+                "test.toml:5: a dotted key or table header of more than 64 segments (refused "
+                "before parsing)");
+}
+
+TEST(ScenarioHostile, DeepKeyInSetIsRefused) {
+  const Strings m = errors_of(kMinimal, {"name={" + dotted(50000) + "=1}"});
+  ASSERT_EQ(m.size(), 1u) << joined(m);
+  EXPECT_TRUE(
+      contains(m[0], "--set name: the value:1: a dotted key or table header of more than 64"))
+      << m[0];
+}
+
+TEST(ScenarioHostile, DotsInStringsAndCommentsAndSixtyFourSegmentsAreNoDepth) {
+  // 64 segments is the bound itself: the parser reads it (its first part is an unknown
+  // key of [time], said so).
+  const Strings m = errors_of(std::string(kMinimal) + dotted(64) + " = 1\n");
+  ASSERT_EQ(m.size(), 1u) << joined(m);
+  EXPECT_TRUE(contains(m[0], "test.toml:5:1: time.x: unknown key")) << m[0];
+  EXPECT_TRUE(contains(m[0], "unknown key")) << m[0];
+  // Dots in strings (basic, literal, multi-line) and comments are not key segments.
+  const std::string many(500, '.');
+  const mc::Scenario sc =
+      load("name = \"" + many + "\" # " + many + "\n" + "# " + many + "\n" + kMinimal);
+  EXPECT_EQ(sc.params.name, many);
+  EXPECT_EQ(load("name = '" + many + "'\n" + kMinimal).params.name, many);
+  EXPECT_EQ(load("name = \"\"\"\n" + many + "\"\"\"\n" + kMinimal).params.name, many);
+  EXPECT_EQ(load("name = '''" + many + "'''\n" + kMinimal).params.name, many);
+}
+
+TEST(ScenarioHostile, OversizedTextIsRefused) {
+  const std::string big =
+      std::string(kMinimal) + "# " + std::string(mc::kMaxScenarioBytes, 'a') + "\n";
+  const Strings m = errors_of(big);
+  ASSERT_EQ(m.size(), 1u) << joined(m);
+  EXPECT_TRUE(contains(m[0], "bytes, more than a scenario may have")) << m[0];
 }
