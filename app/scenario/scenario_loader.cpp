@@ -270,6 +270,16 @@ class Loader {
     if (given_.count("lubrication.sph_cutoff")) set_leaf("lubrication.sph_cutoff", toml::value<double>(cut));
   }
 
+  // The text is walked twice (as written, then with the overrides): a message of the
+  // first walk that the second repeats is kept once, where it first came.
+  void drop_repeated_errors() {
+    std::set<std::string> seen;
+    std::vector<std::string> kept;
+    for (auto& e : errors_)
+      if (seen.insert(e).second) kept.push_back(std::move(e));
+    errors_ = std::move(kept);
+  }
+
   void erase(const std::string& key) {
     const auto dot = key.rfind('.');
     toml::table* t = &root_;
@@ -324,10 +334,20 @@ class Loader {
          << e.description();
       throw ScenarioError({os.str()});
     }
+    // Every value of the text is checked as it stands there, before the overrides
+    // replace some: a bad value in the file is refused (naming its line) even when an
+    // option or --set gives the key another value.
+    {
+      Scenario as_written;
+      walk(root_, "", as_written);
+      present_.clear();
+      given_.clear();
+    }
     for (const auto& kv : overrides) apply_override(kv);
     Scenario sc;
     sc.source = source_;
     walk(root_, "", sc);
+    drop_repeated_errors();
     for (const auto& g : exclusive_groups()) {
       std::vector<std::string> present;
       for (const auto& k : g.keys)

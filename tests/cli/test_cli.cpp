@@ -382,6 +382,23 @@ TEST_F(CliBadInput, DeepDottedKeyIsRefusedNotACrash) {
   EXPECT_TRUE(contains(r.err, expected)) << r.err;
 }
 
+// A bad value in the file was hidden when an option or --set replaced it.
+TEST_F(CliBadInput, BadFileValueUnderAnOverrideIsRefused) {
+  const fs::path file = root_ / "bad.toml";
+  const fs::path out = root_ / "o";
+  write_file(file, "[field]\nomega_ratio = 1.6\n[time]\nrotations = 0.01\n[render]\nmovie = inf\n");
+  Result r = run("run " + quote(file.string()) + " --no-frames --out " + quote(out.string()));
+  EXPECT_EQ(r.code, 2) << describe(r);
+  EXPECT_TRUE(contains(r.err, file.string() + ":6:9: render.movie: expected a boolean")) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  write_file(file, "[field]\nomega_ratio = 1.6\n[time]\nduration = nan\n");
+  r = run("run " + quote(file.string()) + " --no-frames --set time.duration=0.01 --out " +
+          quote(out.string()));
+  EXPECT_EQ(r.code, 2) << describe(r);
+  EXPECT_TRUE(contains(r.err, file.string() + ":4:12: time.duration: must be in")) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST_F(CliBadInput, NegativeViscosity) {
   const fs::path out = root_ / "o";
   const Result r = run("run quick --no-frames --set fluid.viscosity=-0.2 --out " + quote(out.string()));

@@ -957,3 +957,37 @@ TEST(ScenarioHostile, OversizedTextIsRefused) {
   ASSERT_EQ(m.size(), 1u) << joined(m);
   EXPECT_TRUE(contains(m[0], "bytes, more than a scenario may have")) << m[0];
 }
+
+// ---------------------------------------------------------------------------------------------
+// Hostile input: a bad value in the file is refused even when an override replaces it
+// ---------------------------------------------------------------------------------------------
+
+TEST(ScenarioHostile, BadFileValueUnderSetIsRefusedNamingItsLine) {
+  for (const std::string bad : {"nan", "-inf", "-5", "\"\"", "1979-05-27"}) {
+    const std::string text = "[field]\nomega_ratio = 1.6\n[time]\nduration = " + bad + "\n";
+    const Strings m = errors_of(text, {"time.duration=0.01"});
+    ASSERT_EQ(m.size(), 1u) << bad << "\n" << joined(m);
+    EXPECT_EQ(m[0].rfind("test.toml:4:12: time.duration: ", 0), 0u) << bad << ": " << m[0];
+    // The same file with a good value runs with the override's.
+    EXPECT_DOUBLE_EQ(
+        load("[field]\nomega_ratio = 1.6\n[time]\nduration = 3\n", {"time.duration=0.01"})
+            .params.time.duration,
+        0.01);
+  }
+}
+
+TEST(ScenarioHostile, BadRenderValueUnderNoFramesIsRefusedNamingItsLine) {
+  // --no-frames adds these two overrides (app/run/run_plan.cpp).
+  const Strings no_frames = {"render.frames=false", "render.movie=false"};
+  for (const std::string line :
+       {"movie = inf", "movie = -nan", "movie = {a=1}", "frames = 9223372036854775807"}) {
+    const std::string text = std::string(kMinimal) + "[render]\n" + line + "\n";
+    const Strings m = errors_of(text, no_frames);
+    ASSERT_EQ(m.size(), 1u) << line << "\n" << joined(m);
+    const std::string key = line.substr(0, line.find(' '));
+    const std::string column = std::to_string(line.find('=') + 3);
+    EXPECT_EQ(m[0], "test.toml:6:" + column + ": render." + key + ": expected a boolean (true or false)")
+        << line;
+  }
+  EXPECT_FALSE(load(std::string(kMinimal) + "[render]\nmovie = true\n", no_frames).render.movie);
+}
