@@ -37,20 +37,26 @@ bool StreamPlayer::play_available() {
     const auto ki = static_cast<std::int64_t>(k_);
     if (sel_.past(ki, e.t)) return false;
     if (!sel_.wants(ki, e.t)) continue;
-    stream::StreamFrame f;
+    // A frame the stream lists that does not read back is corrupt: the frames before
+    // it are kept, and the exit says the file is bad (2). Following a stream still
+    // being written, it is where the writer stopped: a warning. Rendering frame K reads
+    // the frames before it too (for the theta(t) plot), so an earlier one may be it.
+    bool read_whole = false;
     try {
-      f = r_.read(k_);
+      const stream::StreamFrame f = r_.read(k_);
+      read_whole = true;
+      play_frame(k_, f);
     } catch (const stream::StreamError& err) {
-      // A frame the stream lists that does not read back is corrupt: the frames before
-      // it are kept, and the exit says the file is bad (2). Following a stream still
-      // being written, it is where the writer stopped: a warning.
-      fmt::print(stderr, "{}: {}: {}; stopped after frame {}\n", o_.follow ? "warning" : "error",
-                 o_.stream, err.what(),
-                 last_played >= 0 ? std::to_string(last_played) : std::string("(none)"));
+      const std::string plot =
+          read_whole ? fmt::format(" (read for the theta(t) plot of frame {})", k_) : std::string();
+      const std::string stopped = last_played >= 0
+                                      ? fmt::format("stopped after frame {}", last_played)
+                                      : std::string("no frame played");
+      fmt::print(stderr, "{}: {}: {}{}; {}\n", o_.follow ? "warning" : "error", o_.stream,
+                 err.what(), plot, stopped);
       if (!o_.follow) code = kExitBadInput;
       return false;
     }
-    play_frame(k_, f);
   }
   return true;
 }

@@ -340,6 +340,35 @@ TEST_F(Play, BadStreamsAreRefusedOrPlayedToTheLastGoodFrame) {
   EXPECT_NE(missing.err.find("nothing.mcs: cannot open"), std::string::npos) << missing.err;
 }
 
+// Rendering frame K reads frames 0..K-1 too (the theta(t) plot): a corrupt one among them
+// is bad input (exit 2) named by the file and its byte offset, as a corrupt frame K is.
+TEST_F(Play, CorruptEarlierFrameOfARenderedFrameIsBadInputNamingFileAndOffset) {
+  ASSERT_EQ(magchain("run quick --out run -q --no-frames --set time.rotations=0.1").code, 0);
+  std::string bad = slurp(dir_ / "run/run.mcs");
+  std::vector<FrameEntry> e;
+  {
+    StateStreamReader r((dir_ / "run/run.mcs").string());
+    e = r.entries();
+  }
+  ASSERT_GE(e.size(), 5u);
+  bad[e[2].offset] ^= 0x5a;  // frame 2's zstd magic: no decoder reads past it
+  std::ofstream(dir_ / "bad.mcs", std::ios::binary) << bad;
+  const std::string named =
+      "error: bad.mcs: byte " + std::to_string(e[2].offset) + ": frame 2 is corrupt";
+  const Result r = magchain("play bad.mcs --out png --size 160x120 --frame 4");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(named), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(read for the theta(t) plot of frame 4); no frame played"),
+            std::string::npos)
+      << r.err;
+  // The corrupt frame itself, alone: no "(none)".
+  const Result alone = magchain("play bad.mcs --vtk vtk --frame 2");
+  EXPECT_EQ(alone.code, 2) << alone.err;
+  EXPECT_NE(alone.err.find(named), std::string::npos) << alone.err;
+  EXPECT_NE(alone.err.find("; no frame played"), std::string::npos) << alone.err;
+  EXPECT_EQ(alone.err.find("(none)"), std::string::npos) << alone.err;
+}
+
 // --- VTK ---------------------------------------------------------------------------
 
 namespace {
