@@ -263,6 +263,9 @@ bool StateStreamReader::load_index() {
     std::memcpy(&e.step, q + 24, 8);
     e.flags = le32(q + 32);
     if (e.offset != expect || e.size == 0) return damaged(index_off, "entry " + std::to_string(i) + " does not follow the previous frame");
+    if (!std::isfinite(e.t) || e.step < 0 || (i && !(e.t >= entries[i - 1].t)))
+      return damaged(index_off + 8 + 16 + i * kIndexEntrySize,
+                     "entry " + std::to_string(i) + " has an impossible time or step");
     expect = e.offset + e.size;
   }
   if (expect != index_off) return damaged(index_off, "the frames do not end where the index starts");

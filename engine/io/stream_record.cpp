@@ -119,6 +119,24 @@ bool possible_setup_value(const std::string& key, double v) {
   return true;
 }
 
+// A number read from a frame that must be finite (a time, a bead's state): refused at
+// `at`, the payload byte where it was read, with `what` it is.
+void need_finite(double x, std::size_t at, const std::string& what) {
+  if (!std::isfinite(x)) {
+    std::ostringstream os;
+    os << what << " is " << x;
+    throw PayloadError(at, os.str());
+  }
+}
+
+// Shuffled arrays hold their elements' bytes apart: a non-finite element is named by
+// its array's first byte and its bead.
+void need_finite(const std::vector<double>& c, std::size_t at, const char* what) {
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (!std::isfinite(c[i]))
+      need_finite(c[i], at, std::string(what) + " of bead " + std::to_string(i));
+}
+
 }  // namespace
 
 StreamHeader decode_header(const std::uint8_t* p, std::size_t n) {
@@ -140,6 +158,15 @@ StreamHeader decode_header(const std::uint8_t* p, std::size_t n) {
   if (h.bead_count < 0 || h.bead_count > 10'000'000) throw PayloadError(r.position() - 4, "impossible bead count " + std::to_string(h.bead_count));
   h.fluid_particles = r.get<std::int64_t>("fluid particle count");
   if (h.fluid_particles < 0) throw PayloadError(r.position() - 8, "negative fluid particle count");
+  // Particle numbers are 32-bit (the slice's ids), and a model without fluid particles
+  // has none: a count beyond either is no run's (a checksum does not tell a forged file).
+  if (h.fluid_particles > std::int64_t{std::numeric_limits<std::uint32_t>::max()})
+    throw PayloadError(r.position() - 8,
+                       "impossible fluid particle count " + std::to_string(h.fluid_particles));
+  if (!find_model(h.model)->fluid_particles && h.fluid_particles != 0)
+    throw PayloadError(r.position() - 8, "a " + h.model +
+                                             " stream has no fluid particles, the header claims " +
+                                             std::to_string(h.fluid_particles));
   const auto storage = r.get<std::uint8_t>("fluid storage");
   if (storage > 2) throw PayloadError(r.position() - 1, "unknown fluid storage mode " + std::to_string(storage));
   h.fluid = static_cast<FluidStorage>(storage);
@@ -264,26 +291,44 @@ StreamFrame decode_snapshot(const StreamHeader& h, const std::uint8_t* p, std::s
   Snapshot& s = fr.snapshot;
   fr.index = r.get<std::uint64_t>("frame number");
   s.t = r.get<double>("t");
+  need_finite(s.t, r.position() - 8, "the time");
   s.step = r.get<std::int64_t>("step");
+  if (s.step < 0) throw PayloadError(r.position() - 8, "negative step " + std::to_string(s.step));
   s.field_phase = r.get<double>("field phase");
+  need_finite(s.field_phase, r.position() - 8, "the field phase");
   s.omega = r.get<double>("omega");
+  need_finite(s.omega, r.position() - 8, "omega");
   const auto flags = r.get<std::uint32_t>("flags");
   const auto nb = r.get<std::uint32_t>("bead count");
   if (static_cast<std::int64_t>(nb) != h.bead_count)
     throw PayloadError(r.position() - 4, "frame has " + std::to_string(nb) + " beads, the header says " + std::to_string(h.bead_count));
   BeadState& b = s.beads;
   b.radius = r.get<double>("radius");
+  need_finite(b.radius, r.position() - 8, "the bead radius");
   b.mass = r.get<double>("mass");
+  need_finite(b.mass, r.position() - 8, "the bead mass");
   b.inertia = r.get<double>("inertia");
+  need_finite(b.inertia, r.position() - 8, "the bead inertia");
+  const char* const names[] = {"the position", "the velocity", "the angular velocity"};
+  int which = 0;
   for (Vec3s* a : {&b.x, &b.v, &b.w}) {
     std::vector<double> c[3];
-    for (auto& cc : c) cc = r.get_shuffled<double>(nb, "bead arrays");
+    for (auto& cc : c) {
+      const std::size_t at = r.position();
+      cc = r.get_shuffled<double>(nb, "bead arrays");
+      need_finite(cc, at, names[which]);
+    }
+    ++which;
     a->resize(nb);
     for (std::size_t i = 0; i < nb; ++i) (*a)[i] = Vec3(c[0][i], c[1][i], c[2][i]);
   }
   {
     std::vector<double> c[4];
-    for (auto& cc : c) cc = r.get_shuffled<double>(nb, "bead orientations");
+    for (auto& cc : c) {
+      const std::size_t at = r.position();
+      cc = r.get_shuffled<double>(nb, "bead orientations");
+      need_finite(cc, at, "the orientation");
+    }
     b.q.resize(nb);
     for (std::size_t i = 0; i < nb; ++i) b.q[i] = Quat(c[0][i], c[1][i], c[2][i], c[3][i]);
   }
@@ -298,6 +343,12 @@ StreamFrame decode_snapshot(const StreamHeader& h, const std::uint8_t* p, std::s
   if (quantised != ((h.quantum_x > 0 ? 1 : 0) | (h.quantum_v > 0 ? 2 : 0)))
     throw PayloadError(r.position() - 11, "fluid quantisation differs from the header's");
   if (storage != 0) {
+    // Each particle takes at least 6 x 4 bytes (position and velocity): a count the
+    // frame's bytes cannot hold is refused before anything is allocated for it.
+    if (m > r.left() / 24)
+      throw PayloadError(r.position() - 8, "fluid count " + std::to_string(m) +
+                                               " does not fit in the frame's " +
+                                               std::to_string(r.left()) + " bytes left");
     if (m > static_cast<std::uint64_t>(h.fluid_particles))
       throw PayloadError(r.position() - 8, "fluid count " + std::to_string(m) + " exceeds the header's " + std::to_string(h.fluid_particles) + " particles");
     if (storage == static_cast<std::uint8_t>(FluidStorage::Slice)) {
@@ -317,6 +368,12 @@ StreamFrame decode_snapshot(const StreamHeader& h, const std::uint8_t* p, std::s
     std::vector<float> c[6];
     for (int k = 0; k < 3; ++k) c[k] = get_fluid_component(r, m, h.quantum_x, "fluid positions");
     for (int k = 3; k < 6; ++k) c[k] = get_fluid_component(r, m, h.quantum_v, "fluid velocities");
+    for (int k = 0; k < 6; ++k)
+      for (std::size_t i = 0; i < m; ++i)
+        if (!std::isfinite(c[k][i]))
+          throw PayloadError(r.position(), std::string(k < 3 ? "the position" : "the velocity") +
+                                               " of fluid particle " + std::to_string(i) +
+                                               " is not finite");
     f->x.resize(m);
     f->v.resize(m);
     for (std::size_t i = 0; i < m; ++i) {

@@ -10,8 +10,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -580,4 +582,127 @@ TEST_F(Stream, AStreamContinuesAfterItsFirstFrames) {
     }
   }
   EXPECT_THROW(StateStreamWriter::append_to(p, 6), std::runtime_error);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hostile input: streams whose checksums hold but whose values no run writes
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+// Writes the frames `snaps` with the writer (so every checksum holds), closed.
+void write_frames(const std::string& path, const StreamHeader& h,
+                  const std::vector<Snapshot>& snaps) {
+  StateStreamWriter w(path, h);
+  for (const auto& s : snaps) w.append(s, {});
+  w.close();
+}
+
+// `payload` as one zstd frame with its content checksum, as the writer compresses.
+std::vector<std::uint8_t> zstd_frame(const std::vector<std::uint8_t>& payload) {
+  std::vector<std::uint8_t> z(ZSTD_compressBound(payload.size()));
+  ZSTD_CCtx* c = ZSTD_createCCtx();
+  ZSTD_CCtx_setParameter(c, ZSTD_c_checksumFlag, 1);
+  z.resize(ZSTD_compress2(c, z.data(), z.size(), payload.data(), payload.size()));
+  ZSTD_freeCCtx(c);
+  return z;
+}
+
+}  // namespace
+
+TEST_F(Stream, NanTimesInTheIndexAndFramesAreRefusedNamingTheirOffset) {
+  std::mt19937_64 rng(7);
+  const StreamHeader h = make_header(2, 0, FluidStorage::None);
+  std::vector<Snapshot> snaps;
+  for (int k = 0; k < 3; ++k) snaps.push_back(make_snapshot(k, 2, 0, rng));
+  snaps[1].t = std::nan("");
+  write_frames(file("nan.mcs"), h, snaps);
+  StateStreamReader r(file("nan.mcs"));
+  // The index (its checksum good) holds a NaN time: not trusted, the frames are scanned,
+  // and the scan stops at frame 1, whose time is NaN.
+  EXPECT_FALSE(r.indexed());
+  ASSERT_EQ(r.frames(), 1u);
+  ASSERT_EQ(r.warnings().size(), 2u);
+  EXPECT_NE(
+      r.warnings()[0].find("the seek index is damaged (entry 1 has an impossible time or step)"),
+      std::string::npos)
+      << r.warnings()[0];
+  EXPECT_EQ(r.warnings()[0].rfind("byte ", 0), 0u) << r.warnings()[0];
+  const std::uint64_t frame1 = r.entries()[0].offset + r.entries()[0].size;
+  EXPECT_EQ(r.warnings()[1].rfind("byte " + std::to_string(frame1) +
+                                      ": frame 1 is corrupt (payload byte 12: the time is nan)",
+                                  0),
+            0u)
+      << r.warnings()[1];
+  // The same frames with good times: indexed, all read.
+  snaps[1].t = 0.15;
+  write_frames(file("good.mcs"), h, snaps);
+  StateStreamReader g(file("good.mcs"));
+  EXPECT_TRUE(g.indexed());
+  EXPECT_TRUE(g.warnings().empty());
+  EXPECT_EQ(g.frames(), 3u);
+}
+
+TEST_F(Stream, ABeadPositionOfInfIsRefusedNamingTheFrameOffset) {
+  std::mt19937_64 rng(8);
+  const StreamHeader h = make_header(3, 0, FluidStorage::None);
+  std::vector<Snapshot> snaps;
+  for (int k = 0; k < 3; ++k) snaps.push_back(make_snapshot(k, 3, 0, rng));
+  snaps[2].beads.x[1].y() = INFINITY;
+  write_frames(file("inf.mcs"), h, snaps);
+  StateStreamReader r(file("inf.mcs"));
+  ASSERT_TRUE(r.indexed());  // the index holds only times, steps and offsets: all good
+  ASSERT_EQ(r.frames(), 3u);
+  const std::string at =
+      "byte " + std::to_string(r.entries()[2].offset) + ": frame 2 is corrupt (payload byte ";
+  for (const std::string& m :
+       {message_of([&] { r.read(2); }), message_of([&] { r.read_beads(2); })}) {
+    EXPECT_EQ(m.rfind(at, 0), 0u) << m;
+    EXPECT_NE(m.find("): the position of bead 1 is inf"), std::string::npos) << m;
+  }
+  expect_same_beads(r.read(1).snapshot, snaps[1]);
+}
+
+TEST_F(Stream, AFluidCountTheHeaderOrTheFrameCannotHoldIsRefused) {
+  // A stokes stream (no fluid particles) whose header claims 4.6e18 of them.
+  StreamHeader h = make_header(2, 0, FluidStorage::None);
+  h.fluid_particles = 4'600'000'000'000'000'000;
+  spit(file("h.mcs"), zstd_frame(encode_header(h)));
+  std::string m = message_of([&] { StateStreamReader r(file("h.mcs")); });
+  EXPECT_EQ(m.rfind("byte 0: header (payload byte ", 0), 0u) << m;
+  EXPECT_NE(m.find("impossible fluid particle count 4600000000000000000"), std::string::npos) << m;
+  h.fluid_particles = 1000;
+  spit(file("h.mcs"), zstd_frame(encode_header(h)));
+  m = message_of([&] { StateStreamReader r(file("h.mcs")); });
+  EXPECT_NE(m.find("a stokes stream has no fluid particles, the header claims 1000"),
+            std::string::npos)
+      << m;
+
+  // A slice frame of an sph stream whose fluid count says 2^62 (the header allows the
+  // most particles a stream may have).
+  StreamHeader s = make_header(2, 40, FluidStorage::Slice);
+  s.fluid_particles = std::int64_t{std::numeric_limits<std::uint32_t>::max()};
+  std::mt19937_64 rng(9);
+  const Snapshot snap = make_snapshot(0, 2, 0, rng);
+  auto payload = encode_snapshot(s, 0, snap, {});
+  const std::size_t count_at = snapshot_bead_prefix_size(2) + 4;
+  ASSERT_LT(count_at + 8, payload.size());
+  payload[count_at - 4] =
+      static_cast<std::uint8_t>(FluidStorage::Slice);  // a frame that stores fluid
+  const std::uint64_t huge = std::uint64_t{1} << 62;
+  std::memcpy(payload.data() + count_at, &huge, 8);
+  auto bytes = zstd_frame(encode_header(s));
+  const std::uint64_t frame_at = bytes.size();
+  const auto frame = zstd_frame(payload);
+  bytes.insert(bytes.end(), frame.begin(), frame.end());
+  spit(file("f.mcs"), bytes);
+  StateStreamReader r(file("f.mcs"));
+  EXPECT_EQ(r.frames(), 0u);
+  ASSERT_EQ(r.warnings().size(), 1u);
+  EXPECT_EQ(r.warnings()[0].rfind(
+                "byte " + std::to_string(frame_at) + ": frame 0 is corrupt (payload byte " +
+                    std::to_string(count_at) + ": fluid count 4611686018427387904 does not fit",
+                0),
+            0u)
+      << r.warnings()[0];
 }
