@@ -8,6 +8,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "app/scenario/toml_depth_guard.hpp"
 #include "engine/param_schema.hpp"
 #include "render/data_dir.hpp"
 
@@ -185,6 +186,10 @@ class Loader {
     toml::table snippet;
     try {
       const std::string doc = "v = " + value;
+      if (!toml_depth_problem(doc, "--set").empty()) {
+        errors_.push_back("--set " + key + ": " + toml_depth_problem(value, "the value"));
+        return;
+      }
       snippet = toml::parse(std::string_view(doc), std::string_view("--set"));
     } catch (const toml::parse_error&) {
       snippet = toml::table{{"v", value}};  // bare words are strings: --set fluid.model=stokes
@@ -265,6 +270,16 @@ class Loader {
     if (given_.count("lubrication.sph_cutoff")) set_leaf("lubrication.sph_cutoff", toml::value<double>(cut));
   }
 
+  // The text is walked twice (as written, then with the overrides): a message of the
+  // first walk that the second repeats is kept once, where it first came.
+  void drop_repeated_errors() {
+    std::set<std::string> seen;
+    std::vector<std::string> kept;
+    for (auto& e : errors_)
+      if (seen.insert(e).second) kept.push_back(std::move(e));
+    errors_ = std::move(kept);
+  }
+
   void erase(const std::string& key) {
     const auto dot = key.rfind('.');
     toml::table* t = &root_;
@@ -308,6 +323,8 @@ class Loader {
   }
 
   Scenario run(std::string_view text, const std::vector<std::string>& overrides) {
+    if (std::string why = toml_depth_problem(text, source_); !why.empty())
+      throw ScenarioError({why});
     try {
       root_ = toml::parse(text, std::string_view(source_));
     } catch (const toml::parse_error& e) {
@@ -317,10 +334,20 @@ class Loader {
          << e.description();
       throw ScenarioError({os.str()});
     }
+    // Every value of the text is checked as it stands there, before the overrides
+    // replace some: a bad value in the file is refused (naming its line) even when an
+    // option or --set gives the key another value.
+    {
+      Scenario as_written;
+      walk(root_, "", as_written);
+      present_.clear();
+      given_.clear();
+    }
     for (const auto& kv : overrides) apply_override(kv);
     Scenario sc;
     sc.source = source_;
     walk(root_, "", sc);
+    drop_repeated_errors();
     for (const auto& g : exclusive_groups()) {
       std::vector<std::string> present;
       for (const auto& k : g.keys)
@@ -373,6 +400,12 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   std::ifstream in(path, std::ios::binary);
   if (!std::filesystem::is_regular_file(path) || !in) throw ScenarioError({path + ": cannot open the scenario file"});
   std::stringstream ss;
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxScenarioBytes)
+    throw ScenarioError({path + ": " + std::to_string(bytes) +
+                         " bytes, more than a scenario may have (" +
+                         std::to_string(kMaxScenarioBytes) + ")"});
   ss << in.rdbuf();
   return parse_scenario(ss.str(), path, overrides);
 }
