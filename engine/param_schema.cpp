@@ -111,7 +111,7 @@ std::vector<ParamSpec> make_schema() {
                    10, [](Params& p) -> double& { return p.fluid.dx; }));
   t.push_back(real("fluid.h_over_dx", "",
                    "SPH kernel h in lattice spacings (paper: 1; cut-off 3h). Eq. 28's central "
-                   "viscous term needs h/dx > 1 for accurate shear (see README). Below 0.75 the "
+                   "viscous term needs h/dx > 1 for accurate shear (docs/validation.md). Below 0.75 the "
                    "kernel's sum over the lattice is more than 1 % off, so a fluid at rest "
                    "starts off its density (0.7: 2.4 %, 0.5: 53 %)",
                    0.75, false, 4, [](Params& p) -> double& { return p.fluid.h_over_dx; }));

@@ -111,101 +111,64 @@ std::string full_table(const std::vector<CriticalSweepResult>& results) {
                        r.error.empty() ? "" : "\"" + r.error + "\"");
   return csv;
 }
-}  // namespace
-
-int cmd_sweep(const SweepOptions& o) {
-  const bool launched = launched_by_mpi();
-  const bool speaks = launcher_rank() == 0;  // only rank 0 prints refusals
-  auto refuse = [&](const std::vector<std::string>& messages, int code = kExitBadInput) {
-    if (speaks)
-      for (const auto& m : messages) fmt::print(stderr, "error: {}\n", m);
-    return code;
-  };
-
-  // The plan: from the command line, and for --resume from the record where the command
-  // line is silent. Rank 0 reads the record; the others get the plan from it.
-  Plan plan;
-  plan.scenario = o.scenario;
-  plan.overrides = o.overrides;
-  plan.n_range = o.n_range;
-  plan.points = o.points;
-  plan.lo = o.lo;
-  plan.hi = o.hi;
-  plan.tolerance = o.tolerance;
-  plan.rotations = o.rotations;
-
-  std::unique_ptr<MpiSweep> mpi;
-  if (launched) {
+// --resume: the record's parameters where the command line is silent. Returns why the
+// sweep cannot start, or "".
+std::string plan_from_record(const SweepOptions& o, Plan& plan,
+                             std::unique_ptr<SweepRecord>& record, nlohmann::json& recorded_header,
+                             std::vector<std::string>& notes) {
+  std::string refusal;
+  try {
+    record = std::make_unique<SweepRecord>(SweepRecord::open(o.resume));
+    recorded_header = record->header();
+    notes = record->notes();
+    const auto& s = recorded_header["sweep"];
     try {
-      mpi = std::make_unique<MpiSweep>(nullptr, nullptr);
-    } catch (const std::exception& e) {
-      return refuse({e.what()});
-    }
-  }
-  const int rank = mpi ? mpi->rank() : 0;
-  const int ranks = mpi ? mpi->size() : 1;
-  const int on_node = mpi ? mpi->ranks_on_node() : 1;
-
-  std::unique_ptr<SweepRecord> record;
-  std::vector<std::string> notes;
-  std::string refusal;  // rank 0: why the sweep cannot start
-  nlohmann::json recorded_header;
-  if (rank == 0 && !o.resume.empty()) {
-    try {
-      record = std::make_unique<SweepRecord>(SweepRecord::open(o.resume));
-      recorded_header = record->header();
-      notes = record->notes();
-      const auto& s = recorded_header["sweep"];
-      try {
-        if (o.scenario.empty()) {
-          plan.scenario = recorded_header.at("scenario").get<std::string>();
-          // --set given now applies on top (and is refused below when it changes a key).
-          plan.overrides = recorded_header.at("overrides").get<std::vector<std::string>>();
-          plan.overrides.insert(plan.overrides.end(), o.overrides.begin(), o.overrides.end());
-        }
-        if (!given(o, "n")) plan.n_range = s.at("n").get<std::string>();
-        if (!given(o, "points")) plan.points = s.at("points").get<int>();
-        if (!given(o, "lo")) plan.lo = s.at("lo").get<double>();
-        if (!given(o, "hi")) plan.hi = s.at("hi").get<double>();
-        if (!given(o, "tol")) plan.tolerance = s.at("tol").get<double>();
-        if (!given(o, "rotations")) plan.rotations = s.at("rotations").get<double>();
-      } catch (const nlohmann::json::exception& e) {
-        throw SweepRecordError(fmt::format("{}: not a magchain sweep record ({})",
-                                           record->header_path().string(), e.what()));
+      if (o.scenario.empty()) {
+        plan.scenario = recorded_header.at("scenario").get<std::string>();
+        // --set given now applies on top (and is refused below when it changes a key).
+        plan.overrides = recorded_header.at("overrides").get<std::vector<std::string>>();
+        plan.overrides.insert(plan.overrides.end(), o.overrides.begin(), o.overrides.end());
       }
-    } catch (const SweepRecordError& e) {
-      refusal = e.what();
+      if (!given(o, "n")) plan.n_range = s.at("n").get<std::string>();
+      if (!given(o, "points")) plan.points = s.at("points").get<int>();
+      if (!given(o, "lo")) plan.lo = s.at("lo").get<double>();
+      if (!given(o, "hi")) plan.hi = s.at("hi").get<double>();
+      if (!given(o, "tol")) plan.tolerance = s.at("tol").get<double>();
+      if (!given(o, "rotations")) plan.rotations = s.at("rotations").get<double>();
+    } catch (const nlohmann::json::exception& e) {
+      throw SweepRecordError(fmt::format("{}: not a magchain sweep record ({})",
+                                         record->header_path().string(), e.what()));
     }
-  } else if (o.scenario.empty()) {
-    refusal = "sweep: give a SCENARIO, or --resume DIR";
+  } catch (const SweepRecordError& e) {
+    refusal = e.what();
   }
-  // Trials save checkpoints beside the record (a folder every rank sees).
-  std::string record_dir = o.resume.empty() ? o.out : o.resume;
-  if (mpi) {
-    const nlohmann::json shared = {{"refusal", refusal},    {"scenario", plan.scenario},
-                                   {"record", record_dir},  {"overrides", plan.overrides},
-                                   {"n", plan.n_range},     {"points", plan.points},
-                                   {"lo", plan.lo},         {"hi", plan.hi},
-                                   {"tol", plan.tolerance}, {"rotations", plan.rotations}};
-    const auto j = nlohmann::json::parse(mpi->broadcast(shared.dump()));
-    refusal = j["refusal"].get<std::string>();
-    record_dir = j["record"].get<std::string>();
-    plan.scenario = j["scenario"].get<std::string>();
-    plan.overrides = j["overrides"].get<std::vector<std::string>>();
-    plan.n_range = j["n"].get<std::string>();
-    plan.points = j["points"].get<int>();
-    plan.lo = j["lo"].get<double>();
-    plan.hi = j["hi"].get<double>();
-    plan.tolerance = j["tol"].get<double>();
-    plan.rotations = j["rotations"].get<double>();
-  }
-  if (!refusal.empty()) return refuse({refusal});
+  return refusal;
+}
 
-  // Every rank loads the scenario (a shared file system, as mpirun's working folder is)
-  // and says whether it could: none waits for a rank that gave up.
+// Rank 0's plan (and refusal, and record folder) to every rank.
+void share_plan(MpiSweep& mpi, Plan& plan, std::string& refusal, std::string& record_dir) {
+  const nlohmann::json shared = {{"refusal", refusal},    {"scenario", plan.scenario},
+                                 {"record", record_dir},  {"overrides", plan.overrides},
+                                 {"n", plan.n_range},     {"points", plan.points},
+                                 {"lo", plan.lo},         {"hi", plan.hi},
+                                 {"tol", plan.tolerance}, {"rotations", plan.rotations}};
+  const auto j = nlohmann::json::parse(mpi.broadcast(shared.dump()));
+  refusal = j["refusal"].get<std::string>();
+  record_dir = j["record"].get<std::string>();
+  plan.scenario = j["scenario"].get<std::string>();
+  plan.overrides = j["overrides"].get<std::vector<std::string>>();
+  plan.n_range = j["n"].get<std::string>();
+  plan.points = j["points"].get<int>();
+  plan.lo = j["lo"].get<double>();
+  plan.hi = j["hi"].get<double>();
+  plan.tolerance = j["tol"].get<double>();
+  plan.rotations = j["rotations"].get<double>();
+}
+
+// The bead counts, the bracket, the chart request and the scenario, checked on every rank.
+std::vector<std::string> load_and_check(const SweepOptions& o, const Plan& plan, Scenario& sc,
+                                        int& n_lo, int& n_hi) {
   std::vector<std::string> problems;
-  int n_lo = 0, n_hi = 0;
-  Scenario sc;
   if (!parse_range(plan.n_range, n_lo, n_hi) || n_lo < 2 || n_hi < n_lo || n_hi > 1000)
     problems.push_back(fmt::format("--n {}: expected A..B with 2 <= A <= B <= 1000", plan.n_range));
   else if (!(plan.lo < plan.hi))
@@ -226,127 +189,19 @@ int cmd_sweep(const SweepOptions& o) {
       problems.push_back(
           fmt::format("{}: {}", sc.source.empty() ? plan.scenario : sc.source, e.what()));
     }
+  return problems;
+}
 
-  std::vector<int> ns;
-  for (int n = n_lo; n <= n_hi; ++n) ns.push_back(n);
-  // Threads of this rank: one trial each. Alone, as many as the trials a round offers
-  // (today's default: one per bead count); under mpirun, the node's cores shared.
-  const int useful = std::max(1, static_cast<int>(ns.size()) * std::max(2, plan.points));
-  const int threads = o.threads > 0 ? o.threads
-                      : mpi         ? std::max(1, cores() / on_node)
-                                    : std::min(cores(), useful);
-  // A model with fluid particles runs each trial on fluid.threads OpenMP threads.
-  const ModelTraits* model = find_model(sc.params.fluid.model);
-  const bool threaded = model != nullptr && model->fluid_particles;
-  const int per_trial =
-      threaded ? (sc.params.fluid.threads > 0 ? sc.params.fluid.threads : cores()) : 1;
-
-  TrialCheckpoints checkpoints;
-  if (!record_dir.empty() && o.checkpoint_every > 0) {
-    checkpoints.dir = (fs::path(record_dir) / "checkpoints").string();
-    checkpoints.every_s = o.checkpoint_every;
-  }
-
-  if (rank > 0) {  // a worker: serve trials until the coordinator stops
-    mpi->gather(problems.empty() ? threads : -1);
-    const std::string go = mpi->broadcast("");
-    if (!problems.empty()) {
-      for (const auto& m : problems) fmt::print(stderr, "error: rank {}: {}\n", rank, m);
-      return kExitBadInput;
-    }
-    if (go != "go") return kExitBadInput;
-    LocalTrialPool local(sc.params, plan.rotations, threads, rank, checkpoints);
-    mpi->serve(local);
-    return kExitOk;
-  }
-  std::vector<int> slots =
-      mpi ? mpi->gather(problems.empty() ? threads : -1) : std::vector<int>{threads};
-  if (problems.empty())
-    for (std::size_t r = 1; r < slots.size(); ++r)
-      if (slots[r] < 0)
-        problems.push_back(fmt::format("rank {} cannot run this sweep (its message above)", r));
-  if (!problems.empty()) {
-    if (mpi) mpi->broadcast("stop");
-    return refuse(problems);
-  }
-
-  // Rank 0 (or the only process): check the record, then coordinate.
-  nlohmann::json header = {
-      {"format", kSweepFormat},
-      {"version", kSweepFormatVersion},
-      {"scenario", fs::absolute(resolve_scenario_path(plan.scenario)).string()},
-      {"overrides", plan.overrides},
-      {"sweep", sweep_json(plan)},
-      {"params", params_json(sc.params)}};
-  if (record) {
-    const std::string d =
-        header_difference(header, recorded_header, record->header_path().string());
-    if (!d.empty())
-      problems.push_back("--resume " + o.resume + ": " + d +
-                         "; a resumed sweep keeps its parameters");
-  } else if (!o.out.empty()) {
-    try {
-      record = std::make_unique<SweepRecord>(SweepRecord::create(o.out, header));
-    } catch (const SweepRecordError& e) {
-      problems.push_back(e.what());
-    }
-  }
-  if (mpi) mpi->broadcast(problems.empty() ? "go" : "stop");
-  if (!problems.empty()) return refuse(problems);
-  LocalTrialPool local(sc.params, plan.rotations, threads, 0, checkpoints);
-  for (const auto& n : notes) fmt::print(stderr, "note: {}\n", n);
-  if (!checkpoints.dir.empty()) {
-    std::error_code ec;
-    fs::create_directories(checkpoints.dir, ec);
-    if (ec) {
-      fmt::print(stderr, "error: {}: cannot create the folder: {}\n", checkpoints.dir,
-                 ec.message());
-      if (mpi) mpi->abort(kExitFailure);
-      return kExitFailure;
-    }
-  }
-  if (threads * on_node * per_trial > cores())
-    fmt::print(
-        stderr,
-        "warning: --threads {} x {} rank{} on this node{} = {} threads, above the {} cores: trials "
-        "will run slower than they could (the results are the same)\n",
-        threads, on_node, on_node == 1 ? "" : "s",
-        threaded ? fmt::format(" x {} OpenMP threads per trial (fluid.threads)", per_trial) : "",
-        threads * on_node * per_trial, cores());
-
-  CriticalSweepOptions search;
-  search.lo = plan.lo;
-  search.hi = plan.hi;
-  search.tolerance = plan.tolerance;
-  search.rotations = plan.rotations;
-  search.points = plan.points;
-  search.max_expansions = plan.max_expansions;
-  int total_slots = 0;
-  for (int s : slots) total_slots += s;
-  if (!o.csv)
-    fmt::print(
-        "Sweep of {}: {} on omega/w_c(Eq. 27) from [{}, {}] to a relative width of {}; a trial "
-        "breaks "
-        "when a bond gap reaches {} x the equilibrium gap within {} field rotations from the "
-        "straight "
-        "chain; {} trial slot{} ({} rank{} x {} threads)\n",
-        sc.source, plan.points == 1 ? "bisection" : fmt::format("{}-section", plan.points + 1),
-        plan.lo, plan.hi, plan.tolerance, sc.params.diagnostics.breakup_factor, plan.rotations,
-        total_slots, total_slots == 1 ? "" : "s", ranks, ranks == 1 ? "" : "s", threads);
-  std::fflush(stdout);
-
-  // A trial's report on stderr as it ends (stdout keeps only the table or the CSV); the
-  // record gets it before the report.
-  const auto start = std::chrono::steady_clock::now();
-  long kill_after =
-      0;  // tests: MAGCHAIN_SWEEP_KILL_AFTER=n sends SIGKILL to this process after n records
-  if (const char* k = std::getenv("MAGCHAIN_SWEEP_KILL_AFTER")) kill_after = std::atol(k);
-  long appended = 0;
+// A trial's report on stderr as it ends (stdout keeps only the table or the CSV); the
+// record gets it before the report.
+SweepProgress trial_reporter(SweepRecord* record, int ranks, long kill_after,
+                             std::chrono::steady_clock::time_point start) {
   SweepProgress progress;
-  progress.on_trial = [&](const TrialOutcome& t, int trial, bool was_recorded) {
-    if (!was_recorded && record) {
+  progress.on_trial = [record, ranks, kill_after, start, appended = std::make_shared<long>(0)](
+                          const TrialOutcome& t, int trial, bool was_recorded) {
+    if (!was_recorded && record != nullptr) {
       record->append(t);
-      if (kill_after > 0 && ++appended >= kill_after) std::raise(SIGKILL);
+      if (kill_after > 0 && ++*appended >= kill_after) std::raise(SIGKILL);
     }
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -366,20 +221,12 @@ int cmd_sweep(const SweepOptions& o) {
                  t.ratio, t.broke ? "breaks" : "follows", where);
     std::fflush(stderr);
   };
+  return progress;
+}
 
-  std::vector<CriticalSweepResult> results;
-  try {
-    std::unique_ptr<TrialPool> remote = mpi ? mpi->pool(local, slots) : nullptr;
-    TrialPool& pool = remote ? *remote : static_cast<TrialPool&>(local);
-    results = run_sweep(sc.params, ns, search, pool,
-                        record ? record->trials() : std::vector<TrialOutcome>{}, progress);
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: sweep: {}\n", e.what());
-    if (mpi) mpi->abort(kExitFailure);
-    return kExitFailure;
-  }
-  if (mpi) mpi->stop_workers();
-
+// The table (or CSV) on stdout, the failures, the record's table and the chart.
+int report_results(const SweepOptions& o, const Params& params,
+                   const std::vector<CriticalSweepResult>& results, SweepRecord* record) {
   int failures = 0;
   if (o.csv)
     fmt::print("N,wc_sim,wc_eq27,ratio,ratio_lo,ratio_hi,trials\n");
@@ -418,7 +265,7 @@ int cmd_sweep(const SweepOptions& o) {
     }
   }
   if (!o.plot.empty()) {
-    const std::string subtitle = fmt::format("{}, {} model", sc.params.name, sc.params.fluid.model);
+    const std::string subtitle = fmt::format("{}, {} model", params.name, params.fluid.model);
     std::fflush(stdout);  // the table first
     try {
       write_chart(sweep_chart(results, subtitle), o.plot_size, o.plot);
@@ -429,6 +276,233 @@ int cmd_sweep(const SweepOptions& o) {
     }
   }
   return failures ? kExitFailure : kExitOk;
+}
+
+Plan plan_from_options(const SweepOptions& o) {
+  Plan plan;
+  plan.scenario = o.scenario;
+  plan.overrides = o.overrides;
+  plan.n_range = o.n_range;
+  plan.points = o.points;
+  plan.lo = o.lo;
+  plan.hi = o.hi;
+  plan.tolerance = o.tolerance;
+  plan.rotations = o.rotations;
+  return plan;
+}
+
+// A rank other than 0: says how many trial slots it has (or that it cannot run), waits for
+// the coordinator's go, then serves trials until it is stopped.
+int serve_as_worker(MpiSweep& mpi, const std::vector<std::string>& problems, int threads,
+                    const Params& params, double rotations, const TrialCheckpoints& checkpoints) {
+  mpi.gather(problems.empty() ? threads : -1);
+  const std::string go = mpi.broadcast("");
+  if (!problems.empty()) {
+    for (const auto& m : problems) fmt::print(stderr, "error: rank {}: {}\n", mpi.rank(), m);
+    return kExitBadInput;
+  }
+  if (go != "go") return kExitBadInput;
+  LocalTrialPool local(params, rotations, threads, mpi.rank(), checkpoints);
+  mpi.serve(local);
+  return kExitOk;
+}
+
+// Rank 0: a resumed sweep's record must hold the same parameters; --out creates one.
+void check_or_create_record(const SweepOptions& o, const Plan& plan, const Params& params,
+                            const nlohmann::json& recorded_header,
+                            std::unique_ptr<SweepRecord>& record,
+                            std::vector<std::string>& problems) {
+  const nlohmann::json header = {
+      {"format", kSweepFormat},
+      {"version", kSweepFormatVersion},
+      {"scenario", fs::absolute(resolve_scenario_path(plan.scenario)).string()},
+      {"overrides", plan.overrides},
+      {"sweep", sweep_json(plan)},
+      {"params", params_json(params)}};
+  if (record) {
+    const std::string d =
+        header_difference(header, recorded_header, record->header_path().string());
+    if (!d.empty())
+      problems.push_back("--resume " + o.resume + ": " + d +
+                         "; a resumed sweep keeps its parameters");
+  } else if (!o.out.empty()) {
+    try {
+      record = std::make_unique<SweepRecord>(SweepRecord::create(o.out, header));
+    } catch (const SweepRecordError& e) {
+      problems.push_back(e.what());
+    }
+  }
+}
+
+// per_trial: the OpenMP threads of a trial (0: the model has none).
+void warn_if_oversubscribed(int threads, int on_node, int per_trial) {
+  const int total = threads * on_node * std::max(1, per_trial);
+  if (total <= cores()) return;
+  fmt::print(
+      stderr,
+      "warning: --threads {} x {} rank{} on this node{} = {} threads, above the {} cores: trials "
+      "will run slower than they could (the results are the same)\n",
+      threads, on_node, on_node == 1 ? "" : "s",
+      per_trial > 0 ? fmt::format(" x {} OpenMP threads per trial (fluid.threads)", per_trial) : "",
+      total, cores());
+}
+
+void print_heading(const Plan& plan, const Scenario& sc, const std::vector<int>& slots, int ranks,
+                   int threads) {
+  int total_slots = 0;
+  for (int s : slots) total_slots += s;
+  fmt::print(
+      "Sweep of {}: {} on omega/w_c(Eq. 27) from [{}, {}] to a relative width of {}; a trial "
+      "breaks when a bond gap reaches {} x the equilibrium gap within {} field rotations from "
+      "the straight chain; {} trial slot{} ({} rank{} x {} threads)\n",
+      sc.source, plan.points == 1 ? "bisection" : fmt::format("{}-section", plan.points + 1),
+      plan.lo, plan.hi, plan.tolerance, sc.params.diagnostics.breakup_factor, plan.rotations,
+      total_slots, total_slots == 1 ? "" : "s", ranks, ranks == 1 ? "" : "s", threads);
+  std::fflush(stdout);
+}
+
+CriticalSweepOptions search_options(const Plan& plan) {
+  CriticalSweepOptions search;
+  search.lo = plan.lo;
+  search.hi = plan.hi;
+  search.tolerance = plan.tolerance;
+  search.rotations = plan.rotations;
+  search.points = plan.points;
+  search.max_expansions = plan.max_expansions;
+  return search;
+}
+
+// The folder (none: nothing to make); false, with the message printed, when it cannot be made.
+bool make_folder(const std::string& dir) {
+  if (dir.empty()) return true;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!ec) return true;
+  fmt::print(stderr, "error: {}: cannot create the folder: {}\n", dir, ec.message());
+  return false;
+}
+
+// Rank 0: the trial slots of every rank (a rank that cannot run sends -1).
+std::vector<int> gather_slots(MpiSweep* mpi, int threads, std::vector<std::string>& problems) {
+  std::vector<int> slots =
+      mpi ? mpi->gather(problems.empty() ? threads : -1) : std::vector<int>{threads};
+  if (problems.empty())
+    for (std::size_t r = 1; r < slots.size(); ++r)
+      if (slots[r] < 0)
+        problems.push_back(fmt::format("rank {} cannot run this sweep (its message above)", r));
+  return slots;
+}
+
+}  // namespace
+
+int cmd_sweep(const SweepOptions& o) {
+  const bool launched = launched_by_mpi();
+  const bool speaks = launcher_rank() == 0;  // only rank 0 prints refusals
+  auto refuse = [&](const std::vector<std::string>& messages, int code = kExitBadInput) {
+    if (speaks)
+      for (const auto& m : messages) fmt::print(stderr, "error: {}\n", m);
+    return code;
+  };
+
+  // The plan: from the command line, and for --resume from the record where the command
+  // line is silent. Rank 0 reads the record; the others get the plan from it.
+  Plan plan = plan_from_options(o);
+
+  std::unique_ptr<MpiSweep> mpi;
+  if (launched) {
+    try {
+      mpi = std::make_unique<MpiSweep>(nullptr, nullptr);
+    } catch (const std::exception& e) {
+      return refuse({e.what()});
+    }
+  }
+  const int rank = mpi ? mpi->rank() : 0;
+  const int ranks = mpi ? mpi->size() : 1;
+  const int on_node = mpi ? mpi->ranks_on_node() : 1;
+
+  std::unique_ptr<SweepRecord> record;
+  std::vector<std::string> notes;
+  std::string refusal;  // rank 0: why the sweep cannot start
+  nlohmann::json recorded_header;
+  if (rank == 0 && !o.resume.empty())
+    refusal = plan_from_record(o, plan, record, recorded_header, notes);
+  else if (o.scenario.empty())
+    refusal = "sweep: give a SCENARIO, or --resume DIR";
+  // Trials save checkpoints beside the record (a folder every rank sees).
+  std::string record_dir = o.resume.empty() ? o.out : o.resume;
+  if (mpi) share_plan(*mpi, plan, refusal, record_dir);
+  if (!refusal.empty()) return refuse({refusal});
+
+  // Every rank loads the scenario (a shared file system, as mpirun's working folder is)
+  // and says whether it could: none waits for a rank that gave up.
+  int n_lo = 0, n_hi = 0;
+  Scenario sc;
+  std::vector<std::string> problems = load_and_check(o, plan, sc, n_lo, n_hi);
+
+  std::vector<int> ns;
+  for (int n = n_lo; n <= n_hi; ++n) ns.push_back(n);
+  // Threads of this rank: one trial each. Alone, as many as the trials a round offers
+  // (today's default: one per bead count); under mpirun, the node's cores shared.
+  const int useful = std::max(1, static_cast<int>(ns.size()) * std::max(2, plan.points));
+  const int threads = o.threads > 0 ? o.threads
+                      : mpi         ? std::max(1, cores() / on_node)
+                                    : std::min(cores(), useful);
+  // A model with fluid particles runs each trial on fluid.threads OpenMP threads.
+  const ModelTraits* model = find_model(sc.params.fluid.model);
+  const bool threaded = model != nullptr && model->fluid_particles;
+  const int per_trial = sc.params.fluid.threads > 0 ? sc.params.fluid.threads : cores();
+
+  TrialCheckpoints checkpoints;
+  if (!record_dir.empty() && o.checkpoint_every > 0) {
+    checkpoints.dir = (fs::path(record_dir) / "checkpoints").string();
+    checkpoints.every_s = o.checkpoint_every;
+  }
+
+  if (rank > 0)  // a worker: serve trials until the coordinator stops
+    return serve_as_worker(*mpi, problems, threads, sc.params, plan.rotations, checkpoints);
+  const std::vector<int> slots = gather_slots(mpi.get(), threads, problems);
+  if (!problems.empty()) {
+    if (mpi) mpi->broadcast("stop");
+    return refuse(problems);
+  }
+
+  // Rank 0 (or the only process): check the record, then coordinate.
+  check_or_create_record(o, plan, sc.params, recorded_header, record, problems);
+  if (mpi) mpi->broadcast(problems.empty() ? "go" : "stop");
+  if (!problems.empty()) return refuse(problems);
+  LocalTrialPool local(sc.params, plan.rotations, threads, 0, checkpoints);
+  for (const auto& n : notes) fmt::print(stderr, "note: {}\n", n);
+  if (!make_folder(checkpoints.dir)) {
+    if (mpi) mpi->abort(kExitFailure);
+    return kExitFailure;
+  }
+  warn_if_oversubscribed(threads, on_node, threaded ? per_trial : 0);
+
+  const CriticalSweepOptions search = search_options(plan);
+  if (!o.csv) print_heading(plan, sc, slots, ranks, threads);
+
+  // A trial's report on stderr as it ends (stdout keeps only the table or the CSV); the
+  // record gets it before the report.
+  const auto start = std::chrono::steady_clock::now();
+  long kill_after =
+      0;  // tests: MAGCHAIN_SWEEP_KILL_AFTER=n sends SIGKILL to this process after n records
+  if (const char* k = std::getenv("MAGCHAIN_SWEEP_KILL_AFTER")) kill_after = std::atol(k);
+  SweepProgress progress = trial_reporter(record.get(), ranks, kill_after, start);
+
+  std::vector<CriticalSweepResult> results;
+  try {
+    std::unique_ptr<TrialPool> remote = mpi ? mpi->pool(local, slots) : nullptr;
+    TrialPool& pool = remote ? *remote : static_cast<TrialPool&>(local);
+    results = run_sweep(sc.params, ns, search, pool,
+                        record ? record->trials() : std::vector<TrialOutcome>{}, progress);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: sweep: {}\n", e.what());
+    if (mpi) mpi->abort(kExitFailure);
+    return kExitFailure;
+  }
+  if (mpi) mpi->stop_workers();
+
+  return report_results(o, sc.params, results, record.get());
 }
 
 }  // namespace magchain
