@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "render/image.hpp"
+#include "tests/support/files.hpp"
 
 #ifndef MAGCHAIN_BIN
 #error "MAGCHAIN_BIN must name the magchain binary"
@@ -45,12 +46,7 @@ std::string quote(const std::string& s) {
   return q + "'";
 }
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+const auto read_file = magchain::test::slurp;
 
 void write_file(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -12,18 +12,14 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "tests/support/files.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using magchain::test::slurp;
 
 // Two beads 0.2 a apart along a static field (omega = 0), strongly attracting (F0 = 10),
 // no lubrication: at dt = 0.1 they close the gap in four steps. `extra` adds TOML lines.

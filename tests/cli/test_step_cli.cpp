@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "render/image.hpp"
+#include "tests/support/files.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -31,12 +32,7 @@ struct Session {
   std::string out, err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using magchain::test::slurp;
 
 class StepCli : public testing::Test {
  protected:

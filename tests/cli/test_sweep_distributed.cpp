@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "tests/support/files.hpp"
 
 #ifndef MAGCHAIN_BIN
 #error "MAGCHAIN_BIN must name the magchain binary"
@@ -34,12 +35,7 @@ std::string quote(const std::string& s) {
   return q + "'";
 }
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using magchain::test::slurp;
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;

@@ -17,6 +17,7 @@
 #include "render/renderer.hpp"
 #include "tests/render/render_scenes.hpp"
 #include "tests/support/scenes.hpp"
+#include "tests/support/files.hpp"
 
 namespace fs = std::filesystem;
 using namespace magchain;
@@ -29,12 +30,7 @@ struct Result {
   std::string err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using magchain::test::slurp;
 
 Result run_magchain(const std::string& args, const fs::path& dir) {
   const fs::path err = dir / "stderr.txt";

@@ -25,6 +25,7 @@
 #include "app/play/vtk_export.hpp"
 #include "engine/io/state_stream_reader.hpp"
 #include "engine/io/state_stream_writer.hpp"
+#include "tests/support/files.hpp"
 
 namespace fs = std::filesystem;
 using namespace magchain;
@@ -39,12 +40,7 @@ struct Result {
   std::string out, err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using magchain::test::slurp;
 
 class Play : public ::testing::Test {
  protected:

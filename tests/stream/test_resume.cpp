@@ -28,6 +28,7 @@
 
 #include "app/resume/checkpoint_file.hpp"
 #include "engine/io/state_stream_reader.hpp"
+#include "tests/support/files.hpp"
 
 extern char** environ;
 
@@ -36,12 +37,7 @@ using json = nlohmann::json;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using magchain::test::slurp;
 
 int run_shell(const std::string& cmd) {
   const int status = std::system(cmd.c_str());

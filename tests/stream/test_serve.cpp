@@ -19,18 +19,14 @@
 #include <thread>
 
 #include "render/image.hpp"
+#include "tests/support/files.hpp"
 
 namespace fs = std::filesystem;
 extern "C" char** environ;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using magchain::test::slurp;
 
 int run_shell(const std::string& cmd) {
   const int status = std::system(cmd.c_str());
