@@ -86,7 +86,7 @@ int play(const PlayOptions& o, stream::StateStreamReader& r, const Selection& se
     if (!render && !vtk)
       fmt::print("play: {}{} read{}\n", frames(player.played), range,
                  r.indexed() ? ", stream closed" : "");
-    if (player.played == 0 && selects_frames(o))
+    if (player.played == 0 && selects_frames(o) && player.code == kExitOk)  // else said why
       fmt::print(stderr, "warning: no frame in the selected range\n");
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -361,6 +361,8 @@ TEST_F(Play, CorruptEarlierFrameOfARenderedFrameIsBadInputNamingFileAndOffset) {
   EXPECT_NE(r.err.find("(read for the theta(t) plot of frame 4); no frame played"),
             std::string::npos)
       << r.err;
+  // Frame 4 is there: no "no frame in the selected range" after the error.
+  EXPECT_EQ(r.err.find("no frame in the selected range"), std::string::npos) << r.err;
   // The corrupt frame itself, alone: no "(none)".
   const Result alone = magchain("play bad.mcs --vtk vtk --frame 2");
   EXPECT_EQ(alone.code, 2) << alone.err;
