@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "bench/bench_cli.hpp"
+#include "bench/simd_choice.hpp"
 #include "engine/models/sph_model.hpp"
 #include "engine/sph/simd_target.hpp"
 #include "tests/support/sph_scenes.hpp"
@@ -52,16 +53,7 @@ int main(int argc, char** argv) {
   app.add_option("--simd", simd_arg,
                  "SIMD targets: auto, all (every one this CPU runs), or a comma-separated list");
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
-  std::vector<std::string> simds;
-  if (simd_arg == "all") {
-    for (const auto t : sph::available_simd_targets()) simds.push_back(sph::simd_target_name(t));
-  } else {
-    for (std::size_t a = 0; a <= simd_arg.size();) {
-      const std::size_t b = std::min(simd_arg.find(',', a), simd_arg.size());
-      simds.push_back(simd_arg.substr(a, b - a));
-      a = b + 1;
-    }
-  }
+  const std::vector<std::string> simds = bench::simd_choice(simd_arg);
   for (int th : threads)
     for (const std::string& simd : simds) {
       Params p = chain_case(box, dx, th);

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "bench/bench_cli.hpp"
+#include "bench/simd_choice.hpp"
 #include "engine/models/sph_model.hpp"
 #include "engine/sph/simd_target.hpp"
 #include "tests/support/sph_scenes.hpp"
@@ -138,16 +139,7 @@ int main(int argc, char** argv) {
                  "SIMD targets: auto, all (every one this CPU runs), or a comma-separated list");
   app.add_flag("--no-pysph", no_pysph, "skip the PySPH comparison");
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
-  std::vector<std::string> simds;
-  if (simd_arg == "all") {
-    for (const auto t : sph::available_simd_targets()) simds.push_back(sph::simd_target_name(t));
-  } else {
-    for (std::size_t a = 0; a <= simd_arg.size();) {
-      const std::size_t b = std::min(simd_arg.find(',', a), simd_arg.size());
-      simds.push_back(simd_arg.substr(a, b - a));
-      a = b + 1;
-    }
-  }
+  const std::vector<std::string> simds = bench::simd_choice(simd_arg);
   for (const auto& s : simds) {
     try {
       sph::simd_target_from_name(s);
