@@ -12,32 +12,8 @@ mpirun=(mpirun --allow-run-as-root --oversubscribe)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-cat > "$work/sph_small.toml" <<'TOML'
-# The sph sweep of tests/cli/test_sweep_distributed.cpp: 12 x 5.4 x 12 at dx = 0.6 a
-# (3.6 k particles), N = 3, forces 20 x the paper's (w_c 20 x higher), cs = 6.
-name = "sph_bench_sweep"
-[beads]
-count = 3
-[fluid]
-model = "sph"
-dx = 0.6
-viscosity = 0.2
-sound_speed = 6.0
-threads = 1
-[box]
-lx = 12
-ly = 5.4
-lz = 12
-[magnetic]
-F0 = 32.6
-[field]
-omega_ratio = 1.0
-[repulsion]
-F = 0.423
-range = 0.001
-[time]
-rotations = 1
-TOML
+# The sph sweep of tests/cli/test_sweep_distributed.cpp (3.6 k particles, N = 3).
+cp tests/cli/sph_tiny_sweep.toml "$work/sph_small.toml"
 
 seconds() { /usr/bin/time -f %e "$@" 2>&1 >/dev/null | tail -1; }
 

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <thread>
 
@@ -81,19 +82,32 @@ struct Plan {
   std::string scenario;  // as resolved (a path)
   std::vector<std::string> overrides;
   std::string n_range;
-  int points = 1;
-  double lo = 0, hi = 0, tolerance = 0, rotations = 0;
-  int max_expansions = 6;
+  CriticalSweepOptions search;  // the bracket, tolerance, rotations and points per round
 };
 
 nlohmann::json sweep_json(const Plan& p) {
   return {{"n", p.n_range},
-          {"points", p.points},
-          {"lo", p.lo},
-          {"hi", p.hi},
-          {"tol", p.tolerance},
-          {"rotations", p.rotations},
-          {"max-expansions", p.max_expansions}};
+          {"points", p.search.points},
+          {"lo", p.search.lo},
+          {"hi", p.search.hi},
+          {"tol", p.search.tolerance},
+          {"rotations", p.search.rotations},
+          {"max-expansions", p.search.max_expansions}};
+}
+
+// The plan's sweep parameters from a sweep_json() object, but those `keep` names (the
+// command line's, on a resume). Throws nlohmann::json::exception when one is missing.
+void read_sweep_json(const nlohmann::json& s, Plan& p,
+                     const std::function<bool(const std::string&)>& keep = {}) {
+  auto take = [&](const char* key, auto& field) {
+    if (!keep || !keep(key)) field = s.at(key).get<std::decay_t<decltype(field)>>();
+  };
+  take("n", p.n_range);
+  take("points", p.search.points);
+  take("lo", p.search.lo);
+  take("hi", p.search.hi);
+  take("tol", p.search.tolerance);
+  take("rotations", p.search.rotations);
 }
 
 struct Refusal {
@@ -129,12 +143,7 @@ std::string plan_from_record(const SweepOptions& o, Plan& plan,
         plan.overrides = recorded_header.at("overrides").get<std::vector<std::string>>();
         plan.overrides.insert(plan.overrides.end(), o.overrides.begin(), o.overrides.end());
       }
-      if (!given(o, "n")) plan.n_range = s.at("n").get<std::string>();
-      if (!given(o, "points")) plan.points = s.at("points").get<int>();
-      if (!given(o, "lo")) plan.lo = s.at("lo").get<double>();
-      if (!given(o, "hi")) plan.hi = s.at("hi").get<double>();
-      if (!given(o, "tol")) plan.tolerance = s.at("tol").get<double>();
-      if (!given(o, "rotations")) plan.rotations = s.at("rotations").get<double>();
+      read_sweep_json(s, plan, [&](const std::string& key) { return given(o, key); });
     } catch (const nlohmann::json::exception& e) {
       throw SweepRecordError(fmt::format("{}: not a magchain sweep record ({})",
                                          record->header_path().string(), e.what()));
@@ -147,22 +156,17 @@ std::string plan_from_record(const SweepOptions& o, Plan& plan,
 
 // Rank 0's plan (and refusal, and record folder) to every rank.
 void share_plan(MpiSweep& mpi, Plan& plan, std::string& refusal, std::string& record_dir) {
-  const nlohmann::json shared = {{"refusal", refusal},    {"scenario", plan.scenario},
-                                 {"record", record_dir},  {"overrides", plan.overrides},
-                                 {"n", plan.n_range},     {"points", plan.points},
-                                 {"lo", plan.lo},         {"hi", plan.hi},
-                                 {"tol", plan.tolerance}, {"rotations", plan.rotations}};
+  const nlohmann::json shared = {{"refusal", refusal},
+                                 {"scenario", plan.scenario},
+                                 {"record", record_dir},
+                                 {"overrides", plan.overrides},
+                                 {"sweep", sweep_json(plan)}};
   const auto j = nlohmann::json::parse(mpi.broadcast(shared.dump()));
   refusal = j["refusal"].get<std::string>();
   record_dir = j["record"].get<std::string>();
   plan.scenario = j["scenario"].get<std::string>();
   plan.overrides = j["overrides"].get<std::vector<std::string>>();
-  plan.n_range = j["n"].get<std::string>();
-  plan.points = j["points"].get<int>();
-  plan.lo = j["lo"].get<double>();
-  plan.hi = j["hi"].get<double>();
-  plan.tolerance = j["tol"].get<double>();
-  plan.rotations = j["rotations"].get<double>();
+  read_sweep_json(j["sweep"], plan);
 }
 
 // The bead counts, the bracket, the chart request and the scenario, checked on every rank.
@@ -171,8 +175,9 @@ std::vector<std::string> load_and_check(const SweepOptions& o, const Plan& plan,
   std::vector<std::string> problems;
   if (!parse_range(plan.n_range, n_lo, n_hi) || n_lo < 2 || n_hi < n_lo || n_hi > 1000)
     problems.push_back(fmt::format("--n {}: expected A..B with 2 <= A <= B <= 1000", plan.n_range));
-  else if (!(plan.lo < plan.hi))
-    problems.push_back(fmt::format("--lo {} must be below --hi {}", plan.lo, plan.hi));
+  else if (!(plan.search.lo < plan.search.hi))
+    problems.push_back(
+        fmt::format("--lo {} must be below --hi {}", plan.search.lo, plan.search.hi));
   else if (!o.plot.empty() && !chart_request_problem(o.plot, o.plot_size).empty())
     problems.push_back(chart_request_problem(o.plot, o.plot_size));
   else
@@ -283,11 +288,11 @@ Plan plan_from_options(const SweepOptions& o) {
   plan.scenario = o.scenario;
   plan.overrides = o.overrides;
   plan.n_range = o.n_range;
-  plan.points = o.points;
-  plan.lo = o.lo;
-  plan.hi = o.hi;
-  plan.tolerance = o.tolerance;
-  plan.rotations = o.rotations;
+  plan.search.points = o.points;
+  plan.search.lo = o.lo;
+  plan.search.hi = o.hi;
+  plan.search.tolerance = o.tolerance;
+  plan.search.rotations = o.rotations;
   return plan;
 }
 
@@ -355,21 +360,12 @@ void print_heading(const Plan& plan, const Scenario& sc, const std::vector<int>&
       "Sweep of {}: {} on omega/w_c(Eq. 27) from [{}, {}] to a relative width of {}; a trial "
       "breaks when a bond gap reaches {} x the equilibrium gap within {} field rotations from "
       "the straight chain; {} trial slot{} ({} rank{} x {} threads)\n",
-      sc.source, plan.points == 1 ? "bisection" : fmt::format("{}-section", plan.points + 1),
-      plan.lo, plan.hi, plan.tolerance, sc.params.diagnostics.breakup_factor, plan.rotations,
-      total_slots, total_slots == 1 ? "" : "s", ranks, ranks == 1 ? "" : "s", threads);
+      sc.source,
+      plan.search.points == 1 ? "bisection" : fmt::format("{}-section", plan.search.points + 1),
+      plan.search.lo, plan.search.hi, plan.search.tolerance, sc.params.diagnostics.breakup_factor,
+      plan.search.rotations, total_slots, total_slots == 1 ? "" : "s", ranks, ranks == 1 ? "" : "s",
+      threads);
   std::fflush(stdout);
-}
-
-CriticalSweepOptions search_options(const Plan& plan) {
-  CriticalSweepOptions search;
-  search.lo = plan.lo;
-  search.hi = plan.hi;
-  search.tolerance = plan.tolerance;
-  search.rotations = plan.rotations;
-  search.points = plan.points;
-  search.max_expansions = plan.max_expansions;
-  return search;
 }
 
 // The folder (none: nothing to make); false, with the message printed, when it cannot be made.
@@ -443,7 +439,7 @@ int cmd_sweep(const SweepOptions& o) {
   for (int n = n_lo; n <= n_hi; ++n) ns.push_back(n);
   // Threads of this rank: one trial each. Alone, as many as the trials a round offers
   // (today's default: one per bead count); under mpirun, the node's cores shared.
-  const int useful = std::max(1, static_cast<int>(ns.size()) * std::max(2, plan.points));
+  const int useful = std::max(1, static_cast<int>(ns.size()) * std::max(2, plan.search.points));
   const int threads = o.threads > 0 ? o.threads
                       : mpi         ? std::max(1, cores() / on_node)
                                     : std::min(cores(), useful);
@@ -459,7 +455,7 @@ int cmd_sweep(const SweepOptions& o) {
   }
 
   if (rank > 0)  // a worker: serve trials until the coordinator stops
-    return serve_as_worker(*mpi, problems, threads, sc.params, plan.rotations, checkpoints);
+    return serve_as_worker(*mpi, problems, threads, sc.params, plan.search.rotations, checkpoints);
   const std::vector<int> slots = gather_slots(mpi.get(), threads, problems);
   if (!problems.empty()) {
     if (mpi) mpi->broadcast("stop");
@@ -470,7 +466,7 @@ int cmd_sweep(const SweepOptions& o) {
   check_or_create_record(o, plan, sc.params, recorded_header, record, problems);
   if (mpi) mpi->broadcast(problems.empty() ? "go" : "stop");
   if (!problems.empty()) return refuse(problems);
-  LocalTrialPool local(sc.params, plan.rotations, threads, 0, checkpoints);
+  LocalTrialPool local(sc.params, plan.search.rotations, threads, 0, checkpoints);
   for (const auto& n : notes) fmt::print(stderr, "note: {}\n", n);
   if (!make_folder(checkpoints.dir)) {
     if (mpi) mpi->abort(kExitFailure);
@@ -478,7 +474,7 @@ int cmd_sweep(const SweepOptions& o) {
   }
   warn_if_oversubscribed(threads, on_node, threaded ? per_trial : 0);
 
-  const CriticalSweepOptions search = search_options(plan);
+  const CriticalSweepOptions& search = plan.search;
   if (!o.csv) print_heading(plan, sc, slots, ranks, threads);
 
   // A trial's report on stderr as it ends (stdout keeps only the table or the CSV); the

@@ -13,7 +13,7 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
-#include "engine/sph/record_transpose-inl.h"
+#include "engine/sph/neighbour_lanes-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace magchain::sph::HWY_NAMESPACE {
@@ -26,12 +26,9 @@ void DensityRows(const DensityJob& job, std::int64_t i0, std::int64_t i1) {
   const std::int64_t lanes = static_cast<std::int64_t>(hn::Lanes(d));
   const double* X = job.pos;
   const std::int32_t* nb = job.list->neighbours().data();
-  const auto Lx = hn::Set(d, job.L[0]), Ly = hn::Set(d, job.L[1]), Lz = hn::Set(d, job.L[2]);
-  const auto Ix = hn::Set(d, job.inv_L[0]), Iy = hn::Set(d, job.inv_L[1]),
-             Iz = hn::Set(d, job.inv_L[2]);
+  const BoxLanes<decltype(d)> box(d, job.L, job.inv_L);
   const auto rc2 = hn::Set(d, job.rc2), inv_h = hn::Set(d, job.inv_h);
-  const auto zero = hn::Zero(d), c1 = hn::Set(d, 1.0), c2 = hn::Set(d, 2.0), c3 = hn::Set(d, 3.0),
-             m6 = hn::Set(d, -6.0), p15 = hn::Set(d, 15.0);
+  const auto zero = hn::Zero(d), m6 = hn::Set(d, -6.0), p15 = hn::Set(d, 15.0);
   for (std::int64_t i = i0; i < i1; ++i) {
     const auto xi = hn::Set(d, X[4 * i]), yi = hn::Set(d, X[4 * i + 1]),
                zi = hn::Set(d, X[4 * i + 2]);
@@ -40,18 +37,11 @@ void DensityRows(const DensityJob& job, std::int64_t i0, std::int64_t i1) {
     for (std::int64_t k = kb; k < ke; k += lanes) {
       hn::Vec<decltype(d)> xj[4];  // the neighbours' positions, coordinate by coordinate
       LoadRecordsTransposed<4>(d, X, nb + k, xj);
-      // Minimum image (PeriodicBox::image): d - L nearbyint(d / L).
-      auto dx = hn::Sub(xi, xj[0]);
-      auto dy = hn::Sub(yi, xj[1]);
-      auto dz = hn::Sub(zi, xj[2]);
-      dx = hn::NegMulAdd(Lx, hn::Round(hn::Mul(dx, Ix)), dx);
-      dy = hn::NegMulAdd(Ly, hn::Round(hn::Mul(dy, Iy)), dy);
-      dz = hn::NegMulAdd(Lz, hn::Round(hn::Mul(dz, Iz)), dz);
-      const auto r2 = hn::MulAdd(dz, dz, hn::MulAdd(dy, dy, hn::Mul(dx, dx)));
+      hn::Vec<decltype(d)> r[3];  // minimum-image r_ij
+      const auto r2 = ImageDifference(box, xi, yi, zi, xj[0], xj[1], xj[2], r);
       const auto q = hn::Mul(hn::Sqrt(r2), inv_h);
-      // Branch-free quintic: each bracket clamped at zero.
-      const auto a = hn::Max(hn::Sub(c3, q), zero), b = hn::Max(hn::Sub(c2, q), zero),
-                 c = hn::Max(hn::Sub(c1, q), zero);
+      hn::Vec<decltype(d)> a, b, c;
+      QuinticBrackets(d, q, a, b, c);
       const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(c, c);
       const auto w =
           hn::MulAdd(p15, hn::Mul(hn::Mul(cc, cc), c),

@@ -13,7 +13,7 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
-#include "engine/sph/record_transpose-inl.h"
+#include "engine/sph/neighbour_lanes-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace magchain::sph::HWY_NAMESPACE {
@@ -28,14 +28,11 @@ void ForceRowsT(const ForceJob& job, std::int64_t i0, std::int64_t i1) {
   const std::int64_t lanes = static_cast<std::int64_t>(hn::Lanes(d));
   const double* R = job.rec;
   const std::int32_t* nb = job.list->neighbours().data();
-  const auto Lx = hn::Set(d, job.L[0]), Ly = hn::Set(d, job.L[1]), Lz = hn::Set(d, job.L[2]);
-  const auto Ix = hn::Set(d, job.inv_L[0]), Iy = hn::Set(d, job.inv_L[1]),
-             Iz = hn::Set(d, job.inv_L[2]);
+  const BoxLanes<decltype(d)> box(d, job.L, job.inv_L);
   const auto rc2 = hn::Set(d, job.rc2), inv_h = hn::Set(d, job.inv_h);
   const auto dw_scale = hn::Set(d, job.dw_scale), central = hn::Set(d, job.central),
              velocity = hn::Set(d, job.velocity), eps2 = hn::Set(d, job.eps2);
   const auto zero = hn::Zero(d), one = hn::Set(d, 1.0), tiny = hn::Set(d, 1e-300);
-  const auto c1 = hn::Set(d, 1.0), c2 = hn::Set(d, 2.0), c3 = hn::Set(d, 3.0);
   const auto m5 = hn::Set(d, -5.0), p30 = hn::Set(d, 30.0), m75 = hn::Set(d, -75.0);
   for (std::int64_t i = i0; i < i1; ++i) {
     if (job.skip && job.skip[i]) continue;
@@ -48,18 +45,14 @@ void ForceRowsT(const ForceJob& job, std::int64_t i0, std::int64_t i1) {
     for (std::int64_t k = kb; k < ke; k += lanes) {
       hn::Vec<decltype(d)> rj[8];  // the neighbours' records, field by field
       LoadRecordsTransposed<8>(d, R, nb + k, rj);
-      auto dx = hn::Sub(xi, rj[0]);
-      auto dy = hn::Sub(yi, rj[1]);
-      auto dz = hn::Sub(zi, rj[2]);
-      dx = hn::NegMulAdd(Lx, hn::Round(hn::Mul(dx, Ix)), dx);
-      dy = hn::NegMulAdd(Ly, hn::Round(hn::Mul(dy, Iy)), dy);
-      dz = hn::NegMulAdd(Lz, hn::Round(hn::Mul(dz, Iz)), dz);
-      const auto r2 = hn::MulAdd(dz, dz, hn::MulAdd(dy, dy, hn::Mul(dx, dx)));
+      hn::Vec<decltype(d)> r[3];  // minimum-image r_ij
+      const auto r2 = ImageDifference(box, xi, yi, zi, rj[0], rj[1], rj[2], r);
+      const auto dx = r[0], dy = r[1], dz = r[2];
       // 1/r (coincident particles, r2 = 0, give W'(0) = 0 and so zero, not a NaN).
       const auto inv_r = hn::Div(one, hn::Sqrt(hn::Max(r2, tiny)));
       const auto q = hn::Mul(hn::Mul(r2, inv_r), inv_h);
-      const auto a = hn::Max(hn::Sub(c3, q), zero), b = hn::Max(hn::Sub(c2, q), zero),
-                 c = hn::Max(hn::Sub(c1, q), zero);
+      hn::Vec<decltype(d)> a, b, c;
+      QuinticBrackets(d, q, a, b, c);
       const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(c, c);
       const auto poly = hn::MulAdd(m75, hn::Mul(cc, cc),
                                    hn::MulAdd(p30, hn::Mul(b2, b2), hn::Mul(m5, hn::Mul(a2, a2))));

@@ -19,6 +19,7 @@
 
 #include "render/image.hpp"
 #include "tests/support/files.hpp"
+#include "tests/support/program.hpp"
 
 #ifndef MAGCHAIN_BIN
 #error "MAGCHAIN_BIN must name the magchain binary"
@@ -35,16 +36,9 @@ const char* const kSeriesHeader =
     "t,step,field_angle,central_angle,chain_lag,end_lag,max_gap,min_gap,fragments,"
     "breakups,reattachments,substeps";
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using Result = magchain::test::ProgramResult;
+using magchain::test::describe;
+const auto quote = magchain::test::shell_quote;
 
 const auto read_file = magchain::test::slurp;
 
@@ -87,11 +81,7 @@ std::set<std::string> listing(const fs::path& dir) {
 class Cli : public testing::Test {
  protected:
   void SetUp() override {
-    std::string tmpl = testing::TempDir() + "magchain_cli_XXXXXX";
-    std::vector<char> buf(tmpl.begin(), tmpl.end());
-    buf.push_back('\0');
-    ASSERT_NE(mkdtemp(buf.data()), nullptr) << "mkdtemp " << tmpl;
-    root_ = fs::path(buf.data());
+    root_ = magchain::test::make_temp_dir("magchain_cli_");
     cwd_ = root_ / "cwd";
     fs::create_directories(cwd_);
   }
@@ -102,22 +92,8 @@ class Cli : public testing::Test {
 
   // Runs `magchain ARGS` in cwd_ (args are passed to the shell as they are).
   Result run(const std::string& args) {
-    const fs::path err = root_ / "stderr.txt";
-    const std::string cmd = "cd " + quote(cwd_.string()) + " && " + quote(MAGCHAIN_BIN) + " " +
-                            args + " 2>" + quote(err.string());
-    Result r;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) {
-      ADD_FAILURE() << "popen failed: " << cmd;
-      return r;
-    }
-    char chunk[4096];
-    std::size_t n = 0;
-    while ((n = fread(chunk, 1, sizeof chunk, pipe)) > 0) r.out.append(chunk, n);
-    const int status = pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.err = read_file(err);
-    return r;
+    return magchain::test::run_shell(
+        "cd " + quote(cwd_.string()) + " && " + quote(MAGCHAIN_BIN) + " " + args, root_ / "stderr.txt");
   }
 
   fs::path root_, cwd_;
@@ -129,10 +105,6 @@ using CliBadInput = Cli;
 using CliKeys = Cli;
 using CliSweep = Cli;
 using CliBug = Cli;
-
-std::string describe(const Result& r) {
-  return "exit " + std::to_string(r.code) + "\n--- stdout\n" + r.out + "--- stderr\n" + r.err;
-}
 
 nlohmann::json read_json(const fs::path& path) {
   try {

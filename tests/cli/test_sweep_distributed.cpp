@@ -14,7 +14,9 @@
 #include <string>
 #include <thread>
 #include <vector>
+
 #include "tests/support/files.hpp"
+#include "tests/support/program.hpp"
 
 #ifndef MAGCHAIN_BIN
 #error "MAGCHAIN_BIN must name the magchain binary"
@@ -24,18 +26,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
+using Result = magchain::test::ProgramResult;
+using magchain::test::describe;
 using magchain::test::slurp;
+const auto quote = magchain::test::shell_quote;
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
@@ -48,46 +42,15 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
-std::string describe(const Result& r) {
-  return "exit " + std::to_string(r.code) + "\n--- stdout\n" + r.out + "--- stderr\n" + r.err;
-}
-
-// A tiny SPH box: 12 x 5.4 x 12 at dx = 0.6 a (3.6 k particles), a chain of 3 beads.
-// Magnetic and repulsive forces 20 x the paper's (the same equilibrium gap, w_c 20 x
-// higher) and a sound speed high enough for the faster beads: a field rotation takes
-// about 1 k steps, so a trial of half a rotation runs in seconds.
-const char* const kSmallSph = R"(name = "sph_tiny_sweep"
-[beads]
-count = 3
-[fluid]
-model = "sph"
-dx = 0.6
-viscosity = 0.2
-sound_speed = 6.0
-threads = 1
-[box]
-lx = 12
-ly = 5.4
-lz = 12
-[magnetic]
-F0 = 32.6
-[field]
-omega_ratio = 1.0
-[repulsion]
-F = 0.423
-range = 0.001
-[time]
-rotations = 1
-)";
+// A tiny SPH box (tests/cli/sph_tiny_sweep.toml, also scripts/bench_sweep.sh's): a chain of
+// 3 beads at forces 20 x the paper's, a field rotation of about 1 k steps, so a trial of
+// half a rotation runs in seconds.
+const fs::path kSmallSph = fs::path(MAGCHAIN_SOURCE_DIR) / "tests/cli/sph_tiny_sweep.toml";
 
 class SweepMpi : public testing::Test {
  protected:
   void SetUp() override {
-    std::string tmpl = testing::TempDir() + "magchain_sweep_mpi_XXXXXX";
-    std::vector<char> buf(tmpl.begin(), tmpl.end());
-    buf.push_back('\0');
-    ASSERT_NE(mkdtemp(buf.data()), nullptr) << "mkdtemp " << tmpl;
-    cwd_ = fs::path(buf.data());
+    cwd_ = magchain::test::make_temp_dir("magchain_sweep_mpi_");
 #ifndef MAGCHAIN_MPIEXEC
     GTEST_SKIP() << "built without MPI (MAGCHAIN_MPI=OFF or no MPI found)";
 #endif
@@ -106,21 +69,9 @@ class SweepMpi : public testing::Test {
                  std::to_string(ranks) + " ";
 #endif
     const fs::path err = cwd_ / ("stderr_" + std::to_string(counter_++) + ".txt");
-    const std::string cmd = "cd " + quote(cwd_.string()) + " && " + env + " " + launcher +
-                            quote(MAGCHAIN_BIN) + " " + args + " 2>" + quote(err.string());
-    Result r;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) {
-      ADD_FAILURE() << "popen failed: " << cmd;
-      return r;
-    }
-    char chunk[4096];
-    std::size_t n = 0;
-    while ((n = fread(chunk, 1, sizeof chunk, pipe)) > 0) r.out.append(chunk, n);
-    const int status = pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.err = slurp(err);
-    return r;
+    return magchain::test::run_shell("cd " + quote(cwd_.string()) + " && " + env + " " + launcher +
+                                         quote(MAGCHAIN_BIN) + " " + args,
+                                     err);
   }
 
   fs::path cwd_;
@@ -152,7 +103,7 @@ TEST_F(SweepMpi, StokesTableIsTheSameForOneProcessAndOneTwoThreeRanks) {
 // One process against 3 ranks (more slots than a round's 2 trials; -np 1 and 2 run the
 // stokes sweeps above): each sph sweep costs about 8 s of CPU, minutes on a loaded machine.
 TEST_F(SweepMpi, SphTableIsTheSameForOneProcessAndThreeRanks) {
-  std::ofstream(cwd_ / "tiny.toml") << kSmallSph;
+  fs::copy_file(kSmallSph, cwd_ / "tiny.toml");
   const std::string sweep =
       "sweep tiny.toml --n 3 --points 2 --lo 0.7 --hi 1.4 --tol 0.5 --rotations 0.5 --csv";
   const Result serial = run(0, sweep + " --threads 1 --out serial");

@@ -12,6 +12,7 @@
 #include "engine/param_schema.hpp"
 #include "engine/reference/sph_brute_force.hpp"
 #include "engine/sph/forces_eq28.hpp"
+#include "tests/support/sph_checks.hpp"
 #include "tests/support/sph_scenes.hpp"
 
 using namespace magchain;
@@ -21,11 +22,9 @@ namespace {
 
 SphModel& as_sph(Simulation& s) { return dynamic_cast<SphModel&>(s); }
 
-std::unique_ptr<Simulation> run_to_end(const Params& p) {
-  auto sim = make_simulation(p);
-  while (sim->state().step < sim->setup().steps) sim->step();
-  return sim;
-}
+using test::kolmogorov_error;
+using test::run_to_end;
+using test::taylor_green_error;
 
 }  // namespace
 
@@ -167,50 +166,6 @@ TEST(SphFluid, TheNarrowestKernelAllowedGivesTheRestDensityWithinOnePercent) {
   EXPECT_LT(f->density_error_max, 0.01);
 }
 
-namespace {
-
-// Amplitude of u_x against sin(k y) (Kolmogorov) over all particles.
-double kolmogorov_amplitude(const SphModel& m, double k) {
-  const auto& q = m.particles();
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    const double s = std::sin(k * q.y[i]);
-    num += q.vx[i] * s;
-    den += s * s;
-  }
-  return num / den;
-}
-
-// Amplitude of the Taylor-Green mode u = A sin kx cos ky, v = -A cos kx sin ky.
-double taylor_green_amplitude(const SphModel& m, double k) {
-  const auto& q = m.particles();
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    const double bu = std::sin(k * q.x[i]) * std::cos(k * q.y[i]);
-    const double bv = -std::cos(k * q.x[i]) * std::sin(k * q.y[i]);
-    num += q.vx[i] * bu + q.vy[i] * bv;
-    den += bu * bu + bv * bv;
-  }
-  return num / den;
-}
-
-// Relative error of the Kolmogorov amplitude after 3 decay times from the steady profile.
-double kolmogorov_error(double dx, double h_over_dx, double L) {
-  const double U = 0.05, k = 2 * M_PI / L, nu = 0.2;
-  auto sim = run_to_end(scenes::kolmogorov(dx, L, U, 3 / (nu * k * k), h_over_dx, true));
-  return kolmogorov_amplitude(as_sph(*sim), k) / U - 1;
-}
-
-// Relative error of the Taylor-Green amplitude after one decay time.
-double taylor_green_error(double dx, double h_over_dx, double L) {
-  const double U = 0.05, k = 2 * M_PI / L, nu = 0.2;
-  auto sim = run_to_end(scenes::taylor_green_2d(dx, L, U, 1 / (2 * nu * k * k), h_over_dx));
-  const double t = sim->state().t;
-  return taylor_green_amplitude(as_sph(*sim), k) / (U * std::exp(-2 * nu * k * k * t)) - 1;
-}
-
-}  // namespace
-
 // With the paper's h = dx, Eq. 28's central viscous term underestimates the shear
 // response of a lattice: the discrete operator applied to u = sin(k y) x, in the
 // long-wave limit, is a fraction of nu k^2 that this test computes independently by
@@ -259,26 +214,24 @@ TEST(SphViscousOperator, ShearResponseOnTheLatticeMatchesTheLatticeSum) {
 // The flows of the issue, at dx = a/3 with one wavelength of 12 a: errors against the
 // analytic solutions shrink as h/dx grows, and are below 2.5 % at h = 1.5 dx. At the
 // paper's h = dx they are 8-17 % (the lattice deficit above); see docs/validation.md.
-TEST(SphFlow, KolmogorovFlowApproachesItsSteadyProfileAsHOverDxGrows) {
-  const double e1 = kolmogorov_error(1.0 / 3.0, 1.0, 12),
-               e15 = kolmogorov_error(1.0 / 3.0, 1.5, 12);
-  std::printf(
-      "Kolmogorov amplitude error (dx = 1/3, L = 12): h = dx: %+.3f%%, h = 1.5 dx: "
-      "%+.3f%%\n",
-      100 * e1, 100 * e15);
+// error(dx, h/dx, L) at dx = 1/3, L = 12 for h = dx and 1.5 dx: under 2.5 % at 1.5 dx and
+// at most half the error at h = dx.
+void expect_better_at_wider_kernel(const char* what,
+                                   double (*error)(double, double, double, const std::string&)) {
+  const double e1 = error(1.0 / 3.0, 1.0, 12, "paper"), e15 = error(1.0 / 3.0, 1.5, 12, "paper");
+  std::printf("%s (dx = 1/3, L = 12): h = dx: %+.3f%%, h = 1.5 dx: %+.3f%%\n", what, 100 * e1,
+              100 * e15);
   EXPECT_LT(std::abs(e15), 0.025);
   EXPECT_LT(std::abs(e15), 0.5 * std::abs(e1));
 }
 
+TEST(SphFlow, KolmogorovFlowApproachesItsSteadyProfileAsHOverDxGrows) {
+  expect_better_at_wider_kernel("Kolmogorov amplitude error", kolmogorov_error);
+}
+
 TEST(SphFlow, TaylorGreenVortexDecaysAtTheViscousRateAsHOverDxGrows) {
-  const double e1 = taylor_green_error(1.0 / 3.0, 1.0, 12),
-               e15 = taylor_green_error(1.0 / 3.0, 1.5, 12);
-  std::printf(
-      "Taylor-Green amplitude error after one decay time (dx = 1/3, L = 12): h = dx: "
-      "%+.3f%%, h = 1.5 dx: %+.3f%%\n",
-      100 * e1, 100 * e15);
-  EXPECT_LT(std::abs(e15), 0.025);
-  EXPECT_LT(std::abs(e15), 0.5 * std::abs(e1));
+  expect_better_at_wider_kernel("Taylor-Green amplitude error after one decay time",
+                                taylor_green_error);
 }
 
 TEST(SphFluid, LinearMomentumIsConservedToRoundOff) {
@@ -302,55 +255,23 @@ TEST(SphFluid, PairForcesAreCentralSoAngularMomentumIsConserved) {
   // m a and of r x m a over one force pass vanish to round-off.
   const PeriodicBox box(Vec3(12, 12, 12));
   const QuinticKernel kernel(1.0 / 3.0);
-  std::mt19937_64 rng(4);
-  std::uniform_real_distribution<double> u(-1.5, 1.5);
-  std::normal_distribution<double> g(0, 0.1);
-  Particles q;
-  q.resize(0);
-  std::vector<double> vx, vy, vz;
-  while (q.x.size() < 400) {
-    const Vec3 r(u(rng), u(rng), u(rng));
-    if (r.norm() > 1.5) continue;
-    q.x.push_back(6 + r.x());
-    q.y.push_back(6 + r.y());
-    q.z.push_back(6 + r.z());
-    vx.push_back(g(rng));
-    vy.push_back(g(rng));
-    vz.push_back(g(rng));
-  }
-  const std::size_t n = q.x.size();
-  for (auto* v : {&q.vx, &q.vy, &q.vz, &q.ax, &q.ay, &q.az, &q.d, &q.p}) v->assign(n, 0.0);
+  Particles q = test::random_blob(4);
   NeighbourList nl(box, kernel.rcut, 0.0);
   nl.build(q.x, q.y, q.z);
   compute_density(q, nl, box, kernel, 2);
   const EquationOfState eos{1.0, 2.0, 7.0, 0.5};
   compute_pressure(q, 1.0 / 27.0, eos, 2);
-  compute_accelerations(q, vx, vy, vz, nl, box, kernel, 0.2, 1.0 / 27.0, 2);
-  Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-  double fs = 0, ts = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 a(q.ax[i], q.ay[i], q.az[i]), r(q.x[i] - 6, q.y[i] - 6, q.z[i] - 6);
-    f += a;
-    t += r.cross(a);
-    fs += a.norm();
-    ts += r.cross(a).norm();
-  }
-  EXPECT_GT(fs, 0);
-  EXPECT_LT(f.norm(), 1e-13 * fs);
-  EXPECT_LT(t.norm(), 1e-13 * ts);
+  compute_accelerations(q, q.vx, q.vy, q.vz, nl, box, kernel, 0.2, 1.0 / 27.0, 2);
+  const test::MomentumSums m = test::momentum_sums(q);
+  EXPECT_GT(m.force_scale, 0);
+  EXPECT_LT(m.force.norm(), 1e-13 * m.force_scale);
+  EXPECT_LT(m.torque.norm(), 1e-13 * m.torque_scale);
 }
 
 TEST(SphFluid, OneAndTwoThreadsGiveTheSameBits) {
   Params p = scenes::taylor_green_2d(1.0 / 3.0, 6, 0.1, 1.0);
-  p.fluid.threads = 1;
-  auto a = make_simulation(p);
-  p.fluid.threads = 2;
-  auto b = make_simulation(p);
+  const auto [a, b] = test::run_on_1_and_2_threads(p, 40);
   EXPECT_EQ(as_sph(*b).threads(), 2);
-  for (int k = 0; k < 40; ++k) {
-    a->step();
-    b->step();
-  }
   const auto &qa = as_sph(*a).particles(), &qb = as_sph(*b).particles();
   ASSERT_EQ(qa.size(), qb.size());
   for (std::size_t i = 0; i < qa.size(); ++i) {

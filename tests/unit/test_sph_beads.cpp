@@ -19,6 +19,7 @@
 #include "engine/reference/sph_brute_force.hpp"
 #include "engine/sph/density_eos.hpp"
 #include "tests/support/bead_hydrodynamics.hpp"
+#include "tests/support/sph_checks.hpp"
 #include "tests/support/sph_scenes.hpp"
 
 using namespace magchain;
@@ -235,15 +236,7 @@ TEST(SphBeads, MomentumOfFluidPlusBeadsIsConservedToRoundOff) {
 }
 
 TEST(SphBeads, OneAndTwoThreadsGiveTheSameBits) {
-  Params p = attracting_pair(1e9);
-  p.fluid.threads = 1;
-  auto a = make_simulation(p);
-  p.fluid.threads = 2;
-  auto b = make_simulation(p);
-  for (int k = 0; k < 60; ++k) {
-    a->step();
-    b->step();
-  }
+  const auto [a, b] = test::run_on_1_and_2_threads(attracting_pair(1e9), 60);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(a->state().beads.x[i], b->state().beads.x[i]);
     EXPECT_EQ(a->state().beads.v[i], b->state().beads.v[i]);

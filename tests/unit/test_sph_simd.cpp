@@ -15,6 +15,7 @@
 #include "engine/sph/density_eos.hpp"
 #include "engine/sph/forces_eq28.hpp"
 #include "engine/sph/simd_target.hpp"
+#include "tests/support/sph_checks.hpp"
 #include "tests/support/sph_scenes.hpp"
 
 using namespace magchain;
@@ -167,14 +168,7 @@ TEST(SphSimd, AForcedTargetRunsTheModelAndIsNamedInItsDescription) {
   for (const SimdTarget t : available_simd_targets()) {
     Params p = scenes::taylor_green_2d(1.0 / 3.0, 3, 0.1, 1.0);
     p.fluid.simd = simd_target_name(t);
-    p.fluid.threads = 1;
-    auto a = make_simulation(p);
-    p.fluid.threads = 2;
-    auto b = make_simulation(p);
-    for (int k = 0; k < 10; ++k) {
-      a->step();
-      b->step();
-    }
+    const auto [a, b] = test::run_on_1_and_2_threads(p, 10);
     EXPECT_NE(a->describe().find("simd " + simd_target_name(t)), std::string::npos);
     EXPECT_EQ(a->fluid_summary()->simd, simd_target_name(t));
     const auto &qa = dynamic_cast<SphModel&>(*a).particles(),

@@ -12,6 +12,7 @@
 #include "engine/models/sph_model.hpp"
 #include "engine/sph/density_eos.hpp"
 #include "engine/sph/forces_eq28.hpp"
+#include "tests/support/sph_checks.hpp"
 #include "tests/support/sph_scenes.hpp"
 
 using namespace magchain;
@@ -90,39 +91,6 @@ double model_response(ViscousOperator op, const Vec3& k, const Vec3& uhat, const
   return -num / den / (eta * k.squaredNorm());
 }
 
-double kolmogorov_error(const std::string& op, double dx, double L) {
-  const double U = 0.05, k = 2 * M_PI / L, nu = 0.2;
-  Params p = scenes::kolmogorov(dx, L, U, 3 / (nu * k * k), 1.0, true);
-  p.fluid.viscous_operator = op;
-  auto sim = make_simulation(p);
-  while (sim->state().step < sim->setup().steps) sim->step();
-  const auto& q = dynamic_cast<SphModel&>(*sim).particles();
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    const double s = std::sin(k * q.y[i]);
-    num += q.vx[i] * s;
-    den += s * s;
-  }
-  return num / den / U - 1;
-}
-
-double taylor_green_error(const std::string& op, double dx, double L) {
-  const double U = 0.05, k = 2 * M_PI / L, nu = 0.2;
-  Params p = scenes::taylor_green_2d(dx, L, U, 1 / (2 * nu * k * k));
-  p.fluid.viscous_operator = op;
-  auto sim = make_simulation(p);
-  while (sim->state().step < sim->setup().steps) sim->step();
-  const auto& q = dynamic_cast<SphModel&>(*sim).particles();
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    const double bu = std::sin(k * q.x[i]) * std::cos(k * q.y[i]);
-    const double bv = -std::cos(k * q.x[i]) * std::sin(k * q.y[i]);
-    num += q.vx[i] * bu + q.vy[i] * bv;
-    den += bu * bu + bv * bv;
-  }
-  return num / den / (U * std::exp(-2 * nu * k * k * sim->state().t)) - 1;
-}
-
 }  // namespace
 
 TEST(SphViscousOperators, ShearResponsesMatchTheLatticeSumAlongAnAxisAndAFaceDiagonal) {
@@ -161,10 +129,10 @@ TEST(SphViscousOperators, ShearResponsesMatchTheLatticeSumAlongAnAxisAndAFaceDia
 TEST(SphViscousOperators, MorrisMatchesKolmogorovAndTaylorGreenWithinOnePercentAtAThird) {
   for (const Op& o : kOps) {
     if (o.op == ViscousOperator::Paper) continue;
-    const double k2 = kolmogorov_error(o.name, 0.5, 12),
-                 k3 = kolmogorov_error(o.name, 1.0 / 3.0, 12);
-    const double t2 = taylor_green_error(o.name, 0.5, 12),
-                 t3 = taylor_green_error(o.name, 1.0 / 3.0, 12);
+    const double k2 = test::kolmogorov_error(0.5, 1.0, 12, o.name),
+                 k3 = test::kolmogorov_error(1.0 / 3.0, 1.0, 12, o.name);
+    const double t2 = test::taylor_green_error(0.5, 1.0, 12, o.name),
+                 t3 = test::taylor_green_error(1.0 / 3.0, 1.0, 12, o.name);
     std::printf(
         "%-16s Kolmogorov error dx = a/2: %+.3f%%, a/3: %+.3f%%; Taylor-Green a/2: "
         "%+.3f%%, a/3: %+.3f%%\n",
@@ -187,23 +155,7 @@ TEST(SphViscousOperators, LinearMomentumIsConservedAndAngularMomentumByTheCentra
   // of m a and of r x m a against the sums of their magnitudes.
   const PeriodicBox box(Vec3(12, 12, 12));
   const QuinticKernel kernel(1.0 / 3.0);
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(-1.5, 1.5);
-  std::normal_distribution<double> g(0, 0.1);
-  Particles base;
-  base.resize(0);
-  while (base.x.size() < 400) {
-    const Vec3 r(u(rng), u(rng), u(rng));
-    if (r.norm() > 1.5) continue;
-    base.x.push_back(6 + r.x());
-    base.y.push_back(6 + r.y());
-    base.z.push_back(6 + r.z());
-    base.vx.push_back(g(rng));
-    base.vy.push_back(g(rng));
-    base.vz.push_back(g(rng));
-  }
-  const std::size_t n = base.x.size();
-  for (auto* v : {&base.ax, &base.ay, &base.az, &base.d, &base.p}) v->assign(n, 0.0);
+  const Particles base = test::random_blob(11);
   for (const Op& o : kOps) {
     Particles q = base;
     NeighbourList nl(box, kernel.rcut, 0.0);
@@ -213,15 +165,9 @@ TEST(SphViscousOperators, LinearMomentumIsConservedAndAngularMomentumByTheCentra
     std::fill(q.p.begin(), q.p.end(), 0.0);
     compute_accelerations(q, q.vx, q.vy, q.vz, nl, box, kernel, 0.2, 1.0 / 27.0, 2, nullptr,
                           kSimdAuto, o.op);
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    double fs = 0, ts = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 a(q.ax[i], q.ay[i], q.az[i]), r(q.x[i] - 6, q.y[i] - 6, q.z[i] - 6);
-      f += a;
-      t += r.cross(a);
-      fs += a.norm();
-      ts += r.cross(a).norm();
-    }
+    const test::MomentumSums m = test::momentum_sums(q);
+    const Vec3 &f = m.force, &t = m.torque;
+    const double fs = m.force_scale, ts = m.torque_scale;
     std::printf("%-16s |sum m a| / sum |m a| = %.2e, |sum r x m a| / sum |r x m a| = %.2e\n",
                 o.name, f.norm() / fs, t.norm() / ts);
     EXPECT_GT(fs, 0);

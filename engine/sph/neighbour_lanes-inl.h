@@ -1,5 +1,9 @@
-// Loads the records of a vector's worth of neighbours and transposes them, for the SIMD pair
-// passes (density_eos.cpp, forces_eq28.cpp): field f of the neighbour in lane r ends up in
+// What the SIMD pair passes (density_eos.cpp, forces_eq28.cpp) do with a vector's worth of
+// neighbours: load their records and transpose them, take the minimum-image differences to
+// them (BoxLanes, ImageDifference: the lane-wise PeriodicBox::image, d - L nearbyint(d / L)),
+// and the quintic kernel's clamped brackets (QuinticBrackets).
+//
+// The loads and transpose: field f of the neighbour in lane r ends up in
 // lane r of out[f]. One contiguous load per record (or per part of it) and log2(F) rounds of
 // ConcatEven/ConcatOdd, instead of one gather per field: a record is a cache line (F = 8) or
 // half of one (F = 4), so the loads touch what the gathers touched, in fewer instructions.
@@ -13,11 +17,11 @@
 //
 // Per-target code (included inside HWY_NAMESPACE of a file compiled through
 // foreach_target.h), hence the toggle guard instead of #pragma once.
-#if defined(MAGCHAIN_SPH_RECORD_TRANSPOSE_INL_H) == defined(HWY_TARGET_TOGGLE)
-#ifdef MAGCHAIN_SPH_RECORD_TRANSPOSE_INL_H
-#undef MAGCHAIN_SPH_RECORD_TRANSPOSE_INL_H
+#if defined(MAGCHAIN_SPH_NEIGHBOUR_LANES_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MAGCHAIN_SPH_NEIGHBOUR_LANES_INL_H
+#undef MAGCHAIN_SPH_NEIGHBOUR_LANES_INL_H
 #else
-#define MAGCHAIN_SPH_RECORD_TRANSPOSE_INL_H
+#define MAGCHAIN_SPH_NEIGHBOUR_LANES_INL_H
 #endif
 
 #include <hwy/highway.h>
@@ -65,7 +69,39 @@ HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
 #endif
 }
 
+// The periodic box's lengths and their inverses, one vector each per axis.
+template <class D>
+struct BoxLanes {
+  hn::Vec<D> L[3], inv[3];
+  BoxLanes(D d, const double (&len)[3], const double (&inv_len)[3]) {
+    for (int k = 0; k < 3; ++k) {
+      L[k] = hn::Set(d, len[k]);
+      inv[k] = hn::Set(d, inv_len[k]);
+    }
+  }
+};
+
+// out = minimum image of xi - xj per axis; returns |out|^2.
+template <class D, class V>
+HWY_INLINE V ImageDifference(const BoxLanes<D>& box, V xi, V yi, V zi, V xj, V yj, V zj,
+                             V (&out)[3]) {
+  const V diff[3] = {hn::Sub(xi, xj), hn::Sub(yi, yj), hn::Sub(zi, zj)};
+  for (int k = 0; k < 3; ++k)
+    out[k] = hn::NegMulAdd(box.L[k], hn::Round(hn::Mul(diff[k], box.inv[k])), diff[k]);
+  return hn::MulAdd(out[2], out[2], hn::MulAdd(out[1], out[1], hn::Mul(out[0], out[0])));
+}
+
+// The quintic kernel's brackets at q = r/h (engine/sph/kernel_quintic.hpp), each clamped at
+// zero so that the polynomial needs no branch: a = (3 - q)+, b = (2 - q)+, c = (1 - q)+.
+template <class D, class V>
+HWY_INLINE void QuinticBrackets(D d, V q, V& a, V& b, V& c) {
+  const V zero = hn::Zero(d);
+  a = hn::Max(hn::Sub(hn::Set(d, 3.0), q), zero);
+  b = hn::Max(hn::Sub(hn::Set(d, 2.0), q), zero);
+  c = hn::Max(hn::Sub(hn::Set(d, 1.0), q), zero);
+}
+
 }  // namespace magchain::sph::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
-#endif  // MAGCHAIN_SPH_RECORD_TRANSPOSE_INL_H
+#endif  // MAGCHAIN_SPH_NEIGHBOUR_LANES_INL_H
