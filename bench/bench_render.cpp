@@ -3,9 +3,11 @@
 // engine's steps/s with frames on and off (through the same pipeline as `run`:
 // render thread + PNG writer thread behind bounded queues).
 //   ./build/bench/bench_render [--reps N]
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fmt/core.h>
 #include <string>
@@ -17,6 +19,7 @@
 #include "engine/simulation.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
+#include "render/sph_slice_field.hpp"
 #include "tests/render/render_scenes.hpp"
 
 using namespace magchain;
@@ -80,6 +83,25 @@ EngineRun run_engine(Simulation& sim, std::int64_t steps, std::int64_t every, co
   return r;
 }
 
+// Where a field frame's time goes: the interpolation alone, in CPU time of this thread
+// (what the render thread spends on it whatever else runs on the machine).
+void field_cost(const RenderSettings& s, const Snapshot& snap, const FrameInfo& info, int reps) {
+  Renderer r(s);
+  const ViewGeometry g = r.view_geometry(snap, info);
+  const SliceGrid grid =
+      view_slice_grid(g.cx, g.cz, g.y0, g.ppu, s.width, s.height, s.grid, info.particle_spacing);
+  std::size_t near = 0;
+  for (const auto& x : snap.fluid->x) near += std::abs(x.y() - g.y0) < 3 * info.particle_spacing;
+  timespec t0{}, t1{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+  for (int k = 0; k < reps; ++k)
+    (void)sph_slice_field(*snap.fluid, snap.beads, info.box, info.particle_spacing, info.particle_spacing, grid);
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
+  const double ms = 1e3 * (static_cast<double>(t1.tv_sec - t0.tv_sec) + 1e-9 * static_cast<double>(t1.tv_nsec - t0.tv_nsec)) / reps;
+  fmt::print("    of which the SPH interpolation: {:.1f} ms CPU ({} x {} samples, {} particles within 3h)\n", ms,
+             grid.nx, grid.nz, near);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -98,8 +120,18 @@ int main(int argc, char** argv) {
   for (std::size_t n : {std::size_t(30000), std::size_t(300000)}) {
     const Snapshot snap = rs::random_fluid(n, box);
     FrameInfo info = rs::info_for(snap, 1, box, 0.33);
-    RenderSettings slab = hd;
-    slab.whole_box = true;
+    RenderSettings field = hd;
+    field.whole_box = true;
+    {
+      // The SPH interpolant (render.fluid = "field") with the particles' own spacing as dx = h.
+      FrameInfo fi = info;
+      fi.particle_spacing = std::cbrt(box.prod() / static_cast<double>(n));
+      frame_case(fmt::format("fig2 field, {}k particles (h = {:.2f} a)", n / 1000, fi.particle_spacing).c_str(),
+                 field, snap, fi, reps);
+      field_cost(field, snap, fi, reps);
+    }
+    RenderSettings slab = field;
+    slab.fluid = "points";
     std::size_t in_slab = 0;
     for (const auto& x : snap.fluid->x) in_slab += std::abs(x.y() - 12.5f) <= 1.0f;
     frame_case(fmt::format("fig2, {}k particles, slab 2 a ({} drawn)", n / 1000, in_slab).c_str(), slab, snap, info,
@@ -128,6 +160,7 @@ int main(int argc, char** argv) {
     const Scenario sc = load_scenario(path, {"box.lx=14", "box.ly=14", "box.lz=6", "time.duration=1000"});
     FrameInfo info;
     info.particle_spacing = sc.params.fluid.dx;
+    info.smoothing_length = sc.params.fluid.h_over_dx * sc.params.fluid.dx;
     info.box = Vec3(sc.params.box.lx, sc.params.box.ly, sc.params.box.lz);
     RenderSettings s = hd;
     s.slab = 1.0;

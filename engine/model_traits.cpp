@@ -61,6 +61,7 @@ FluidLattice fluid_lattice(const Params& p) {
   FluidLattice f;
   if (model_of(p).fluid_particles) {
     f.spacing = p.fluid.dx;
+    f.smoothing_length = p.fluid.h_over_dx * p.fluid.dx;
     f.box = Vec3(p.box.lx, p.box.ly, p.box.lz);
   }
   return f;

@@ -47,10 +47,11 @@ std::string run_dynamics(const Params& p);
 // How the run's first line names the model: "stokes model (overdamped)", "sph model".
 std::string model_heading(const Params& p);
 
-// What the overlay shows of a particle model's fluid: its lattice spacing and periodic
-// box; zero for models without fluid particles.
+// What the renderer needs of a particle model's fluid: its lattice spacing, smoothing
+// length and periodic box; zero for models without fluid particles.
 struct FluidLattice {
   double spacing = 0;
+  double smoothing_length = 0;  // the kernel's h
   Vec3 box = Vec3::Zero();
 };
 FluidLattice fluid_lattice(const Params& p);

@@ -78,8 +78,12 @@ std::vector<RenderKey> make_schema() {
                    {"fig2", "fig4"}, [](R& r) -> std::string& { return r.view; }));
   t.push_back(boolean("render.whole_box", "fig2: show the whole periodic box (sph) instead of the chain",
                       [](R& r) -> bool& { return r.whole_box; }));
-  t.push_back(real("render.slab", "a", "fig2: thickness of the slice of fluid particles around the chain's plane y = const",
+  t.push_back(real("render.slab", "a", "fig2: thickness of the slice of fluid particles drawn as points around the chain's plane y = const",
                    0, 1e6, true, [](R& r) -> double& { return r.slab; }));
+  t.push_back(text("render.fluid",
+                   "fig2, particle models: \"field\" draws the SPH interpolant of the velocity on the slice "
+                   "plane (a smooth field), \"points\" the slab's particles as discs",
+                   {"field", "points"}, [](R& r) -> std::string& { return r.fluid; }));
   t.push_back(text("render.colormap", "colour map of the speed (jet: red fast, blue slow, as in Fig. 2)",
                    {"jet", "viridis", "gray"}, [](R& r) -> std::string& { return r.colormap; }));
   t.push_back(real("render.color_max", "a/t", "speed at the top of the colour scale; 0 = maximum of each frame",
@@ -88,7 +92,7 @@ std::vector<RenderKey> make_schema() {
                    0, 1e6, false, [](R& r) -> double& { return r.extent; }));
   t.push_back(real("render.point_size", "a", "diameter of a drawn fluid particle; 0 = the lattice spacing fluid.dx",
                    0, 100, false, [](R& r) -> double& { return r.point_size; }));
-  t.push_back(integer("render.grid", "px", "bead-level models: pixels between samples of the implied flow",
+  t.push_back(integer("render.grid", "px", "fig2: pixels between samples of the implied flow (bead-level models) or of the SPH field (no finer than h/4)",
                       1, 64, [](R& r) -> int& { return r.grid; }));
   t.push_back(integer("render.frame_every", "samples", "samples of the series between frames",
                       1, 1e9, [](R& r) -> int& { return r.frame_every; }));

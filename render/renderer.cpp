@@ -18,6 +18,7 @@
 #include "render/gl.hpp"
 #include "render/gl_context.hpp"
 #include "render/implied_flow.hpp"
+#include "render/sph_slice_field.hpp"
 
 namespace magchain {
 
@@ -384,7 +385,24 @@ Image Renderer::render(const Snapshot& s, const FrameInfo& info, const ViewGeome
 void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g) {
   Gl& gl = *gl_;
   const int w = settings_.width, h = settings_.height;
-  if (s.fluid && !s.fluid->x.empty()) {
+  if (s.fluid && !s.fluid->x.empty() && settings_.fluid == "field") {
+    // The SPH interpolant of the velocity on the plane y = y0 (sph_slice_field.hpp), drawn
+    // with linear filtering.
+    const double dx = info.particle_spacing > 0 ? info.particle_spacing : 1.0 / 3.0;
+    const double hk = info.smoothing_length > 0 ? info.smoothing_length : dx;
+    const SliceGrid grid = view_slice_grid(g.cx, g.cz, g.y0, g.ppu, w, h, settings_.grid, hk);
+    const double spacing = grid.spacing;
+    const SliceField field = sph_slice_field(*s.fluid, s.beads, info.box, hk, dx, grid);
+    std::vector<float> speed(field.u.size());
+    float vmax = 0;
+    for (std::size_t i = 0; i < speed.size(); ++i) {
+      speed[i] = static_cast<float>(field.u[i].norm());
+      if (!field.no_fluid[i]) vmax = std::max(vmax, speed[i]);
+    }
+    vmax_ = settings_.color_max > 0 ? settings_.color_max : (vmax > 0 ? vmax : 1.0);
+    gl.draw_field(speed, grid.nx, grid.nz, false, grid.x0, grid.z0, grid.x0 + grid.nx * spacing,
+                  grid.z0 + grid.nz * spacing, vmax_, g, w, h);
+  } else if (s.fluid && !s.fluid->x.empty()) {
     // The slice |y - y0| <= slab/2 of the fluid particles, coloured by speed.
     const double half = 0.5 * settings_.slab;
     std::vector<float> pts;

@@ -25,6 +25,7 @@ struct FrameInfo {
   int fragments = 1;
   double steps_per_second = std::numeric_limits<double>::quiet_NaN();
   double particle_spacing = 0;  // dx of the fluid lattice (sph)
+  double smoothing_length = 0;  // h of the SPH kernel; 0: the lattice spacing (h = dx)
   Vec3 box = Vec3::Zero();      // periodic box lengths (sph); zero for bead-level models
 };
 

@@ -293,6 +293,7 @@ class StepSession {
     const Params& p = engine_->params();
     const FluidLattice lattice = fluid_lattice(p);
     q.info.particle_spacing = lattice.spacing;
+    q.info.smoothing_length = lattice.smoothing_length;
     q.info.box = lattice.box;
     q.history.swap(pending_history_);
     q.path = path;

@@ -49,6 +49,7 @@ FrameInfo stream_frame_info(const stream::StreamHeader& h) {
   const ModelTraits* model = find_model(h.model);  // (the reader refuses unknown models)
   if (model && model->fluid_particles) {
     base.particle_spacing = h.setup_value("dx", 0);
+    base.smoothing_length = h.setup_value("h", base.particle_spacing);  // older streams: h = dx
     base.box = Vec3(h.setup_value("box.lx", 0), h.setup_value("box.ly", 0), h.setup_value("box.lz", 0));
   }
   return base;

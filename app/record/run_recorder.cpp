@@ -21,6 +21,7 @@ RunRecorder::RunRecorder(const RunPlan& plan, RecorderOptions options)
   base_info_.breakup_gap = breakup_threshold(*plan.sim);
   const FluidLattice lattice = fluid_lattice(plan.sc.params);
   base_info_.particle_spacing = lattice.spacing;
+  base_info_.smoothing_length = lattice.smoothing_length;
   base_info_.box = lattice.box;
 }
 

@@ -40,7 +40,8 @@ StreamHeader run_stream_header(const Simulation& sim, const std::string& scenari
              {"sample_every", static_cast<double>(s.sample_every)},
              {"stream_every", static_cast<double>(p.output.stream_every)}};
   if (const auto* sph = dynamic_cast<const SphModel*>(&sim)) {
-    h.setup.insert(h.setup.end(), {{"box.lx", p.box.lx}, {"box.ly", p.box.ly}, {"box.lz", p.box.lz}, {"dx", p.fluid.dx}});
+    h.setup.insert(h.setup.end(), {{"box.lx", p.box.lx}, {"box.ly", p.box.ly}, {"box.lz", p.box.lz}, {"dx", p.fluid.dx},
+                               {"h", p.fluid.h_over_dx * p.fluid.dx}});
     const auto& q = sph->particles();
     for (const auto& b : sph->beads()) {
       std::vector<Eigen::Vector3f> offsets;

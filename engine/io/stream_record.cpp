@@ -112,7 +112,7 @@ namespace {
 // length, strides and lengths that no run has are a damaged or forged header. The
 // others (omega_c_eq27, equilibrium_gap, ...) may be NaN for runs without them.
 bool possible_setup_value(const std::string& key, double v) {
-  if (key == "dt" || key == "dx" || key == "box.lx" || key == "box.ly" || key == "box.lz")
+  if (key == "dt" || key == "dx" || key == "h" || key == "box.lx" || key == "box.ly" || key == "box.lz")
     return std::isfinite(v) && v > 0;
   if (key == "sample_every" || key == "stream_every") return std::isfinite(v) && v >= 1;
   if (key == "t_end" || key == "omega") return std::isfinite(v) && v >= 0;

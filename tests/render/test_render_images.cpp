@@ -256,3 +256,22 @@ TEST(ReferenceImages, OnePixelShiftOfOneBeadFails) {
     EXPECT_FALSE(why.empty()) << "a one-pixel move passed the tolerance";
   }
 }
+
+TEST(ReferenceImages, OnePixelShiftOfOneBeadFailsInTheFieldView) {
+  // The SPH scene's smooth field (render.fluid = "field", the default): the end bead moved
+  // by one pixel, the fluid particles and the view kept.
+  const Vec3 box(24, 6, 18);
+  RenderSettings s = small("fig2");
+  s.overlay.enabled = false;
+  ASSERT_EQ(s.fluid, "field");
+  const Snapshot a = rs::sph_chain(0.5, box);
+  const FrameInfo info = rs::info_for(a, 1, box, 0.5);
+  Renderer r(s);
+  const ViewGeometry g = r.view_geometry(a, info);
+  Snapshot b = a;
+  b.beads.x[6].x() += 1.0 / g.ppu;
+  const ImageDiff d = compare_images(r.render(b, info, &g), r.render(a, info, &g), kTolerance.channel_threshold);
+  const std::string why = check_tolerance(d, kTolerance);
+  std::cout << "fig2 field, end bead moved by one pixel: " << why << "\n";
+  EXPECT_FALSE(why.empty()) << "a one-pixel move passed the tolerance";
+}
