@@ -1,4 +1,5 @@
 #include "render/chart.hpp"
+#include "render/axis_ticks.hpp"
 
 #include <imgui.h>
 #include <backends/imgui_impl_opengl3.h>
@@ -34,30 +35,6 @@ struct Axis {
     return p_lo + (p_hi - p_lo) * static_cast<float>(t);
   }
 };
-
-struct Tick {
-  double value;
-  std::string label;  // empty: a minor tick
-};
-
-// Steps of 1, 2 or 5 times a power of ten, at most about max_ticks of them over [lo, hi].
-std::vector<Tick> linear_ticks(double lo, double hi, int max_ticks, bool integers) {
-  const double raw = (hi - lo) / max_ticks;
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = p;
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) {
-      step = m * p;
-      break;
-    }
-  if (integers) step = std::max(1.0, std::round(step));
-  std::vector<Tick> t;
-  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) {
-    const double shown = std::abs(v) < 1e-12 * step ? 0.0 : v;
-    t.push_back({shown, fmt::format("{:g}", shown)});
-  }
-  return t;
-}
 
 // m 10^k as 0.02 .. 5000, else as 2e-3.
 std::string decade_label(int m, int k) {

@@ -17,6 +17,7 @@
 #include "render/framebuffer.hpp"
 #include "render/gl.hpp"
 #include "render/gl_context.hpp"
+#include "render/axis_ticks.hpp"
 #include "render/implied_flow.hpp"
 #include "render/sph_slice_field.hpp"
 
@@ -584,9 +585,13 @@ void Renderer::draw_overlay(const Snapshot& s, const FrameInfo& info, const View
   if (o.colorbar && settings_.view == "fig2") {
     const ColorTable& t = color_table(settings_.colormap);
     const float bh = std::clamp(0.5f * h, 40.0f, 400.0f), bw = 12.0f;
+    // Ticks at 1, 2 or 5 times a power of ten, and the top of the scale itself.
     const std::string top = fmt::format("{:.3g}", vmax_);
-    const float label_w = std::max(ImGui::CalcTextSize(top.c_str()).x, ImGui::CalcTextSize("|v|").x);
-    const float x1 = w - 10 - label_w - 6, x0 = x1 - bw;
+    const char* const title = "|v| [a/t]";
+    std::vector<Tick> ticks = linear_ticks(0, vmax_, 4);
+    float label_w = ImGui::CalcTextSize(top.c_str()).x;
+    for (const Tick& k : ticks) label_w = std::max(label_w, ImGui::CalcTextSize(k.label.c_str()).x);
+    const float x1 = std::min(w - 10 - label_w - 10, w - 4 - ImGui::CalcTextSize(title).x), x0 = x1 - bw;
     const float y0 = 0.5f * (h - bh), y1 = y0 + bh;
     dl->AddRectFilled(ImVec2(x0 - 4, y0 - 20), ImVec2(w - 4, y1 + 6), panel, 3.0f);
     const int segments = 64;
@@ -596,9 +601,21 @@ void Renderer::draw_overlay(const Snapshot& s, const FrameInfo& info, const View
       dl->AddRectFilled(ImVec2(x0, ya), ImVec2(x1, yb), im_color(c[0], c[1], c[2]));
     }
     dl->AddRect(ImVec2(x0, y0), ImVec2(x1, y1), white);
-    dl->AddText(ImVec2(x0, y0 - 17), white, "|v|");
-    dl->AddText(ImVec2(x1 + 4, y0 - 6), white, top.c_str());
-    dl->AddText(ImVec2(x1 + 4, y1 - 8), white, "0");
+    dl->AddText(ImVec2(x0, y0 - 17), white, title);
+    const float line_h = ImGui::GetTextLineHeight();
+    float last_y = 1e9f;  // the highest label so far: labels one line apart at least
+    for (const Tick& k : ticks) {
+      const float y = y1 - bh * static_cast<float>(k.value / vmax_);
+      dl->AddLine(ImVec2(x1, y), ImVec2(x1 + 4, y), white);
+      if (last_y - y < line_h) continue;
+      dl->AddText(ImVec2(x1 + 7, y - 0.5f * line_h), white, k.label.c_str());
+      last_y = y;
+    }
+    // The top of the scale (the frame's largest speed, or color_max), where it has room.
+    if (last_y - y0 >= line_h) {
+      dl->AddLine(ImVec2(x1, y0), ImVec2(x1 + 4, y0), white);
+      dl->AddText(ImVec2(x1 + 7, y0 - 0.5f * line_h), white, top.c_str());
+    }
   }
   ImGui::Render();
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
