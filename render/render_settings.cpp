@@ -84,6 +84,11 @@ std::vector<RenderKey> make_schema() {
                    "fig2, particle models: \"field\" draws the SPH interpolant of the velocity on the slice "
                    "plane (a smooth field), \"points\" the slab's particles as discs",
                    {"field", "points"}, [](R& r) -> std::string& { return r.fluid; }));
+  t.push_back(boolean("render.arrows", "fig2: arrows of the in-plane velocity on a grid of 40 px",
+                      [](R& r) -> bool& { return r.arrows; }));
+  t.push_back(boolean("render.flow_lines",
+                      "fig2: flow lines of the in-plane velocity in the chain's frame (rotating with the field at omega)",
+                      [](R& r) -> bool& { return r.flow_lines; }));
   t.push_back(text("render.colormap", "colour map of the speed (jet: red fast, blue slow, as in Fig. 2)",
                    {"jet", "viridis", "gray"}, [](R& r) -> std::string& { return r.colormap; }));
   t.push_back(real("render.color_max", "a/t", "speed at the top of the colour scale; 0 = maximum of each frame",

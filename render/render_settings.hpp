@@ -31,6 +31,8 @@ struct RenderSettings {
   bool whole_box = false;     // fig2: show the whole periodic box (sph) instead of the chain
   double slab = 2.0;          // fig2: thickness of the slice around the chain's plane [a]
   std::string fluid = "field";  // fig2, particle models: "field" (SPH interpolant) or "points"
+  bool arrows = false;        // fig2: velocity arrows on a coarse grid
+  bool flow_lines = false;    // fig2: flow lines in the chain's frame (rotating at omega)
   std::string colormap = "jet";  // "jet" (red fast, blue slow, as in Fig. 2), "viridis", "gray"
   double color_max = 0.0;     // speed at the top of the colour scale; 0 = per frame maximum
   double extent = 0.0;        // half height of the view [a]; 0 = fits the chain (or the box)

@@ -18,6 +18,7 @@
 #include "render/gl.hpp"
 #include "render/gl_context.hpp"
 #include "render/axis_ticks.hpp"
+#include "render/flow_marks.hpp"
 #include "render/implied_flow.hpp"
 #include "render/sph_slice_field.hpp"
 
@@ -383,27 +384,68 @@ Image Renderer::render(const Snapshot& s, const FrameInfo& info, const ViewGeome
   return gl.target.read();
 }
 
+namespace {
+
+// Samples without fluid (bead interiors) take the mean of their neighbours with fluid, a
+// few rings deep, so the linear filtering between samples does not blend a dark rim of
+// zero speed into the liquid at a bead's edge (the bead is drawn over its interior).
+void fill_from_neighbours(std::vector<float>& speed, std::vector<unsigned char> empty, int nx, int nz) {
+  for (int pass = 0; pass < 3; ++pass) {
+    std::vector<unsigned char> next = empty;
+    for (int k = 0; k < nz; ++k)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t c = static_cast<std::size_t>(k) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
+        if (!empty[c]) continue;
+        float sum = 0;
+        int n = 0;
+        for (int b = std::max(0, k - 1); b <= std::min(nz - 1, k + 1); ++b)
+          for (int a = std::max(0, i - 1); a <= std::min(nx - 1, i + 1); ++a) {
+            const std::size_t d = static_cast<std::size_t>(b) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(a);
+            if (!empty[d]) {
+              sum += speed[d];
+              ++n;
+            }
+          }
+        if (n) {
+          speed[c] = sum / static_cast<float>(n);
+          next[c] = 0;
+        }
+      }
+    empty.swap(next);
+  }
+}
+
+}  // namespace
+
 void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g) {
   Gl& gl = *gl_;
   const int w = settings_.width, h = settings_.height;
-  if (s.fluid && !s.fluid->x.empty() && settings_.fluid == "field") {
-    // The SPH interpolant of the velocity on the plane y = y0 (sph_slice_field.hpp), drawn
-    // with linear filtering.
+  const bool particles = s.fluid && !s.fluid->x.empty();
+  const bool marks = settings_.arrows || settings_.flow_lines;
+  // The SPH interpolant of the velocity on the plane y = y0 (sph_slice_field.hpp): the
+  // picture of render.fluid = "field", and the velocity the flow marks follow.
+  SliceGrid grid;
+  SliceField field;
+  if (particles && (settings_.fluid == "field" || marks)) {
     const double dx = info.particle_spacing > 0 ? info.particle_spacing : 1.0 / 3.0;
     const double hk = info.smoothing_length > 0 ? info.smoothing_length : dx;
-    const SliceGrid grid = view_slice_grid(g.cx, g.cz, g.y0, g.ppu, w, h, settings_.grid, hk);
+    grid = view_slice_grid(g.cx, g.cz, g.y0, g.ppu, w, h, settings_.grid, hk);
+    field = sph_slice_field(*s.fluid, s.beads, info.box, hk, dx, grid);
+  }
+  if (particles && settings_.fluid == "field") {
+    // Drawn with linear filtering between the samples.
     const double spacing = grid.spacing;
-    const SliceField field = sph_slice_field(*s.fluid, s.beads, info.box, hk, dx, grid);
     std::vector<float> speed(field.u.size());
     float vmax = 0;
     for (std::size_t i = 0; i < speed.size(); ++i) {
       speed[i] = static_cast<float>(field.u[i].norm());
       if (!field.no_fluid[i]) vmax = std::max(vmax, speed[i]);
     }
+    fill_from_neighbours(speed, field.no_fluid, grid.nx, grid.nz);
     vmax_ = settings_.color_max > 0 ? settings_.color_max : (vmax > 0 ? vmax : 1.0);
     gl.draw_field(speed, grid.nx, grid.nz, false, grid.x0, grid.z0, grid.x0 + grid.nx * spacing,
                   grid.z0 + grid.nz * spacing, vmax_, g, w, h);
-  } else if (s.fluid && !s.fluid->x.empty()) {
+  } else if (particles) {
     // The slice |y - y0| <= slab/2 of the fluid particles, coloured by speed.
     const double half = 0.5 * settings_.slab;
     std::vector<float> pts;
@@ -456,11 +498,56 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
     vmax_ = settings_.color_max > 0 ? settings_.color_max : (vmax > 0 ? vmax : 1.0);
     gl.draw_field(speed, nx, nz, false, x0, z0, x0 + nx * spacing, z0 + nz * spacing, vmax_, g, w, h);
   }
+  if (marks && (particles || s.beads.size())) {
+    PlaneVelocity u;
+    if (particles) {
+      u = [&](double x, double z, Vec3& out) { return sample_slice_field(field, grid, x, z, out); };
+    } else {
+      u = [&](double x, double z, Vec3& out) {
+        const Vec3 p(x, g.y0, z);
+        for (const auto& b : s.beads.x)
+          if ((p - b).norm() < s.beads.radius) return false;
+        out = stokes_implied_velocity(s.beads, p);
+        return true;
+      };
+    }
+    draw_flow_marks(s, g, u);
+  }
   std::vector<DiscInstance> discs;
   for (const auto& x : s.beads.x)
     discs.push_back({static_cast<float>(x.x()), static_cast<float>(x.z()), static_cast<float>(s.beads.radius),
                      {0.86f, 0.86f, 0.86f, 1.0f}, {0.22f, 0.22f, 0.22f, 1.0f}});
   gl.draw_discs(discs, g, w, h, 1.5);
+}
+
+void Renderer::draw_flow_marks(const Snapshot& s, const ViewGeometry& g, const PlaneVelocity& u) {
+  const int w = settings_.width, h = settings_.height;
+  FlowView v;
+  v.x0 = g.cx - 0.5 * w / g.ppu;
+  v.x1 = g.cx + 0.5 * w / g.ppu;
+  v.z0 = g.cz - 0.5 * h / g.ppu;
+  v.z1 = g.cz + 0.5 * h / g.ppu;
+  v.cx = g.cx;
+  v.cz = g.cz;
+  if (s.beads.size()) {  // the chain's centre, also when the view frames the whole box
+    Vec3 mean = Vec3::Zero();
+    for (const auto& x : s.beads.x) mean += x;
+    mean /= static_cast<double>(s.beads.size());
+    v.cx = mean.x();
+    v.cz = mean.z();
+  }
+  v.omega = s.omega;
+  ShapeBuilder sb;
+  sb.ppu = g.ppu;
+  if (settings_.flow_lines)
+    for (const auto& line : flow_lines(u, v, 48 / g.ppu, 2 / g.ppu, 0.5 * h / g.ppu))
+      for (std::size_t k = 1; k < line.size(); ++k)
+        sb.line(line[k - 1].x(), line[k - 1].z(), line[k].x(), line[k].z(), 1.0,
+                {0.95f, 0.95f, 0.95f, 0.55f});
+  if (settings_.arrows)
+    for (const Segment& a : velocity_arrows(u, v, 40 / g.ppu, settings_.color_max))
+      sb.line(a.x0, a.z0, a.x1, a.z1, 1.5, {1.0f, 1.0f, 1.0f, 0.9f});
+  gl_->draw_shapes(sb, g, w, h);
 }
 
 void Renderer::draw_fig4(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g) {

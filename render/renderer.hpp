@@ -6,6 +6,7 @@
 // one thread only (ImGui's current context is process-wide: one Renderer in use at
 // a time). Output is deterministic: the same snapshot and info give the same bits.
 #pragma once
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -65,6 +66,8 @@ class Renderer {
   struct Gl;
   void draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g);
   void draw_fig4(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g);
+  void draw_flow_marks(const Snapshot& s, const ViewGeometry& g,
+                       const std::function<bool(double, double, Vec3&)>& u);
   void draw_overlay(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g);
 
   RenderSettings settings_;

@@ -138,4 +138,22 @@ SliceField sph_slice_field(const FluidState& fluid, const BeadState& beads, cons
   return f;
 }
 
+bool sample_slice_field(const SliceField& f, const SliceGrid& g, double x, double z, Vec3& u) {
+  const double fx = (x - g.x0) / g.spacing - 0.5, fz = (z - g.z0) / g.spacing - 0.5;
+  if (!(fx >= 0 && fz >= 0 && fx <= g.nx - 1 && fz <= g.nz - 1)) return false;
+  const int i = std::min(static_cast<int>(fx), std::max(0, g.nx - 2));
+  const int k = std::min(static_cast<int>(fz), std::max(0, g.nz - 2));
+  const int i1 = std::min(i + 1, g.nx - 1), k1 = std::min(k + 1, g.nz - 1);
+  const double tx = fx - i, tz = fz - k;
+  auto at = [&](int a, int b) {
+    return static_cast<std::size_t>(b) * static_cast<std::size_t>(g.nx) +
+           static_cast<std::size_t>(a);
+  };
+  for (const std::size_t c : {at(i, k), at(i1, k), at(i, k1), at(i1, k1)})
+    if (f.no_fluid[c]) return false;
+  u = (1 - tz) * ((1 - tx) * f.u[at(i, k)] + tx * f.u[at(i1, k)]) +
+      tz * ((1 - tx) * f.u[at(i, k1)] + tx * f.u[at(i1, k1)]);
+  return true;
+}
+
 }  // namespace magchain

@@ -45,4 +45,8 @@ SliceGrid view_slice_grid(double cx, double cz, double y0, double ppu, int w, in
 SliceField sph_slice_field(const FluidState& fluid, const BeadState& beads, const Vec3& box,
                            double h, double dx, const SliceGrid& grid);
 
+// The field at (x, z) of the plane, bilinear between the four samples around it; false
+// when one of them has no fluid or the point is outside the grid's sample centres.
+bool sample_slice_field(const SliceField& f, const SliceGrid& g, double x, double z, Vec3& u);
+
 }  // namespace magchain

@@ -63,6 +63,11 @@ std::vector<Scene> reference_scenes() {
   whole.colormap = "viridis";
   v.push_back({"fig2_sph_box", whole, sph, rs::info_for(sph, 1, box, 0.5)});
   v.push_back({"fig4_sph", small("fig4"), sph, rs::info_for(sph, 1, box, 0.5)});
+  RenderSettings marks = small("fig2", 480, 360);
+  marks.arrows = true;
+  marks.flow_lines = true;
+  marks.overlay.enabled = false;
+  v.push_back({"fig2_sph_marks", marks, sph, rs::info_for(sph, 1, box, 0.5)});
   RenderSettings bare = small("fig2", 160, 120);
   bare.overlay.enabled = false;
   v.push_back({"fig2_stokes_bare", bare, st, rs::info_for(st)});
