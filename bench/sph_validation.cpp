@@ -10,44 +10,14 @@
 #include <fmt/core.h>
 
 #include <chrono>
-#include <cmath>
 #include <string>
 #include <vector>
 
 #include "bench/bench_cli.hpp"
 #include "engine/models/sph_model.hpp"
-#include "tests/support/sph_scenes.hpp"
+#include "tests/support/sph_checks.hpp"
 
 using namespace magchain;
-
-namespace {
-
-double amplitude(const SphModel& m, double k, bool tg) {
-  const auto& q = m.particles();
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    const double bu = tg ? std::sin(k * q.x[i]) * std::cos(k * q.y[i]) : std::sin(k * q.y[i]);
-    const double bv = tg ? -std::cos(k * q.x[i]) * std::sin(k * q.y[i]) : 0.0;
-    num += q.vx[i] * bu + q.vy[i] * bv;
-    den += bu * bu + bv * bv;
-  }
-  return num / den;
-}
-
-double error(double dx, double ratio, bool tg, const std::string& op, std::size_t* particles) {
-  const double L = 12, U = 0.05, nu = 0.2, k = 2 * M_PI / L;
-  Params p = tg ? scenes::taylor_green_2d(dx, L, U, 1 / (2 * nu * k * k), ratio)
-                : scenes::kolmogorov(dx, L, U, 3 / (nu * k * k), ratio, true);
-  p.fluid.viscous_operator = op;
-  auto sim = make_simulation(p);
-  while (sim->state().step < sim->setup().steps) sim->step();
-  const auto& m = dynamic_cast<SphModel&>(*sim);
-  *particles = m.particles().size();
-  const double ref = tg ? U * std::exp(-2 * nu * k * k * sim->state().t) : U;
-  return amplitude(m, k, tg) / ref - 1;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   std::vector<double> dxs = {0.5, 1.0 / 3.0, 0.25}, ratios = {1.0, 1.5};
@@ -65,8 +35,8 @@ int main(int argc, char** argv) {
     for (double ratio : ratios)
       for (double dx : dxs) {
         const auto t0 = std::chrono::steady_clock::now();
-        std::size_t n1 = 0, n2 = 0;
-        const double ek = error(dx, ratio, false, op, &n1), et = error(dx, ratio, true, op, &n2);
+        const double ek = test::kolmogorov_error(dx, ratio, 12, op),
+                     et = test::taylor_green_error(dx, ratio, 12, op);
         const double s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         fmt::print("{:>16} {:>8.4f} {:>5.1f} {:>+15.3f}% {:>+15.3f}% {:>9.1f}\n", op, dx, ratio,
