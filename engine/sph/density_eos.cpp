@@ -23,23 +23,18 @@ namespace hn = hwy::HWY_NAMESPACE;
 // are padded to NeighbourList::kRowPad = 8 entries, a multiple of every lane count).
 void DensityRows(const DensityJob& job, std::int64_t i0, std::int64_t i1) {
   const hn::CappedTag<double, NeighbourList::kRowPad> d;
-  const std::int64_t lanes = static_cast<std::int64_t>(hn::Lanes(d));
+  const PairLanes<decltype(d)> pl(d, job.pairs);
   const double* X = job.pos;
-  const std::int32_t* nb = job.list->neighbours().data();
-  const BoxLanes<decltype(d)> box(d, job.L, job.inv_L);
-  const auto rc2 = hn::Set(d, job.rc2), inv_h = hn::Set(d, job.inv_h);
   const auto zero = hn::Zero(d), m6 = hn::Set(d, -6.0), p15 = hn::Set(d, 15.0);
   for (std::int64_t i = i0; i < i1; ++i) {
     const auto xi = hn::Set(d, X[4 * i]), yi = hn::Set(d, X[4 * i + 1]),
                zi = hn::Set(d, X[4 * i + 2]);
     auto acc = zero;
-    const std::int64_t kb = job.list->begin(i), ke = job.list->padded_end(i);
-    for (std::int64_t k = kb; k < ke; k += lanes) {
-      hn::Vec<decltype(d)> xj[4];  // the neighbours' positions, coordinate by coordinate
-      LoadRecordsTransposed<4>(d, X, nb + k, xj);
-      hn::Vec<decltype(d)> r[3];  // minimum-image r_ij
-      const auto r2 = ImageDifference(box, xi, yi, zi, xj[0], xj[1], xj[2], r);
-      const auto q = hn::Mul(hn::Sqrt(r2), inv_h);
+    const std::int64_t kb = pl.list->begin(i), ke = pl.list->padded_end(i);
+    for (std::int64_t k = kb; k < ke; k += pl.lanes) {
+      hn::Vec<decltype(d)> xj[4], r[3];  // the neighbours' positions; minimum-image r_ij
+      const auto r2 = LoadNeighbours<4>(d, pl, X, k, xi, yi, zi, xj, r);
+      const auto q = hn::Mul(hn::Sqrt(r2), pl.inv_h);
       hn::Vec<decltype(d)> a, b, c;
       QuinticBrackets(d, q, a, b, c);
       const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(c, c);
@@ -47,7 +42,7 @@ void DensityRows(const DensityJob& job, std::int64_t i0, std::int64_t i1) {
           hn::MulAdd(p15, hn::Mul(hn::Mul(cc, cc), c),
                      hn::MulAdd(m6, hn::Mul(hn::Mul(b2, b2), b), hn::Mul(hn::Mul(a2, a2), a)));
       // Entries in the skin and padding entries (NaN) add nothing.
-      acc = hn::Add(acc, hn::IfThenElseZero(hn::Lt(r2, rc2), w));
+      acc = hn::Add(acc, hn::IfThenElseZero(hn::Lt(r2, pl.rc2), w));
     }
     job.d[i] = job.w0 + job.sigma * hn::GetLane(hn::SumOfLanes(d, acc));
   }
@@ -91,14 +86,7 @@ void compute_density(Particles& p, const NeighbourList& nl, const PeriodicBox& b
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::int64_t pad = nl.pad_index();
   for (int k = 0; k < 4; ++k) pos[4 * pad + k] = nan;
-  const DensityJob job{pos.data(),
-                       &nl,
-                       {box.L[0], box.L[1], box.L[2]},
-                       {box.inv[0], box.inv[1], box.inv[2]},
-                       kernel.rcut * kernel.rcut,
-                       kernel.inv_h,
-                       kernel.sigma,
-                       kernel.w0(),
+  const DensityJob job{pos.data(), pair_geometry(nl, box, kernel), kernel.sigma, kernel.w0(),
                        p.d.data()};
   static const SimdEntry<decltype(HWY_STATIC_DISPATCH(DensityRows))> table[] =
       MAGCHAIN_SIMD_TABLE(DensityRows);

@@ -25,11 +25,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 template <bool kVelocityTerm>
 void ForceRowsT(const ForceJob& job, std::int64_t i0, std::int64_t i1) {
   const hn::CappedTag<double, NeighbourList::kRowPad> d;
-  const std::int64_t lanes = static_cast<std::int64_t>(hn::Lanes(d));
+  const PairLanes<decltype(d)> pl(d, job.pairs);
   const double* R = job.rec;
-  const std::int32_t* nb = job.list->neighbours().data();
-  const BoxLanes<decltype(d)> box(d, job.L, job.inv_L);
-  const auto rc2 = hn::Set(d, job.rc2), inv_h = hn::Set(d, job.inv_h);
   const auto dw_scale = hn::Set(d, job.dw_scale), central = hn::Set(d, job.central),
              velocity = hn::Set(d, job.velocity), eps2 = hn::Set(d, job.eps2);
   const auto zero = hn::Zero(d), one = hn::Set(d, 1.0), tiny = hn::Set(d, 1e-300);
@@ -41,16 +38,14 @@ void ForceRowsT(const ForceJob& job, std::int64_t i0, std::int64_t i1) {
     const auto vxi = hn::Set(d, ri[3]), vyi = hn::Set(d, ri[4]), vzi = hn::Set(d, ri[5]);
     const auto Pi = hn::Set(d, ri[6]), Ii = hn::Set(d, ri[7]);
     auto sx = zero, sy = zero, sz = zero;
-    const std::int64_t kb = job.list->begin(i), ke = job.list->padded_end(i);
-    for (std::int64_t k = kb; k < ke; k += lanes) {
-      hn::Vec<decltype(d)> rj[8];  // the neighbours' records, field by field
-      LoadRecordsTransposed<8>(d, R, nb + k, rj);
-      hn::Vec<decltype(d)> r[3];  // minimum-image r_ij
-      const auto r2 = ImageDifference(box, xi, yi, zi, rj[0], rj[1], rj[2], r);
+    const std::int64_t kb = pl.list->begin(i), ke = pl.list->padded_end(i);
+    for (std::int64_t k = kb; k < ke; k += pl.lanes) {
+      hn::Vec<decltype(d)> rj[8], r[3];  // the neighbours' records, field by field; r_ij
+      const auto r2 = LoadNeighbours<8>(d, pl, R, k, xi, yi, zi, rj, r);
       const auto dx = r[0], dy = r[1], dz = r[2];
       // 1/r (coincident particles, r2 = 0, give W'(0) = 0 and so zero, not a NaN).
       const auto inv_r = hn::Div(one, hn::Sqrt(hn::Max(r2, tiny)));
-      const auto q = hn::Mul(hn::Mul(r2, inv_r), inv_h);
+      const auto q = hn::Mul(hn::Mul(r2, inv_r), pl.inv_h);
       hn::Vec<decltype(d)> a, b, c;
       QuinticBrackets(d, q, a, b, c);
       const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(c, c);
@@ -69,7 +64,7 @@ void ForceRowsT(const ForceJob& job, std::int64_t i0, std::int64_t i1) {
       const auto coef =
           hn::Mul(hn::MulSub(hn::Mul(central, Iij), ev_over_r, hn::Add(Pi, Pj)), dw_over_r);
       // Pairs in the skin (rcut <= r) and padding entries (NaN) contribute nothing.
-      const auto in = hn::Lt(r2, rc2);
+      const auto in = hn::Lt(r2, pl.rc2);
       if constexpr (kVelocityTerm) {
         // B (1/d_i^2 + 1/d_j^2) W'/r, times r^2/(r^2 + e h^2) (1 without a regulariser).
         const auto rr = hn::Max(r2, tiny);
@@ -154,12 +149,8 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
   for (int k = 0; k < 8; ++k) rec[8 * pad + k] = std::numeric_limits<double>::quiet_NaN();
   const ViscousCoefficients vc = viscous_coefficients(op, eta);
   const ForceJob job{rec.data(),
-                     &nl,
+                     pair_geometry(nl, box, kernel),
                      skip,
-                     {box.L[0], box.L[1], box.L[2]},
-                     {box.inv[0], box.inv[1], box.inv[2]},
-                     kernel.rcut * kernel.rcut,
-                     kernel.inv_h,
                      kernel.sigma * kernel.inv_h,  // W'(r) = dw_scale * s(q)
                      vc.central,
                      vc.velocity,

@@ -29,6 +29,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "engine/sph/pair_pass_jobs.hpp"
+
 HWY_BEFORE_NAMESPACE();
 namespace magchain::sph::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
@@ -89,6 +91,34 @@ HWY_INLINE V ImageDifference(const BoxLanes<D>& box, V xi, V yi, V zi, V xj, V y
   for (int k = 0; k < 3; ++k)
     out[k] = hn::NegMulAdd(box.L[k], hn::Round(hn::Mul(diff[k], box.inv[k])), diff[k]);
   return hn::MulAdd(out[2], out[2], hn::MulAdd(out[1], out[1], hn::Mul(out[0], out[0])));
+}
+
+// A row range's view of the pairs (pair_pass_jobs.hpp's PairGeometry) in lanes: the list,
+// the box and the cut-off and 1/h broadcast.
+template <class D>
+struct PairLanes {
+  std::int64_t lanes;
+  const NeighbourList* list;
+  const std::int32_t* nb;
+  BoxLanes<D> box;
+  hn::Vec<D> rc2, inv_h;
+  PairLanes(D d, const PairGeometry& g)
+      : lanes(static_cast<std::int64_t>(hn::Lanes(d))),
+        list(g.list),
+        nb(g.list->neighbours().data()),
+        box(d, g.L, g.inv_L),
+        rc2(hn::Set(d, g.rc2)),
+        inv_h(hn::Set(d, g.inv_h)) {}
+};
+
+// The records of the neighbours at list entries [k, k + lanes) (rec[f], as
+// LoadRecordsTransposed) and their minimum-image differences r to the row's particle at
+// (xi, yi, zi); returns |r|^2.
+template <std::size_t F, class D, class P, class V>
+HWY_INLINE V LoadNeighbours(D d, const P& pl, const double* HWY_RESTRICT R, std::int64_t k, V xi,
+                            V yi, V zi, V (&rec)[F], V (&r)[3]) {
+  LoadRecordsTransposed<F>(d, R, pl.nb + k, rec);
+  return ImageDifference(pl.box, xi, yi, zi, rec[0], rec[1], rec[2], r);
 }
 
 // The quintic kernel's brackets at q = r/h (engine/sph/kernel_quintic.hpp), each clamped at

@@ -3,16 +3,33 @@
 #pragma once
 #include <cstdint>
 
+#include "engine/sph/kernel_quintic.hpp"
 #include "engine/sph/neighbour_list.hpp"
+#include "engine/sph/periodic_box.hpp"
 
 namespace magchain::sph {
+
+// What both passes need to walk the pairs: the list, the periodic box and the cut-off.
+struct PairGeometry {
+  const NeighbourList* list;
+  double L[3], inv_L[3];
+  double rc2, inv_h;
+};
+
+inline PairGeometry pair_geometry(const NeighbourList& nl, const PeriodicBox& box,
+                                  const QuinticKernel& kernel) {
+  return {&nl,
+          {box.L[0], box.L[1], box.L[2]},
+          {box.inv[0], box.inv[1], box.inv[2]},
+          kernel.rcut * kernel.rcut,
+          kernel.inv_h};
+}
 
 // Number density: d_i = w0 + sigma sum_j w(q_ij) over the list row of i.
 struct DensityJob {
   const double* pos;  // 4 doubles a particle: x, y, z, unused; record pad_index() is NaN
-  const NeighbourList* list;
-  double L[3], inv_L[3];
-  double rc2, inv_h, sigma, w0;
+  PairGeometry pairs;
+  double sigma, w0;
   double* d;  // out
 };
 
@@ -20,10 +37,9 @@ struct DensityJob {
 struct ForceJob {
   // 8 doubles a particle: x, y, z, vx, vy, vz, P/d^2, 1/d^2; record pad_index() is NaN.
   const double* rec;
-  const NeighbourList* list;
+  PairGeometry pairs;
   const std::uint8_t* skip;  // rows left alone, or null
-  double L[3], inv_L[3];
-  double rc2, inv_h, dw_scale;
+  double dw_scale;
   double central;   // coefficient of (e.v_ij) e_ij W'/r (1/d_i^2 + 1/d_j^2)
   double velocity;  // coefficient of v_ij W'/r (1/d_i^2 + 1/d_j^2)
   double eps2;      // that term's W'/r is r W'/(r^2 + eps2) (Morris's regulariser)
