@@ -2,6 +2,7 @@
 # no files beyond its own state I/O.
 file(GLOB MAGCHAIN_ENGINE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/models/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/hydro/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sph/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
 add_library(magchain_engine STATIC ${MAGCHAIN_ENGINE_SOURCES})
 magchain_precompile(magchain_engine)

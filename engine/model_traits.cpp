@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "engine/models/rpy_model.hpp"
 #include "engine/models/sph_mach_check.hpp"
 #include "engine/models/sph_model.hpp"
 #include "engine/models/stokes_model.hpp"
@@ -22,6 +23,8 @@ const std::vector<ModelTraits>& model_table() {
   static const std::vector<ModelTraits> table = {
       {"stokes", false, nullptr, validate_stokes_keys, validate_stokes_lubrication, nullptr,
        make_model<StokesModel>},
+      {"rpy", false, "overdamped", validate_rpy_keys, validate_rpy_lubrication, nullptr,
+       make_model<RpyModel>},
       {"sph", true, "inertial", validate_sph_keys, validate_sph_lubrication, check_mach_of_beads,
        make_model<SphModel>},
   };

@@ -243,6 +243,11 @@ std::vector<ParamSpec> make_schema() {
                    [](Params& p) -> double& { return p.lubrication.sph_cutoff_tangential; }));
   t.push_back(boolean("lubrication.shifted", "stokes: shift f, g to vanish at the cut-off",
                       [](Params& p) -> bool& { return p.lubrication.shifted; }));
+  t.push_back(text("lubrication.near_field",
+                   "rpy: normal near field added to the RPY far field: the exact two-sphere "
+                   "squeeze minus its RPY part, or Eq. 31's f",
+                   {"exact", "eq31"},
+                   [](Params& p) -> std::string& { return p.lubrication.near_field; }));
   t.push_back(text("lubrication.solver",
                    "inertial dynamics: backward-Euler step by pair sweeps or a direct solve",
                    {"sweep", "direct"},
@@ -592,6 +597,33 @@ double effective_sph_cutoff(const Params& p) {
 void validate_stokes_keys(const Params& p, std::vector<ParamError>& errors) {
   if (p.beads.count < 1)
     errors.push_back({"beads.count", "the stokes model needs at least one bead"});
+}
+
+void validate_rpy_keys(const Params& p, std::vector<ParamError>& errors) {
+  if (p.beads.count < 1) errors.push_back({"beads.count", "the rpy model needs at least one bead"});
+  // The dense 6N x 6N mobility at every velocity evaluation (docs/physics.md): beyond a
+  // few hundred beads a step takes seconds.
+  if (p.beads.count > 400)
+    errors.push_back({"beads.count",
+                      "the rpy model builds a dense 6N x 6N mobility per step: "
+                      "at most 400 beads (got " +
+                          std::to_string(p.beads.count) + ")"});
+}
+
+void validate_rpy_lubrication(const Params& p, std::vector<ParamError>& errors) {
+  validate_stokes_lubrication(p, errors);
+  if (p.lubrication.near_field != "exact") return;
+  // The exact squeeze is tabulated over gaps 1e-4 a .. 4 a (engine/hydro/near_field.hpp).
+  const double a = p.beads.radius;
+  if (p.lubrication.min_gap < 1e-4 * a)
+    errors.push_back({"lubrication.min_gap",
+                      "the rpy model's exact near field is tabulated from a gap of 1e-4 a: at "
+                      "least " +
+                          shortest(1e-4 * a) + " (got " + shortest(p.lubrication.min_gap) + ")"});
+  if (p.lubrication.cutoff > 4 * a)
+    errors.push_back({"lubrication.cutoff",
+                      "the rpy model's exact near field is tabulated up to a gap of 4 a: at most " +
+                          shortest(4 * a) + " (got " + shortest(p.lubrication.cutoff) + ")"});
 }
 
 void validate_sph_keys(const Params& p, std::vector<ParamError>& errors) {

@@ -74,6 +74,8 @@ void validate_stokes_keys(const Params& p, std::vector<ParamError>& errors);
 void validate_sph_keys(const Params& p, std::vector<ParamError>& errors);
 void validate_stokes_lubrication(const Params& p, std::vector<ParamError>& errors);
 void validate_sph_lubrication(const Params& p, std::vector<ParamError>& errors);
+void validate_rpy_keys(const Params& p, std::vector<ParamError>& errors);
+void validate_rpy_lubrication(const Params& p, std::vector<ParamError>& errors);
 
 // The default of lubrication.sph_cutoff (0 = this default), the normal part's cut-off of
 // the SPH model's lubrication correction: 0.625 dx, capped at a. It depends on the

@@ -20,8 +20,10 @@ struct BeadParams {
 };
 
 struct FluidParams {
-  std::string model = "stokes";         // "stokes" (bead-level) or "sph" (paper Sec. III)
-  std::string dynamics = "overdamped";  // "overdamped" or "inertial" (stokes model)
+  // "stokes" (bead-level, free-draining), "rpy" (bead-level with hydrodynamic
+  // interactions) or "sph" (paper Sec. III)
+  std::string model = "stokes";
+  std::string dynamics = "overdamped";  // "overdamped" or "inertial" (stokes; rpy: overdamped)
   double viscosity = 0.2;               // eta0
   double density = 1.0;                 // rho0
   // SPH (fluid.model = "sph"):
@@ -102,7 +104,11 @@ struct LubricationParams {
   bool enabled = true;
   double cutoff = 1.0;    // active below this surface gap (g of Eq. 31 vanishes at s = a)
   double min_gap = 1e-3;  // the gap is clamped here so the force stays finite
-  bool shifted = false;   // subtract f, g at the cut-off so they vanish there (stokes)
+  bool shifted = false;   // subtract f, g at the cut-off so they vanish there (stokes, rpy)
+  // rpy: the normal near field on top of the RPY far field: "exact" (the exact two-sphere
+  // squeeze minus its RPY part) or "eq31" (Eq. 31's f, as the stokes model)
+  // (engine/hydro/near_field.hpp).
+  std::string near_field = "exact";
   // sph: the correction for what the fluid particles do not resolve: its normal part acts
   // below sph_cutoff (0: by the resolution, default_sph_cutoff in param_schema.hpp), its
   // tangential part below sph_cutoff_tangential, each shifted to vanish there (see

@@ -1,7 +1,7 @@
 // Exact checkpoints (engine/checkpoint.hpp): run K steps, checkpoint, run M more (state
 // A); a fresh simulation from the same parameters restored from the checkpoint and run
 // M steps (state B) must equal A bit for bit, compared array by array with memcmp (not
-// through the checkpoint code). For stokes (overdamped, inertial) and sph with beads,
+// through the checkpoint code). For stokes (overdamped, inertial), rpy and sph with beads,
 // with the checkpoint between neighbour-list rebuilds and after set_omega; a resumed
 // chain run reports the same breakups and summary; damaged blobs are refused with the
 // byte offset and leave the simulation as it was.
@@ -120,6 +120,12 @@ Params sph_pair() {
 
 TEST(Checkpoint, StokesOverdampedResumesWithTheSameBits) {
   check_resume(scenes::paper_chain(7, 1.6, 0.5), 613, 900);
+}
+
+TEST(Checkpoint, RpyResumesWithTheSameBits) {
+  Params p = scenes::paper_chain(7, 2.0, 0.5);
+  p.fluid.model = "rpy";
+  check_resume(p, 613, 900);
 }
 
 TEST(Checkpoint, StokesInertialResumesWithTheSameBits) {

@@ -1,0 +1,69 @@
+#include "engine/hydro/rpy_mobility.hpp"
+
+#include <cmath>
+
+namespace magchain::hydro {
+
+Mat3 cross_matrix(const Vec3& v) {
+  Mat3 s;
+  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return s;
+}
+
+Mat3 rpy_tt(const Vec3& r, double a, double eta) {
+  const double R = r.norm();
+  const Vec3 e = r / R;
+  const Mat3 ee = e * e.transpose();
+  if (R >= 2 * a) {
+    const double q = a * a / (R * R);
+    return ((1 + 2 * q / 3) * Mat3::Identity() + (1 - 2 * q) * ee) / (8 * M_PI * eta * R);
+  }
+  const double q = R / (32 * a);
+  return ((1 - 9 * q) * Mat3::Identity() + 3 * q * ee) / (6 * M_PI * eta * a);
+}
+
+Mat3 rpy_rt(const Vec3& r, double a, double eta) {
+  const double R = r.norm();
+  const Vec3 e = r / R;
+  double c;
+  if (R >= 2 * a)
+    c = 1 / (8 * M_PI * eta * R * R);
+  else
+    c = (R / a - 3 * R * R / (8 * a * a)) / (16 * M_PI * eta * a * a);
+  return -c * cross_matrix(e);
+}
+
+Mat3 rpy_rr(const Vec3& r, double a, double eta) {
+  const double R = r.norm();
+  const Vec3 e = r / R;
+  const Mat3 ee = e * e.transpose();
+  if (R >= 2 * a) return (3 * ee - Mat3::Identity()) / (16 * M_PI * eta * R * R * R);
+  const double u = R / a, u3 = u * u * u;
+  return ((1 - 27 * u / 32 + 5 * u3 / 64) * Mat3::Identity() + (9 * u / 32 - 3 * u3 / 64) * ee) /
+         (8 * M_PI * eta * a * a * a);
+}
+
+void rpy_grand_mobility(const Vec3s& x, double a, double eta, Eigen::MatrixXd& M) {
+  const auto n = static_cast<Eigen::Index>(x.size());
+  M.setZero(6 * n, 6 * n);
+  const double self_t = 1 / (6 * M_PI * eta * a), self_r = 1 / (8 * M_PI * eta * a * a * a);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    M.block<3, 3>(6 * i, 6 * i).diagonal().setConstant(self_t);
+    M.block<3, 3>(6 * i + 3, 6 * i + 3).diagonal().setConstant(self_r);
+    for (Eigen::Index j = i + 1; j < n; ++j) {
+      const Vec3 r = x[static_cast<std::size_t>(i)] - x[static_cast<std::size_t>(j)];
+      const Mat3 tt = rpy_tt(r, a, eta), rr = rpy_rr(r, a, eta);
+      const Mat3 rt = rpy_rt(r, a, eta);  // W_i per F_j; W_j per F_i is rt(-r) = -rt
+      M.block<3, 3>(6 * i, 6 * j) = tt;
+      M.block<3, 3>(6 * j, 6 * i) = tt;
+      M.block<3, 3>(6 * i + 3, 6 * j + 3) = rr;
+      M.block<3, 3>(6 * j + 3, 6 * i + 3) = rr;
+      M.block<3, 3>(6 * i + 3, 6 * j) = rt;
+      M.block<3, 3>(6 * j, 6 * i + 3) = rt.transpose();
+      M.block<3, 3>(6 * j + 3, 6 * i) = -rt;
+      M.block<3, 3>(6 * i, 6 * j + 3) = -rt.transpose();
+    }
+  }
+}
+
+}  // namespace magchain::hydro

@@ -1,0 +1,42 @@
+// The Rotne-Prager-Yamakawa mobility of equal spheres in unbounded fluid, for the `rpy`
+// bead model (docs/physics.md, *The rpy model*): the velocity U_i and angular velocity
+// W_i of sphere i per force F_j and torque T_j on sphere j (Rotne & Prager 1969,
+// Yamakawa 1970; the forms for overlapping spheres are Wajnryb, Zuk, Ekiel-Jezewska &
+// Szymczak 2013, J. Fluid Mech. 731, R3). With r = x_i - x_j, e = r/r, radius a:
+//
+//   r >= 2a:  tt = 1/(8 pi eta r) [ (1 + 2a^2/(3r^2)) I + (1 - 2a^2/r^2) e e ]
+//             rr = 1/(16 pi eta r^3) [ 3 e e - I ]
+//             rt = -1/(8 pi eta r^2) [e]x          (W_i = rt F_j: (F_j x r)/(8 pi eta r^3))
+//   r <  2a:  tt = 1/(6 pi eta a) [ (1 - 9r/(32a)) I + (3r/(32a)) e e ]
+//             rr = 1/(8 pi eta a^3) [ (1 - 27r/(32a) + 5r^3/(64a^3)) I
+//                                     + (9r/(32a) - 3r^3/(64a^3)) e e ]
+//             rt = -1/(16 pi eta a^2) (r/a - 3r^2/(8a^2)) [e]x
+//   self:     tt = I/(6 pi eta a) (Eq. 14),  rr = I/(8 pi eta a^3) (Eq. 15),  rt = 0,
+//
+// [e]x the cross-product matrix ([e]x v = e x v) and tr_ij = rt_ji^T. The overlap forms
+// join the far forms with their first derivatives at r = 2a, and the grand mobility
+// stays symmetric positive definite for every configuration, overlapping or not (it is
+// the mobility of force densities spread on the spheres' surfaces). The paper's
+// lubrication (Eqs. 30-31) is not in it: the rpy model adds that near field as a
+// resistance (engine/hydro/near_field.hpp).
+#pragma once
+#include <Eigen/Core>
+
+#include "engine/vec.hpp"
+
+namespace magchain::hydro {
+
+// The blocks of a pair at separation r = x_i - x_j (r != 0): the velocity of i per force
+// on j (tt), the angular velocity of i per force on j (rt) and per torque on j (rr).
+Mat3 rpy_tt(const Vec3& r, double a, double eta);
+Mat3 rpy_rt(const Vec3& r, double a, double eta);
+Mat3 rpy_rr(const Vec3& r, double a, double eta);
+
+// The 6N x 6N grand mobility of spheres of radius a at x, ordered
+// (U_1, W_1, U_2, W_2, ...) per (F_1, T_1, F_2, T_2, ...). M is resized.
+void rpy_grand_mobility(const Vec3s& x, double a, double eta, Eigen::MatrixXd& M);
+
+// [v]x: the matrix of v x .
+Mat3 cross_matrix(const Vec3& v);
+
+}  // namespace magchain::hydro
