@@ -144,6 +144,21 @@ CLI::App* add_theory_command(CLI::App& app, magchain::TheoryOptions& theory) {
   return theory_cmd;
 }
 
+// The subcommand `chart` and its options, parsed into chart.
+CLI::App* add_chart_command(CLI::App& app, magchain::ChartOptions& chart) {
+  auto* cmd = app.add_subcommand(
+      "chart", "draw the series of a CSV (series,style,x,y,y_low,y_high) as a PNG chart");
+  cmd->add_option("csv", chart.csv, "the CSV file")->required()->check(kNotEmpty);
+  cmd->add_option("--plot", chart.plot, "the PNG to write")->required()->check(kNotEmpty);
+  cmd->add_option("--plot-size", chart.plot_size, "image size WxH")->capture_default_str();
+  cmd->add_option("--title", chart.title, "title above the chart");
+  cmd->add_option("--x-label", chart.x_label, "x axis label")->capture_default_str();
+  cmd->add_option("--y-label", chart.y_label, "y axis label")->capture_default_str();
+  cmd->add_flag("--log-y", chart.log_y, "logarithmic y axis");
+  cmd->add_flag("--integer-x", chart.integer_x, "x ticks at whole numbers only");
+  return cmd;
+}
+
 // The subcommand `sweep` and its options, parsed into sweep.
 CLI::App* add_sweep_command(CLI::App& app, magchain::SweepOptions& sweep) {
   auto* sweep_cmd =
@@ -317,6 +332,9 @@ int main(int argc, char** argv) {
   PlayOptions play;
   auto* play_cmd = add_play_command(app, play);
 
+  ChartOptions chart;
+  auto* chart_cmd = add_chart_command(app, chart);
+
   auto* keys_cmd =
       app.add_subcommand("keys", "list every scenario key with its default, unit and range");
 
@@ -352,6 +370,8 @@ int main(int argc, char** argv) {
       code = cmd_serve(serve);
     else if (*keys_cmd)
       code = cmd_keys();
+    else if (*chart_cmd)
+      code = cmd_chart(chart);
     else if (*step_cmd)
       code = cmd_step(step);
   } catch (const std::exception& e) {

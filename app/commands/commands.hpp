@@ -76,6 +76,15 @@ struct TheoryOptions {
 };
 int cmd_theory(const TheoryOptions& options);
 
+// `magchain chart CSV --plot PNG`: the series of a CSV file (series,style,x,y,y_low,y_high)
+// as one chart.
+struct ChartOptions {
+  std::string csv, plot, plot_size = "1280x720";
+  std::string title, x_label = "N (beads)", y_label = "w_c";
+  bool log_y = false, integer_x = false;
+};
+int cmd_chart(const ChartOptions& options);
+
 struct SweepOptions {
   std::string scenario;
   std::vector<std::string> overrides;

@@ -861,3 +861,38 @@ TEST_F(CliRun, StepSessionSurvivesCommandsThatAreNotUtf8) {
   EXPECT_FALSE(first["ok"].get<bool>());
   EXPECT_TRUE(nlohmann::json::parse(replies[1])["ok"].get<bool>()) << replies[1];
 }
+
+// `chart` draws the series of a CSV (lines, points with error bars) at the asked size, and
+// refuses a malformed file naming its line, before writing anything.
+TEST_F(Cli, ChartDrawsACsvsSeriesAndNamesTheLineOfABadRow) {
+  write_file(cwd_ / "c.csv",
+             "# a comment\n"
+             "series,style,x,y,y_low,y_high\n"
+             "Eq. 27,line,4,0.01,,\n"
+             "Eq. 27,line,5,0.008,,\n"
+             "model,points,4,0.012,0.011,0.013\n"
+             "model,points,5,0.009,0.0085,0.0095\n");
+  const Result r = run("chart c.csv --plot c.png --plot-size 400x300 --log-y --integer-x");
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_NE(r.err.find("chart: c.png (2 series, 4 points, 400x300)"), std::string::npos) << r.err;
+  const magchain::Image img = magchain::read_png((cwd_ / "c.png").string());
+  EXPECT_EQ(img.width, 400);
+  EXPECT_EQ(img.height, 300);
+  const std::pair<const char*, const char*> bad[] = {
+      {"series,style,x,y\n", "bad.csv:1: expected the header"},
+      {"series,style,x,y,y_low,y_high\nA,line,4,0.1,,\nA,dots,5,0.1,,\n",
+       "bad.csv:3: style \"dots\""},
+      {"series,style,x,y,y_low,y_high\nA,line,four,0.1,,\n", "bad.csv:2: x \"four\""},
+      {"series,style,x,y,y_low,y_high\nA,points,4,0.1,0.09,\n", "bad.csv:2: y_low and y_high"},
+      {"series,style,x,y,y_low,y_high\nA,line,4,0.1\n", "bad.csv:2: expected 6 fields, got 4"},
+      {"series,style,x,y,y_low,y_high\n", "bad.csv: no rows"},
+  };
+  for (const auto& [text, message] : bad) {
+    write_file(cwd_ / "bad.csv", text);
+    const Result b = run("chart bad.csv --plot bad.png");
+    EXPECT_EQ(b.code, 2) << describe(b);
+    EXPECT_NE(b.err.find(message), std::string::npos) << b.err;
+    EXPECT_FALSE(fs::exists(cwd_ / "bad.png"));
+  }
+  EXPECT_EQ(run("chart missing.csv --plot m.png").code, 2);
+}
