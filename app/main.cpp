@@ -156,6 +156,9 @@ CLI::App* add_chart_command(CLI::App& app, magchain::ChartOptions& chart) {
   cmd->add_option("--y-label", chart.y_label, "y axis label")->capture_default_str();
   cmd->add_flag("--log-y", chart.log_y, "logarithmic y axis");
   cmd->add_flag("--integer-x", chart.integer_x, "x ticks at whole numbers only");
+  cmd->add_option("--y-top", chart.y_top,
+                  "the y axis reaches at least this high (room for the legend)")
+      ->check(kNotNaN);
   return cmd;
 }
 

@@ -155,10 +155,14 @@ Image render_chart(const Chart& chart, int width, int height) {
     ay.lo = std::pow(10.0, std::floor(std::log10(y_lo)));
     ay.hi = std::pow(10.0, std::ceil(std::log10(y_hi)));
     if (ay.hi <= ay.lo) ay.hi = 10 * ay.lo;
+    // Room above the data (for the legend): the top at least chart.y_top.
+    if (std::isfinite(chart.y_top) && chart.y_top > ay.hi)
+      ay.hi = std::pow(10.0, std::ceil(std::log10(chart.y_top)));
   } else {
     const double pad = y_hi > y_lo ? 0.05 * (y_hi - y_lo) : std::max(1.0, std::abs(y_lo)) * 0.5;
     ay.lo = y_lo - pad;
     ay.hi = y_hi + pad;
+    if (std::isfinite(chart.y_top) && chart.y_top > ay.hi) ay.hi = chart.y_top;
   }
 
   std::unique_ptr<GlContext> context = make_offscreen_context();

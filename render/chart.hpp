@@ -9,6 +9,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,9 @@ struct Chart {
   std::string title, x_label, y_label;
   bool log_y = false;
   bool integer_x = false;  // ticks at whole numbers only (bead counts)
+  // The y axis reaches at least this high (NaN: the data's top), e.g. to keep the legend
+  // clear of the data; on a log axis, the decade at or above it.
+  double y_top = std::numeric_limits<double>::quiet_NaN();
   std::vector<ChartSeries> series;
 };
 

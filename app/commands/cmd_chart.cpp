@@ -137,6 +137,7 @@ int cmd_chart(const ChartOptions& o) {
   c.y_label = o.y_label;
   c.log_y = o.log_y;
   c.integer_x = o.integer_x;
+  c.y_top = o.y_top;
   try {
     write_chart(c, o.plot_size, o.plot);
   } catch (const std::exception& e) {

@@ -82,6 +82,7 @@ struct ChartOptions {
   std::string csv, plot, plot_size = "1280x720";
   std::string title, x_label = "N (beads)", y_label = "w_c";
   bool log_y = false, integer_x = false;
+  double y_top = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
 };
 int cmd_chart(const ChartOptions& options);
 
