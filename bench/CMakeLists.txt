@@ -2,6 +2,9 @@ find_package(benchmark REQUIRED)
 add_executable(bench_stokes bench_stokes.cpp)
 target_link_libraries(bench_stokes PRIVATE magchain_engine benchmark::benchmark magchain_warnings)
 
+add_executable(bench_rpy bench_rpy.cpp)
+target_link_libraries(bench_rpy PRIVATE magchain_engine benchmark::benchmark magchain_warnings)
+
 add_executable(bench_sph_throughput bench_sph_throughput.cpp)
 target_compile_definitions(bench_sph_throughput PRIVATE MAGCHAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_sph_throughput PRIVATE magchain_engine fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11 magchain_warnings)

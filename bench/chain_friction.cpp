@@ -5,7 +5,7 @@
 // magnetic torque, so C_exact / C_Eq25 is the factor by which a chain's true critical
 // frequency sits below (above, if < 1) Eq. 27 in this respect.
 //
-//   chain_friction [--nmax 11] [--level 2] [--gap 0.005] [--box 20,8,20]
+//   chain_friction [--nmax 11] [--level 2] [--gap 0.005] [--box 20,8,20] [--csv]
 //                  [--sph] [--scenario sph_fig3_0.4w] [--from 700] [--set KEY=VALUE ...]
 //                  [--threads 0]
 //
@@ -35,6 +35,22 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// --csv: N, the frictions / (pi eta a^3) (spins locked, free; Eq. 25) and their ratios,
+// unbounded fluid only.
+void print_csv(int nmax, int level, double gap) {
+  const double d = 2 + gap;
+  fmt::print("N,locked,free,eq25,locked_over_eq25,free_over_eq25\n");
+  for (int N = 2; N <= nmax; ++N) {
+    const Vec3s c = reference::straight_chain(N, d);
+    const Eigen::MatrixXd R = reference::multiblob_resistance(c, 1, 1, level);
+    const auto f = reference::turning_friction(R, c, Vec3::Zero(), Vec3(0, 1, 0));
+    const double c25 = theory::chain_friction_eq25(N, 1, 1, d, true);
+    fmt::print("{},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g}\n", N, f.spin_locked / M_PI,
+               f.free_spin / M_PI, c25 / M_PI, f.spin_locked / c25, f.free_spin / c25);
+    std::fflush(stdout);
+  }
 }
 
 void print_table(int nmax, int level, double gap, const Vec3& box) {
@@ -194,7 +210,7 @@ int main(int argc, char** argv) {
   int nmax = 11, level = 2;
   double gap = 0.005;
   std::vector<double> box{20, 8, 20};
-  bool sph = false;
+  bool sph = false, csv = false;
   SphOptions o;
   app.add_option("--nmax", nmax, "largest chain of the table")->check(CLI::Range(2, 30));
   app.add_option("--level", level, "icosphere level: 1..3 = 42, 162, 642 blobs per sphere")
@@ -203,6 +219,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-4, 10.0));
   bench::add_list(app, "--box", box, "periodic box of the table's image column", bench::kLength)
       ->expected(3);
+  app.add_flag("--csv", csv, "the unbounded-fluid table as CSV (no box column, no --sph)");
   app.add_flag("--sph", sph, "also measure the SPH chain's friction in the scenario's run");
   app.add_option("--scenario", o.scenario, "SPH scenario (name or path)");
   app.add_option("--set", o.overrides, "scenario override KEY=VALUE (repeatable)");
@@ -213,6 +230,10 @@ int main(int argc, char** argv) {
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   o.level = level;
   try {
+    if (csv) {
+      print_csv(nmax, level, gap);
+      return 0;
+    }
     print_table(nmax, level, gap, Vec3(box[0], box[1], box[2]));
     if (sph) return run_sph(o);
   } catch (const std::exception& e) {
