@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Reproduces a figure of the paper with the SPH model and prints its numbers.
+# Reproduces a figure of the paper and prints its numbers.
 #   scripts/reproduce.sh fig3 [--frames]
 #     The N = 7 chain at 0.4, 0.8, 1.6 and 3.2 w_c (Eq. 27) on the reduced box of
 #     assets/scenarios/sph_fig3_*.toml. Writes out/reproduce/fig3/theta_<w>w.csv (t,
@@ -7,15 +7,36 @@
 #     run's outputs in out/reproduce/fig3/<w>w/, and prints per run the wall time, the
 #     steady central angle and chain lag against Eq. 20 (below w_c) or the breakups and
 #     re-attachments (above). --frames also renders each run's Fig. 2 frames.
+#   scripts/reproduce.sh fig5
+#     w_c(N), N = 2..11, at the paper's Sec. IV parameters (assets/scenarios/fig5_sweep):
+#     Eqs. 21, 27, 33, 34, 35 as lines; the stokes and rpy models' sweeps (N = 4..11) as
+#     points with their brackets; the SPH brackets docs/validation.md lists (not re-run:
+#     hours of CPU); and the straight rigid chain of the multiblob's exact Stokes friction
+#     (bench/chain_friction, beads free to spin) with the magnetic torque of all pairs and
+#     with Eq. 12's (end beads). Writes out/reproduce/fig5/fig5.csv (the chart's series,
+#     `magchain chart` format) and fig5.png, and the inputs next to them. About 5 minutes.
+#   scripts/reproduce.sh fig6 [ETA ...]
+#     The Sec. V experiment (B0 = 15 mT, a = 0.5 um, chi = 1.4, f = 0.65;
+#     assets/scenarios/sec5_experiment) as critical frequency in Hz against N = 4..11 for
+#     the viscosities ETA in Pa s (default 1e-3, water, and 4e-3 and 1e-2, dextran-like
+#     solutions): Eq. 27, Eq. 21 and the rpy model's sweep. Writes out/reproduce/fig6/
+#     fig6.csv and fig6.png. About 1 minute.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 figure="${1:-}"
 shift || true
-if [ "$figure" != "fig3" ]; then
-  echo "usage: scripts/reproduce.sh fig3 [--frames]" >&2
-  exit 2
-fi
+py=python3
+[ -x /usr/bin/python3 ] && py=/usr/bin/python3
+case "$figure" in
+  fig3) ;;
+  fig5) exec bash scripts/reproduce_frequency.sh fig5 "$@" ;;
+  fig6) exec bash scripts/reproduce_frequency.sh fig6 "$@" ;;
+  *)
+    echo "usage: scripts/reproduce.sh fig3 [--frames] | fig5 | fig6 [ETA ...]" >&2
+    exit 2
+    ;;
+esac
 frames="--no-frames"
 if [ "${1:-}" = "--frames" ]; then frames="--frames"; fi
 
@@ -23,8 +44,6 @@ bash scripts/build.sh >/dev/null
 bin=build/app/magchain
 outdir=out/reproduce/fig3
 mkdir -p "$outdir"
-py=python3
-[ -x /usr/bin/python3 ] && py=/usr/bin/python3
 
 total_start=$(date +%s)
 for w in 0.4 0.8 1.6 3.2; do
