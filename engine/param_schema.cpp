@@ -241,11 +241,12 @@ std::vector<ParamSpec> make_schema() {
                    "sph: the correction's tangential part acts below this gap (always shifted)",
                    0, true, 10,
                    [](Params& p) -> double& { return p.lubrication.sph_cutoff_tangential; }));
-  t.push_back(boolean("lubrication.shifted", "stokes: shift f, g to vanish at the cut-off",
+  t.push_back(boolean("lubrication.shifted", "stokes, rpy: shift f, g to vanish at the cut-off",
                       [](Params& p) -> bool& { return p.lubrication.shifted; }));
   t.push_back(text("lubrication.near_field",
-                   "rpy: normal near field added to the RPY far field: the exact two-sphere "
-                   "squeeze minus its RPY part, or Eq. 31's f",
+                   "rpy: near field added to the RPY far field: the exact two-sphere squeeze "
+                   "minus its RPY part (and Eq. 31's g on the surfaces' sliding), or Eqs. "
+                   "30-31's f and g on the relative translation",
                    {"exact", "eq31"},
                    [](Params& p) -> std::string& { return p.lubrication.near_field; }));
   t.push_back(text("lubrication.solver",

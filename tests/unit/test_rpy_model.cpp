@@ -191,6 +191,14 @@ TEST(RpyModel, ChainFrictionIsTheMultiblobsWithinItsStatedTolerance) {
     // reads 2 % below its 642-blob value (docs/validation.md). Measured: +7.8 % at N = 2,
     // +0.4 % at N = 4, -1.2 % at N = 7.
     EXPECT_NEAR(model.free_spin / blobs.free_spin, 1.0, N == 2 ? 0.09 : 0.025);
+    // Eqs. 30-31 on the relative translation instead ("eq31") make the turning chain pay
+    // the tangential logarithm of beads sliding past each other, which it does not do.
+    p.lubrication.near_field = "eq31";
+    auto eq31 = make_simulation(p);
+    const auto paper = reference::turning_friction(as_rpy(*eq31).resistance(c), c,
+                                                   Vec3::Zero(), Vec3(0, 1, 0));
+    std::printf("N = %d: eq31 %.4f (free spins, / Eq. 25)\n", N, paper.free_spin / c25);
+    EXPECT_GT(paper.free_spin / blobs.free_spin, 1.15);
   }
 }
 
