@@ -6,7 +6,11 @@
 #     field angle, central angle theta, chain lag, fragments: the data of Fig. 3), each
 #     run's outputs in out/reproduce/fig3/<w>w/, and prints per run the wall time, the
 #     steady central angle and chain lag against Eq. 20 (below w_c) or the breakups and
-#     re-attachments (above). --frames also renders each run's Fig. 2 frames.
+#     re-attachments (above). --frames also renders each run's Fig. 2 frames. Then draws
+#     theta(t) of the four runs on one chart: out/reproduce/fig3/fig3.png.
+#   scripts/reproduce.sh fig2 | fig4
+#     Fig. 2's three panels and Fig. 4's A-E strip as PNG figures from the fig3 runs
+#     (made first when missing): scripts/reproduce_pictures.sh.
 #   scripts/reproduce.sh fig5
 #     w_c(N), N = 2..11, at the paper's Sec. IV parameters (assets/scenarios/fig5_sweep):
 #     Eqs. 21, 27, 33, 34, 35 as lines; the stokes and rpy models' sweeps (N = 4..11) as
@@ -30,10 +34,11 @@ py=python3
 [ -x /usr/bin/python3 ] && py=/usr/bin/python3
 case "$figure" in
   fig3) ;;
+  fig2 | fig4) exec bash scripts/reproduce_pictures.sh "$figure" ;;
   fig5) exec bash scripts/reproduce_frequency.sh fig5 "$@" ;;
   fig6) exec bash scripts/reproduce_frequency.sh fig6 "$@" ;;
   *)
-    echo "usage: scripts/reproduce.sh fig3 [--frames] | fig5 | fig6 [ETA ...]" >&2
+    echo "usage: scripts/reproduce.sh fig2 | fig3 [--frames] | fig4 | fig5 | fig6 [ETA ...]" >&2
     exit 2
     ;;
 esac
@@ -85,3 +90,4 @@ print(line, flush=True)
 EOF
 done
 echo "fig3: total wall time $(( $(date +%s) - total_start )) s; theta(t) in $outdir/theta_*.csv"
+bash scripts/reproduce_pictures.sh fig3 "$outdir"

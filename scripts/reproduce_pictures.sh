@@ -80,7 +80,7 @@ with open(dest, "w") as f:
         for r in csv.DictReader(open(f"{runs}/{w}w/series.csv")):
             t = float(r["t"])
             tmax = max(tmax, t)
-            th = float(r["central_angle"])
+            th = float(r["central_angle"] or "nan")  # empty: undefined (the chain broken)
             whole = r["fragments"] == "1" and math.isfinite(th)
             f.write(f"{w} w_c,line,{t},{deg * abs(th) if whole else 'nan'},,\n")
     for label, y in (("theta_c", math.degrees(math.acos(1 / math.sqrt(3)))), ("pi/4", 45.0)):
