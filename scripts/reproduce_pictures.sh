@@ -24,7 +24,8 @@ bin=build/app/magchain
 py=python3
 [ -x /usr/bin/python3 ] && py=/usr/bin/python3
 font=/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
-for w in 0.4 0.8 1.6 3.2; do
+case "$figure" in fig2) needed="0.4 0.8 1.6" ;; fig3) needed="0.4 0.8 1.6 3.2" ;; fig4) needed="1.6" ;; esac
+for w in $needed; do
   if [ ! -f "$runs/${w}w/summary.json" ]; then
     echo "$runs/${w}w: no run; running scripts/reproduce.sh fig3 first (about 30 minutes on 2 cores)" >&2
     bash scripts/reproduce.sh fig3
