@@ -9,6 +9,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "engine/io/output_file.hpp"
+
 namespace magchain {
 
 namespace {
@@ -69,8 +71,8 @@ void write_png(const std::string& path, const Image& image, int level) {
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
-  std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "wb"));
-  if (!file) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
+  // (never a FIFO, socket, device or folder at path: refused by name, engine/io/output_file.hpp)
+  std::unique_ptr<std::FILE, FileCloser> file(open_output_file(path, OutputMode::Truncate));
   if (std::fwrite(bytes.data(), 1, bytes.size(), file.get()) != bytes.size() || std::fflush(file.get()) != 0 ||
       std::ferror(file.get()))
     throw std::runtime_error(path + ": cannot write the PNG: " + std::strerror(errno));

@@ -12,6 +12,7 @@
 #include "app/commands/commands.hpp"
 #include "app/report/frequency_charts.hpp"
 #include "app/scenario/scenario_loader.hpp"
+#include "engine/io/output_file.hpp"
 #include "engine/param_schema.hpp"
 #include "engine/simulation.hpp"
 #include "engine/theory.hpp"
@@ -35,9 +36,11 @@ int write_ode(const TheoryOptions& o, const Params& p, const RunSetup& s, double
   op.phase = p.field.phase;
   const double period = s.omega > 0 ? 2 * M_PI / s.omega : s.t_end;
   const auto samples = theory::integrate_chain_ode(op, s.t_end, period / 2000, 10);
-  std::FILE* f = std::fopen(o.ode.c_str(), "w");
-  if (!f) {
-    fmt::print(stderr, "error: --ode {}: cannot open for writing\n", o.ode);
+  std::FILE* f = nullptr;
+  try {  // (a FIFO, socket, device or folder there is refused by name)
+    f = open_output_file(o.ode, OutputMode::Truncate);
+  } catch (const std::runtime_error& e) {
+    fmt::print(stderr, "error: --ode {}\n", e.what());
     return kExitBadInput;
   }
   bool written = true;

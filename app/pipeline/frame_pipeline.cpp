@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "engine/io/output_file.hpp"
+
 namespace magchain {
 
 namespace {
@@ -72,8 +74,9 @@ void FramePipeline::write_loop() {
       // frame's name (a resume in place renders the frames it finds missing again).
       const std::string path = dir_ + "/" + frame_file_name(item->first), part = path + ".part";
       try {
+        require_regular_or_absent(path);
         write_png(part, item->second);
-        std::filesystem::rename(part, path);
+        rename_output(part, path);
       } catch (...) {
         std::error_code ec;
         std::filesystem::remove(part, ec);

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "engine/io/output_file.hpp"
+
 namespace magchain {
 
 std::string base64_encode(const std::uint8_t* p, std::size_t n) {
@@ -96,6 +98,8 @@ void write_vtp(const std::string& path, const stream::StreamHeader& h, const str
     conn[i] = static_cast<std::int64_t>(i);
     offs[i] = static_cast<std::int64_t>(i + 1);
   }
+  prepare_output_file(path,
+                      OutputMode::Truncate);  // (refuses a FIFO, socket, device or folder there)
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error(path + ": cannot write");
   out << "<?xml version=\"1.0\"?>\n"
@@ -123,6 +127,7 @@ void write_vtp(const std::string& path, const stream::StreamHeader& h, const str
 }
 
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& files) {
+  prepare_output_file(path, OutputMode::Truncate);
   std::ofstream out(path, std::ios::trunc);
   if (!out) throw std::runtime_error(path + ": cannot write");
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n  <Collection>\n";

@@ -10,11 +10,21 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "engine/io/output_file.hpp"
 #include "engine/model_traits.hpp"
 #include "engine/theory.hpp"
 #include "engine/units.hpp"
 
 namespace magchain {
+
+namespace {
+// The path, once it names a regular file (created or truncated; refused by name when a
+// FIFO, socket, device or folder stands there), for the std::ofstream that opens it next.
+const std::string& checked_output(const std::string& path, bool append) {
+  prepare_output_file(path, append ? OutputMode::Append : OutputMode::Truncate);
+  return path;
+}
+}  // namespace
 
 void flush_or_throw(std::ofstream& out, const std::string& path) {
   errno = 0;
@@ -29,7 +39,7 @@ const char* series_header() {
 }
 
 SeriesWriter::SeriesWriter(const std::string& path, bool append)
-    : path_(path), out_(path, append ? std::ios::app : std::ios::trunc) {
+    : path_(path), out_(checked_output(path, append), append ? std::ios::app : std::ios::trunc) {
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
   if (!append) out_ << series_header() << '\n';
 }
@@ -59,7 +69,7 @@ const char* fluid_series_header() {
 }
 
 FluidSeriesWriter::FluidSeriesWriter(const std::string& path, bool append)
-    : path_(path), out_(path, append ? std::ios::app : std::ios::trunc) {
+    : path_(path), out_(checked_output(path, append), append ? std::ios::app : std::ios::trunc) {
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
   if (!append) out_ << fluid_series_header() << '\n';
 }
@@ -72,7 +82,9 @@ void FluidSeriesWriter::write(double t, std::int64_t step, const FluidSummary& f
 }
 
 BondWriter::BondWriter(const std::string& path, int beads, bool append)
-    : path_(path), out_(path, append ? std::ios::app : std::ios::trunc), bonds_(std::max(0, beads - 1)) {
+    : path_(path),
+      out_(checked_output(path, append), append ? std::ios::app : std::ios::trunc),
+      bonds_(std::max(0, beads - 1)) {
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
   if (append) return;
   out_ << "t";
@@ -197,17 +209,16 @@ nlohmann::json run_summary(const Simulation& sim, const ChainRunResult& r, doubl
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
+  require_regular_or_absent(path);
   const std::string tmp = path + ".tmp";
   {
-    std::ofstream out(tmp, std::ios::trunc);
+    std::ofstream out(checked_output(tmp, false), std::ios::trunc);
     if (!out) throw std::runtime_error(tmp + ": cannot open for writing");
     out << text;
     out.flush();
     if (!out) throw std::runtime_error(tmp + ": write failed");
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot rename into place: " + ec.message());
+  rename_output(tmp, path);
 }
 
 void remove_numbered_frames(const std::string& dir, const std::string& extension, std::int64_t from) {

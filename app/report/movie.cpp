@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/pipeline/frame_pipeline.hpp"
+#include "engine/io/output_file.hpp"
 
 extern "C" char** environ;
 
@@ -40,6 +41,10 @@ std::int64_t encode_movie(const std::string& ffmpeg, const std::string& dir, dou
       throw std::runtime_error("render.movie: " + dir + "/frames/" + frame_file_name(k) +
                                " is missing (of " + std::to_string(frames) + " frames); no movie");
   const std::string tmp = dir + "/movie.tmp.mp4", out = dir + "/movie.mp4";
+  // ffmpeg would block on a FIFO there or write into a device: both names must be
+  // regular files (or absent) first.
+  require_regular_or_absent(out);
+  prepare_output_file(tmp, OutputMode::Truncate);
   std::vector<std::string> args = {ffmpeg,       "-y",
                                    "-loglevel",  "error",
                                    "-framerate", fmt::format("{}", fps),
@@ -65,7 +70,7 @@ std::int64_t encode_movie(const std::string& ffmpeg, const std::string& dir, dou
     throw std::runtime_error("render.movie: ffmpeg failed (status " + std::to_string(status) +
                              "); the frames are in " + dir + "/frames");
   }
-  std::filesystem::rename(tmp, out);
+  rename_output(tmp, out);
   return frames;
 }
 

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <iterator>
 
+#include "engine/io/output_file.hpp"
+
 namespace magchain {
 
 namespace {
@@ -57,23 +59,17 @@ void write_checkpoint_file(const std::string& path, const CheckpointFile& f) {
   out.insert(out.end(), f.blob.begin(), f.blob.end());
   put<std::uint32_t>(out, crc_of(out.data(), out.size()));
 
+  // Refused before anything is written: a FIFO, socket, device or folder at PATH (or at
+  // PATH.tmp) is named, never opened, written into or renamed over.
+  require_regular_or_absent(path);
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    if (!o) throw std::runtime_error(path + ": cannot write the checkpoint file");
-    o.write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size()));
-    o.flush();
-    if (!o) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error(path + ": writing the checkpoint file failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
+  std::FILE* o = open_output_file(tmp, OutputMode::Truncate);
+  const bool written = std::fwrite(out.data(), 1, out.size(), o) == out.size();
+  if (std::fclose(o) != 0 || !written) {
     std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot write the checkpoint file: " + ec.message());
+    throw std::runtime_error(path + ": writing the checkpoint file failed (disk full?)");
   }
+  rename_output(tmp, path);
 }
 
 bool is_checkpoint_file(const std::string& path) {

@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "engine/io/output_file.hpp"
+
 namespace magchain {
 
 FolderLock::FolderLock(FolderLock&& o) noexcept : fd_(std::exchange(o.fd_, -1)) {}
@@ -43,11 +45,15 @@ FolderLock prepare_output(const std::string& dir, const std::string& label) {
     if (!out) throw std::runtime_error(label + ": the folder is not writable");
   }
   fs::remove(probe, ec);
-  // An output file's name taken by a folder would fail the run at its end (the summary).
+  // An output file's name taken by a folder would fail the run at its end (the summary); a
+  // FIFO, socket or device there is never written into (engine/io/output_file.hpp).
   for (const char* name :
-       {"summary.json", "scenario.toml", "series.csv", "bonds.csv", "run.mcs", "movie.mp4"})
-    if (fs::is_directory(dir + "/" + name))
-      throw std::runtime_error(label + ": " + name + " is a folder, where the run writes a file");
+       {"summary.json", "scenario.toml", "series.csv", "bonds.csv", "run.mcs", "movie.mp4"}) {
+    const std::string kind = non_regular_kind(dir + "/" + name);
+    if (!kind.empty())
+      throw std::runtime_error(label + ": " + name + " is " + kind +
+                               ", where the run writes a file");
+  }
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   FolderLock held(fd);
   if (fd >= 0 && ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK)

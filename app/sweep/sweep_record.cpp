@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/io/output_file.hpp"
+
 namespace magchain {
 
 namespace fs = std::filesystem;
@@ -31,9 +33,13 @@ void write_all(int fd, const std::string& text, const fs::path& path) {
 // Writes PATH.tmp, fsyncs it and renames it over PATH.
 void write_atomically(const fs::path& path, const std::string& text) {
   const fs::path tmp = path.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw SweepRecordError(fmt::format("{}: cannot create: {}", tmp.string(), errno_text()));
+  int fd = -1;
+  try {  // (a FIFO, socket, device or folder at either name is refused by name)
+    require_regular_or_absent(path.string());
+    fd = open_output_fd(tmp.string(), OutputMode::Truncate);
+  } catch (const std::runtime_error& e) {
+    throw SweepRecordError(e.what());
+  }
   try {
     write_all(fd, text, tmp);
   } catch (...) {
@@ -42,9 +48,11 @@ void write_atomically(const fs::path& path, const std::string& text) {
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0)
     throw SweepRecordError(fmt::format("{}: cannot write: {}", tmp.string(), errno_text()));
-  if (::rename(tmp.c_str(), path.c_str()) != 0)
-    throw SweepRecordError(
-        fmt::format("{}: cannot rename to {}: {}", tmp.string(), path.string(), errno_text()));
+  try {
+    rename_output(tmp.string(), path.string());
+  } catch (const std::runtime_error& e) {
+    throw SweepRecordError(e.what());
+  }
 }
 
 std::string shown(const nlohmann::json& v) {
@@ -169,10 +177,11 @@ void SweepRecord::open_log(bool truncate_to_valid, std::uintmax_t valid_bytes) {
       throw SweepRecordError(
           fmt::format("{}: cannot drop the torn last line: {}", lp.string(), ec.message()));
   }
-  fd_ = ::open(lp.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0)
-    throw SweepRecordError(
-        fmt::format("{}: cannot open for appending: {}", lp.string(), errno_text()));
+  try {
+    fd_ = open_output_fd(lp.string(), OutputMode::Append);
+  } catch (const std::runtime_error& e) {
+    throw SweepRecordError(e.what());
+  }
 }
 
 void SweepRecord::append(const TrialOutcome& trial) {

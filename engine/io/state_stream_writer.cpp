@@ -1,7 +1,7 @@
 #include "engine/io/state_stream_writer.hpp"
 
 #include <sys/file.h>
-
+#include <unistd.h>
 #include <zlib.h>
 #include <zstd.h>
 
@@ -9,9 +9,8 @@
 #include <cstring>
 #include <stdexcept>
 
-#include <unistd.h>
-
 #include "engine/io/byte_buffer.hpp"
+#include "engine/io/output_file.hpp"
 #include "engine/io/state_stream_reader.hpp"
 #include "engine/io/stream_record.hpp"
 
@@ -62,8 +61,9 @@ std::vector<std::uint8_t> encode_footer(std::uint64_t index_offset, std::uint64_
 StateStreamWriter::StateStreamWriter(std::string path, StreamHeader header, StreamOptions options)
     : path_(std::move(path)), header_(std::move(header)), options_(options) {
   header_.version = kFormatVersion;
-  file_ = std::fopen(path_.c_str(), "wbe");  // e: close on exec (no child holds the lock)
-  if (!file_) throw std::runtime_error(path_ + ": cannot create the state stream: " + std::strerror(errno));
+  // Close on exec (no child holds the lock); a FIFO, socket, device or folder at the path
+  // is refused by name (engine/io/output_file.hpp).
+  file_ = open_output_file(path_, OutputMode::Truncate);
   hold_writer_lock();
   make_context();
   const auto frame = compress(encode_header(header_));
@@ -89,6 +89,7 @@ StateStreamWriter StateStreamWriter::append_to(const std::string& path, std::siz
   StateStreamWriter w;
   w.path_ = path;
   w.options_ = options;
+  require_regular_or_absent(path);  // (read first: a FIFO there would block the reader)
   {
     StateStreamReader r(path);
     if (keep > r.frames())
@@ -100,8 +101,7 @@ StateStreamWriter StateStreamWriter::append_to(const std::string& path, std::siz
   }
   if (::truncate(path.c_str(), static_cast<off_t>(w.offset_)) != 0)
     throw std::runtime_error(path + ": cannot cut the state stream: " + std::strerror(errno));
-  w.file_ = std::fopen(path.c_str(), "abe");
-  if (!w.file_) throw std::runtime_error(path + ": cannot append to the state stream: " + std::strerror(errno));
+  w.file_ = open_output_file(path, OutputMode::Append);
   w.hold_writer_lock();
   w.make_context();
   return w;

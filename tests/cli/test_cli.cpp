@@ -810,23 +810,34 @@ TEST_F(CliBadInput, AResumeInPlaceRefusesToKeepACorruptFrame) {
   EXPECT_EQ(elsewhere.code, 0) << describe(elsewhere);
 }
 
-// A full disk (here /dev/full) on a series file, the standard output or --ode: exit 1
-// and the file named, never a report of success nor std::terminate.
+// A write that fails (a full disk) on a series file, the standard output or --ode: exit 1
+// and the file named, never a report of success nor std::terminate. For files the failing
+// write comes from a file-size limit (ulimit -f, SIGXFSZ ignored: a write past it fails
+// with EFBIG); /dev/full itself is a device, which output paths refuse by name
+// (test_output_targets.cpp), so it stands in only for the standard output.
 TEST_F(CliBadInput, WriteErrorsAreReportedNamingTheFile) {
-  for (const char* file : {"series.csv", "bonds.csv"}) {
-    const fs::path dir = cwd_ / (std::string("full_") + file);
-    fs::create_directories(dir);
-    fs::create_symlink("/dev/full", dir / file);
-    const Result r = run("run quick --no-frames --set time.rotations=0.3 -q --out " + quote(dir.string()));
-    EXPECT_EQ(r.code, 1) << file << "\n" << describe(r);
-    EXPECT_TRUE(contains(r.err, std::string(file) + ": cannot write: No space left on device")) << r.err;
-  }
+  const fs::path err = root_ / "limited.txt";
+  auto limited = [&](const std::string& args) {
+    const std::string cmd =
+        "cd " + quote(cwd_.string()) + " && bash -c " +
+        quote("trap '' XFSZ; ulimit -f 8; exec " + quote(MAGCHAIN_BIN) + " " + args) +
+        " >/dev/null 2>" + quote(err.string());
+    const int status = std::system(cmd.c_str());
+    return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, "", read_file(err)};
+  };
+  // Without a stream, the series and the bonds are the files that grow past 8 KiB.
+  const Result r =
+      limited("run quick --no-frames --set time.rotations=2 --set output.stream=false -q --out o");
+  EXPECT_EQ(r.code, 1) << describe(r);
+  EXPECT_TRUE(contains(r.err, "series.csv: cannot write") ||
+              contains(r.err, "bonds.csv: cannot write"))
+      << r.err;
   const Result keys = run("keys >/dev/full");
   EXPECT_EQ(keys.code, 1) << describe(keys);
   EXPECT_TRUE(contains(keys.err, "cannot write the standard output: No space left on device")) << keys.err;
-  const Result ode = run("theory quick --ode /dev/full");
+  const Result ode = limited("theory quick --ode ode.csv");
   EXPECT_EQ(ode.code, 1) << describe(ode);
-  EXPECT_TRUE(contains(ode.err, "--ode /dev/full: cannot write")) << ode.err;
+  EXPECT_TRUE(contains(ode.err, "--ode ode.csv: cannot write")) << ode.err;
 }
 
 // A folder where the run writes a file is found before the run, not at its end.
