@@ -6,7 +6,7 @@
 # files, --set and the view options.
 add_library(magchain_app STATIC
   commands/cmd_run.cpp commands/cmd_play.cpp commands/cmd_serve.cpp commands/cmd_step.cpp
-  commands/cmd_sweep.cpp commands/cmd_theory.cpp commands/cmd_keys.cpp
+  commands/cmd_sweep.cpp commands/cmd_theory.cpp commands/cmd_keys.cpp commands/step_command.cpp
   run/run_plan.cpp run/output_folder.cpp run/interrupt.cpp
   record/run_output.cpp record/run_recorder.cpp
   resume/simulation_source.cpp resume/checkpoint_file.cpp resume/run_resume.cpp resume/resume_frames.cpp

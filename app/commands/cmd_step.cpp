@@ -16,13 +16,15 @@
 #include <string>
 #include <vector>
 
-#include "app/resume/checkpoint_file.hpp"
 #include "app/commands/commands.hpp"
+#include "app/commands/step_command.hpp"
 #include "app/pipeline/engine_session.hpp"
 #include "app/pipeline/render_worker.hpp"
 #include "app/record/run_output.hpp"
+#include "app/resume/checkpoint_file.hpp"
 #include "app/resume/simulation_source.hpp"
 #include "app/scenario/view_overrides.hpp"
+#include "engine/io/output_file.hpp"
 #include "engine/model_traits.hpp"
 #include "engine/param_schema.hpp"
 
@@ -53,52 +55,6 @@ const char* const kHelp[] = {
     "quit                end the session (so does end of input)",
 };
 
-// Splits a line into words; "double quotes" keep spaces, \" and \\ escape.
-std::vector<std::string> words_of(const std::string& line, std::string& error) {
-  std::vector<std::string> out;
-  std::string cur;
-  bool in_word = false, quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '\\' && i + 1 < line.size()) cur += line[++i];
-      else if (c == '"') quoted = false;
-      else cur += c;
-    } else if (c == '"') {
-      quoted = in_word = true;
-    } else if (c == ' ' || c == '\t' || c == '\r') {
-      if (in_word) out.push_back(cur);
-      cur.clear();
-      in_word = false;
-    } else {
-      cur += c;
-      in_word = true;
-    }
-  }
-  if (quoted) error = "unterminated quote";
-  if (in_word) out.push_back(cur);
-  return out;
-}
-
-bool parse_int(const std::string& s, std::int64_t& v) {
-  try {
-    std::size_t used = 0;
-    v = std::stoll(s, &used);
-    return used == s.size();
-  } catch (...) {
-    return false;
-  }
-}
-bool parse_real(const std::string& s, double& v) {
-  try {
-    std::size_t used = 0;
-    v = std::stod(s, &used);
-    return used == s.size() && std::isfinite(v);
-  } catch (...) {
-    return false;
-  }
-}
-
 json vec3(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 class StepSession {
@@ -114,32 +70,41 @@ class StepSession {
 
   // Handles one line; false after quit.
   bool handle(const std::string& line, json& reply) {
-    std::string err;
-    const auto w = words_of(line, err);
+    using K = StepCommand::Kind;
+    const StepCommand c = parse_step_command(line);
     reply = json::object();
-    if (!w.empty()) reply["cmd"] = w[0];
-    if (!err.empty()) return fail(reply, err);
-    const std::string& c = w[0];
-    if (c == "step") return step(w, reply);
-    if (c == "run-to") return run_to(w, reply);
-    if (c == "frame") return frame(w, reply);
-    if (c == "render") return render(w, reply);
-    if (c == "set") return set(w, reply);
-    if (c == "status") return status(w, reply);
-    if (c == "save") return save(w, reply);
-    if (c == "help") {
-      reply["ok"] = true;
-      reply["commands"] = json::array();
-      for (const char* h : kHelp) reply["commands"].push_back(h);
-      return true;
+    if (!c.name.empty()) reply["cmd"] = c.name;
+    if (c.name == "set" && !c.key.empty()) reply["key"] = c.key;
+    switch (c.kind) {
+      case K::Invalid:
+        return fail(reply, c.error);
+      case K::Step:
+        return stepped(reply, engine_->call(session::Step{c.steps}));
+      case K::RunTo:
+        return stepped(reply, engine_->call(session::RunTo{c.number}));
+      case K::Frame:
+        return frame(reply);
+      case K::Render:
+        return render(c, reply);
+      case K::SetOmega:
+        return set_omega(c, reply);
+      case K::SetRender:
+        return set_render(c, reply);
+      case K::Status:
+        return status(reply);
+      case K::Save:
+        return save(c.path, reply);
+      case K::Help:
+        reply["ok"] = true;
+        reply["commands"] = json::array();
+        for (const char* h : kHelp) reply["commands"].push_back(h);
+        return true;
+      case K::Quit:
+        engine_->call(session::Quit{});
+        reply["ok"] = true;
+        return false;
     }
-    if (c == "quit" || c == "exit") {
-      if (w.size() > 1) return fail(reply, c + ": takes no argument");
-      engine_->call(session::Quit{});
-      reply["ok"] = true;
-      return false;
-    }
-    return fail(reply, "unknown command \"" + c + "\" (help lists the commands)");
+    return fail(reply, "unknown command");
   }
 
  private:
@@ -166,23 +131,7 @@ class StepSession {
     return true;
   }
 
-  bool step(const std::vector<std::string>& w, json& r) {
-    std::int64_t n = 1;
-    if (w.size() > 2) return fail(r, "step: expected at most one argument, the number of steps");
-    if (w.size() == 2 && (!parse_int(w[1], n) || n < 0))
-      return fail(r, "step: \"" + w[1] + "\" is not a number of steps (an integer >= 0)");
-    return stepped(r, engine_->call(session::Step{n}));
-  }
-
-  bool run_to(const std::vector<std::string>& w, json& r) {
-    double t = 0;
-    if (w.size() != 2) return fail(r, "run-to: expected one argument, the time T");
-    if (!parse_real(w[1], t)) return fail(r, "run-to: \"" + w[1] + "\" is not a time");
-    return stepped(r, engine_->call(session::RunTo{t}));
-  }
-
-  bool frame(const std::vector<std::string>& w, json& r) {
-    if (w.size() > 1) return fail(r, "frame: takes no argument");
+  bool frame(json& r) {
     const SessionReply s = engine_->call(session::Snapshot{});
     pending_history_.insert(pending_history_.end(), s.history.begin(), s.history.end());
     r["ok"] = true;
@@ -208,50 +157,6 @@ class StepSession {
     return true;
   }
 
-  // Render options of one `render` command, as render.* overrides.
-  bool render_overrides(const std::vector<std::string>& w, std::size_t from, std::vector<std::string>& out,
-                        std::string& error) {
-    for (std::size_t i = from; i < w.size(); ++i) {
-      const std::string& o = w[i];
-      auto value = [&](std::string& v) {
-        if (i + 1 >= w.size()) {
-          error = "render: " + o + " needs a value";
-          return false;
-        }
-        v = w[++i];
-        return true;
-      };
-      std::string v;
-      if (o == "--whole-box") out.push_back("render.whole_box=true");
-      else if (o == "--no-overlay") out.push_back("render.overlay.enabled=false");
-      else if (o == "--view" || o == "--colormap") {
-        if (!value(v)) return false;
-        out.push_back("render." + o.substr(2) + "=" + toml_string(v));
-      } else if (o == "--slab" || o == "--extent") {
-        if (!value(v)) return false;
-        out.push_back("render." + o.substr(2) + "=" + v);
-      } else if (o == "--color-max") {
-        if (!value(v)) return false;
-        out.push_back("render.color_max=" + v);
-      } else if (o == "--size") {
-        if (!value(v)) return false;
-        const auto x = v.find_first_of("xX");
-        std::int64_t a = 0, b = 0;
-        if (x == std::string::npos || !parse_int(v.substr(0, x), a) || !parse_int(v.substr(x + 1), b)) {
-          error = "render: --size " + v + ": expected WxH, e.g. 640x360";
-          return false;
-        }
-        out.push_back("render.width=" + std::to_string(a));
-        out.push_back("render.height=" + std::to_string(b));
-      } else {
-        error = "render: unknown option \"" + o + "\" (--view, --size, --slab, --colormap, --color-max, --extent, "
-                "--whole-box, --no-overlay)";
-        return false;
-      }
-    }
-    return true;
-  }
-
   // The render settings of the scenario + the session's render.* sets + these options.
   bool settings_for(const std::vector<std::string>& extra, RenderSettings& out, std::string& key,
                     std::string& error) {
@@ -272,14 +177,16 @@ class StepSession {
     return true;
   }
 
-  bool render(const std::vector<std::string>& w, json& r) {
-    if (w.size() < 2) return fail(r, "render: expected a PNG path");
-    std::vector<std::string> opts;
+  bool render(const StepCommand& c, json& r) {
     std::string error, key;
-    if (!render_overrides(w, 2, opts, error)) return fail(r, error);
     RenderSettings settings;
-    if (!settings_for(opts, settings, key, error)) return fail(r, "render: " + error);
-    const std::string path = w[1];
+    if (!settings_for(c.overrides, settings, key, error)) return fail(r, "render: " + error);
+    const std::string& path = c.path;
+    try {  // before rendering: a FIFO, socket, device or folder there is named, never opened
+      require_regular_or_absent(path);
+    } catch (const std::exception& e) {
+      return fail(r, std::string("render: ") + e.what());
+    }
     const SessionReply s = engine_->call(session::Snapshot{});
     pending_history_.insert(pending_history_.end(), s.history.begin(), s.history.end());
     RenderRequest q;
@@ -313,40 +220,28 @@ class StepSession {
     return true;
   }
 
-  bool set(const std::vector<std::string>& w, json& r) {
-    if (w.size() != 3) return fail(r, "set: expected KEY VALUE");
-    std::string key = w[1];
-    r["key"] = key;
-    if (key.rfind("field.", 0) == 0) key = key.substr(6);
-    if (key == "omega" || key == "omega_ratio") {
-      double v = 0;
-      if (!parse_real(w[2], v)) return fail(r, "set " + w[1] + ": \"" + w[2] + "\" is not a number");
-      const SessionReply s = engine_->call(session::SetOmega{v, key == "omega_ratio"});
-      if (!s.ok) return fail(r, "set " + w[1] + ": " + s.error);
-      r["ok"] = true;
-      r["value"] = v;
-      put_status(r, s.status);
-      r["omega_ratio"] = s.status.omega / s.status.omega_c_eq27;
-      return true;
-    }
-    if (w[1].rfind("render.", 0) == 0) {
-      if (!find_render_key(w[1])) return fail(r, "set: unknown key \"" + w[1] + "\" (magchain keys lists them)");
-      RenderSettings settings;
-      std::string error, skey;
-      const std::string kv = w[1] + "=" + w[2];
-      if (!settings_for({kv}, settings, skey, error)) return fail(r, "set " + w[1] + ": " + error);
-      render_sets_.push_back(kv);
-      r["ok"] = true;
-      r["value"] = w[2];
-      return true;
-    }
-    if (find_param(w[1]))
-      return fail(r, "set: " + w[1] + " cannot be changed during a session (settable: omega, omega_ratio, render.*)");
-    return fail(r, "set: unknown key \"" + w[1] + "\" (settable: omega, omega_ratio, render.*)");
+  bool set_omega(const StepCommand& c, json& r) {
+    const SessionReply s = engine_->call(session::SetOmega{c.number, c.ratio});
+    if (!s.ok) return fail(r, "set " + c.key + ": " + s.error);
+    r["ok"] = true;
+    r["value"] = c.number;
+    put_status(r, s.status);
+    r["omega_ratio"] = s.status.omega / s.status.omega_c_eq27;
+    return true;
   }
 
-  bool status(const std::vector<std::string>& w, json& r) {
-    if (w.size() > 1) return fail(r, "status: takes no argument");
+  bool set_render(const StepCommand& c, json& r) {
+    RenderSettings settings;
+    std::string error, skey;
+    if (!settings_for(c.overrides, settings, skey, error))
+      return fail(r, "set " + c.key + ": " + error);
+    render_sets_.push_back(c.overrides.front());
+    r["ok"] = true;
+    r["value"] = c.value;
+    return true;
+  }
+
+  bool status(json& r) {
     const SessionReply s = engine_->call(session::Status{});
     r["ok"] = true;
     r["name"] = engine_->params().name;
@@ -367,19 +262,23 @@ class StepSession {
     return true;
   }
 
-  bool save(const std::vector<std::string>& w, json& r) {
-    if (w.size() != 2) return fail(r, "save: expected a path");
+  bool save(const std::string& path, json& r) {
+    try {  // (a FIFO, socket, device or folder there is refused before the engine is asked)
+      require_regular_or_absent(path);
+    } catch (const std::exception& e) {
+      return fail(r, std::string("save: ") + e.what());
+    }
     const SessionReply s = engine_->call(session::Checkpoint{});
     if (!s.ok) return fail(r, "save: " + s.error);
     try {
-      write_checkpoint_file(w[1], {scenario_.effective, s.checkpoint});
+      write_checkpoint_file(path, {scenario_.effective, s.checkpoint});
     } catch (const std::exception& e) {
       return fail(r, std::string("save: ") + e.what());
     }
     r["ok"] = true;
-    r["path"] = w[1];
+    r["path"] = path;
     std::error_code ec;
-    r["bytes"] = std::filesystem::file_size(w[1], ec);
+    r["bytes"] = std::filesystem::file_size(path, ec);
     r["state_bytes"] = s.checkpoint.size();
     put_status(r, s.status);
     return true;
