@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "engine/memory_estimate.hpp"
 #include "engine/models/sph_mach_check.hpp"
 #include "engine/models/sph_model.hpp"
 #include "engine/models/stokes_model.hpp"
@@ -21,9 +22,9 @@ std::unique_ptr<Simulation> make_model(const Params& p, const RunSetup& s, SimSt
 const std::vector<ModelTraits>& model_table() {
   static const std::vector<ModelTraits> table = {
       {"stokes", false, nullptr, validate_stokes_keys, validate_stokes_lubrication, nullptr,
-       make_model<StokesModel>},
+       make_model<StokesModel>, dense_bead_memory},
       {"sph", true, "inertial", validate_sph_keys, validate_sph_lubrication, check_mach_of_beads,
-       make_model<SphModel>},
+       make_model<SphModel>, lattice_particle_memory},
   };
   return table;
 }

@@ -16,6 +16,7 @@ namespace magchain {
 class Simulation;
 struct ParamError;
 struct RunSetup;
+struct MemoryEstimate;
 
 struct ModelTraits {
   const char* name;  // the value of fluid.model, and the model name in streams and checkpoints
@@ -32,6 +33,9 @@ struct ModelTraits {
   // Checks of the resolved run (nullptr: none); throws ParamException naming the key.
   void (*check_setup)(const Params& p, const RunSetup& s);
   std::unique_ptr<Simulation> (*make)(const Params& p, const RunSetup& s, SimState initial);
+  // The peak memory of a run, estimated before anything is allocated (nullptr: none, no
+  // check); engine/memory_estimate.hpp.
+  MemoryEstimate (*memory)(const Params& p) = nullptr;
 };
 
 // Every model, in the order `magchain keys` lists them.

@@ -1,7 +1,5 @@
 #include "engine/param_schema.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -416,6 +414,9 @@ std::string check_value(const ParamSpec& spec, const ParamValue& value) {
     case ParamKind::String: {
       if (!std::holds_alternative<std::string>(value)) return "expected a string";
       const auto& s = std::get<std::string>(value);
+      if (s.size() > kMaxStringBytes)
+        return "is " + std::to_string(s.size()) + " bytes long, more than a string key may have (" +
+               std::to_string(kMaxStringBytes) + ")";
       if (spec.choices.empty()) return "";
       for (const auto& c : spec.choices)
         if (c == s) return "";
@@ -508,19 +509,8 @@ void validate_sph(const Params& p, Err&& err) {
     too_fine("output.stream_quantum_v", p.output.stream_quantum_v, p.fluid.sound_speed,
              "velocities (below the speed of sound)");
   }
-  // Memory: particle arrays (13 numbers) and the neighbour list (4 bytes an entry, rows of
-  // about 1.2 times the neighbours within rcut + skin).
-  const double radius = rcut + p.fluid.skin * dx;
-  const double entries = 1.2 * 4.0 / 3.0 * M_PI * std::pow(radius / dx, 3);
-  const double bytes = particles * (13 * 8 + 4 * entries);
-  const double ram = static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
-                     static_cast<double>(sysconf(_SC_PAGE_SIZE));
-  if (ram > 0 && bytes > 0.8 * ram) {
-    std::ostringstream os;
-    os << "the fluid would need about " << bytes / 1e9 << " GB (" << particles
-       << " particles), more than 80 % of this machine's " << ram / 1e9 << " GB";
-    err("fluid.dx", os.str());
-  }
+  // (The memory the particles need is checked before the model is made, against this
+  // machine's bound: engine/memory_estimate.hpp.)
   // Flows must be periodic in the box: whole wavelengths across every side they vary along.
   const double k = p.flow.wavenumber;
   auto whole_waves = [&](const char* key, double L) {

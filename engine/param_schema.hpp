@@ -41,8 +41,11 @@ struct ExclusiveGroup {
 };
 const std::vector<ExclusiveGroup>& exclusive_groups();
 
-// Checks a value against the key's type and range. Returns "" when it is valid,
-// otherwise the reason (without the key, which the caller prefixes).
+// The longest value of a string key (a name, a description, a path), in bytes.
+inline constexpr std::size_t kMaxStringBytes = 4096;
+
+// Checks a value against the key's type and range (and a string's length). Returns ""
+// when it is valid, otherwise the reason (without the key, which the caller prefixes).
 std::string check_value(const ParamSpec& spec, const ParamValue& value);
 std::string format_value(const ParamValue& value);
 std::string format_range(const ParamSpec& spec);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "engine/chain_layout.hpp"
+#include "engine/memory_estimate.hpp"
 #include "engine/model_traits.hpp"
 #include "engine/param_schema.hpp"
 #include "engine/repulsion.hpp"
@@ -166,6 +167,7 @@ RunSetup resolve_run(const Params& p) {
 
 std::unique_ptr<Simulation> make_simulation(const Params& p) {
   RunSetup s = resolve_run(p);
+  check_memory(p);  // before the model allocates anything
   const double a = p.beads.radius;
   Vec3s x;
   if (p.beads.layout == "positions") {

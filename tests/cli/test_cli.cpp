@@ -840,6 +840,33 @@ TEST_F(CliBadInput, WriteErrorsAreReportedNamingTheFile) {
   EXPECT_TRUE(contains(ode.err, "--ode ode.csv: cannot write")) << ode.err;
 }
 
+// A scenario whose memory cannot fit is refused before anything is allocated, naming the
+// key and the estimate (it used to end in std::bad_alloc after a long wait). The bound
+// here is an address-space limit of 4 GB (ulimit -v), under which the 14.4 GB of a
+// 10,000-bead chain's dense matrices cannot be had on any machine.
+TEST_F(CliBadInput, AScenarioThatCannotFitInMemoryIsRefusedNamingTheKey) {
+  const fs::path err = root_ / "limited.txt";
+  auto limited = [&](const std::string& args) {
+    const std::string cmd = "cd " + quote(cwd_.string()) + " && timeout -s KILL 30 bash -c " +
+                            quote("ulimit -v 4000000; exec " + quote(MAGCHAIN_BIN) + " " + args) +
+                            " >/dev/null 2>" + quote(err.string());
+    const int status = std::system(cmd.c_str());
+    return Result{WIFEXITED(status) ? WEXITSTATUS(status) : -1, "", read_file(err)};
+  };
+  if (limited("keys").code != 0)
+    GTEST_SKIP() << "the program does not start under ulimit -v (a sanitizer build)";
+  const Result r = limited("run quick --no-frames -q --out o --set beads.count=10000");
+  EXPECT_EQ(r.code, 2) << describe(r);
+  EXPECT_TRUE(
+      contains(r.err, "beads.count: the stokes model would need about 14.4 GB (144 N^2 bytes"))
+      << r.err;
+  EXPECT_TRUE(contains(r.err, "more than the address-space limit (ulimit -v) (4.1 GB)")) << r.err;
+  const Result step = limited("step quick -q --set beads.count=10000");
+  EXPECT_EQ(step.code, 2) << describe(step);
+  EXPECT_TRUE(contains(step.err, "beads.count: the stokes model would need about 14.4 GB"))
+      << step.err;
+}
+
 // A folder where the run writes a file is found before the run, not at its end.
 TEST_F(CliBadInput, AFolderInPlaceOfAnOutputFileIsRefusedUpFront) {
   fs::create_directories(cwd_ / "o" / "summary.json");
