@@ -3,7 +3,7 @@
 # resume/: starting from a saved state and continuing in place; report/: what a run or a
 # command prints and charts at its end, and the movie; pipeline/: the engine, render and
 # stream-writer threads; play/: reading a recorded stream back; scenario/: scenario
-# files, --set and the view options.
+# files, --set and the view options; serve/: the HTTP side of `magchain serve`.
 add_library(magchain_app STATIC
   commands/cmd_run.cpp commands/cmd_play.cpp commands/cmd_serve.cpp commands/cmd_step.cpp
   commands/cmd_sweep.cpp commands/cmd_theory.cpp commands/cmd_keys.cpp commands/step_command.cpp
@@ -15,6 +15,7 @@ add_library(magchain_app STATIC
   pipeline/engine_session.cpp pipeline/frame_pipeline.cpp pipeline/stream_pipeline.cpp
   pipeline/render_worker.cpp pipeline/progress.cpp
   play/stream_view.cpp play/vtk_export.cpp play/stream_info.cpp play/frame_selection.cpp play/stream_player.cpp
+  serve/guarded_http_server.cpp serve/live_view_routes.cpp
   scenario/scenario_loader.cpp scenario/view_overrides.cpp scenario/toml_depth_guard.cpp
   sweep/sweep_trial.cpp sweep/sweep_record.cpp sweep/sweep_runner.cpp sweep/sweep_mpi.cpp)
 magchain_precompile(magchain_app <fmt/core.h>)

@@ -1,13 +1,10 @@
 // `magchain serve STREAM [--host 127.0.0.1] [--port 8080]`: a live view of a run in a web
 // browser, for a machine without a display (reach it through an SSH tunnel). It follows
 // the state stream as `play --follow` does and renders its newest frame, with the same
-// look options as `play`; an HTTP server (cpp-httplib) answers
-//   /             a page showing the newest frame, refreshed as new ones arrive
-//   /frame.png    the newest frame
-//   /status.json  which frame that is, the stream's frame count, whether the run is done
+// look options as `play`; an HTTP server (app/serve/: cpp-httplib behind a guarded
+// connection loop) answers the page, /frame.png and /status.json (live_view_routes.hpp)
 // until Ctrl-C (SIGINT) or SIGTERM, which end it normally (exit 0).
 #include <fmt/core.h>
-#include <httplib.h>
 
 #include <atomic>
 #include <chrono>
@@ -20,6 +17,8 @@
 
 #include "app/commands/commands.hpp"
 #include "app/play/stream_view.hpp"
+#include "app/serve/guarded_http_server.hpp"
+#include "app/serve/live_view_routes.hpp"
 #include "engine/io/state_stream_reader.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
@@ -30,79 +29,6 @@ namespace {
 
 std::atomic<bool> g_serve_stop{false};
 extern "C" void on_serve_signal(int) { g_serve_stop = true; }
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-std::string page(const std::string& stream) {
-  return "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>magchain: " +
-         html_escape(stream) +
-         "</title>\n<style>body{background:#111;color:#ddd;font:14px sans-serif;margin:1em}"
-         "img{max-width:100%;display:block;margin-top:.5em}</style></head>\n<body><div "
-         "id=\"s\">waiting for the "
-         "first frame</div><img id=\"f\" alt=\"the newest frame\">\n<script>\nlet shown = -1;\n"
-         "async function poll() {\n  try {\n    const s = await (await fetch('status.json', "
-         "{cache: 'no-store'})).json();\n"
-         "    document.getElementById('s').textContent = s.frame < 0 ? 'waiting for the first "
-         "frame' :\n"
-         "      `${s.stream}: frame ${s.frame} of ${s.frames}, t = ${s.t}, step ${s.step}` +\n"
-         "      (s.indexed ? ' (the run is done)' : s.writer_gone ? ' (its writer is gone)' : "
-         "'');\n"
-         "    if (s.frame >= 0 && s.frame !== shown) { shown = s.frame; "
-         "document.getElementById('f').src = 'frame.png?k=' + s.frame; }\n"
-         "  } catch (e) { document.getElementById('s').textContent = 'magchain serve does not "
-         "answer'; }\n"
-         "  setTimeout(poll, 500);\n}\npoll();\n</script></body></html>\n";
-}
-
-// The newest rendered frame, shared with the server's threads.
-struct Newest {
-  std::mutex m;
-  std::string png;  // bytes
-  nlohmann::json status;
-};
-
-// The server's three answers: the page, the newest frame, its status.
-void add_routes(httplib::Server& server, Newest& newest, const std::string& html) {
-  server.Get("/", [html](const httplib::Request&, httplib::Response& res) {
-    res.set_content(html, "text/html; charset=utf-8");
-  });
-  server.Get("/frame.png", [&newest](const httplib::Request&, httplib::Response& res) {
-    std::lock_guard<std::mutex> lock(newest.m);
-    res.set_header("Cache-Control", "no-store");
-    if (newest.png.empty()) {
-      res.status = 503;
-      res.set_content("no frame yet\n", "text/plain");
-      return;
-    }
-    res.set_content(newest.png, "image/png");
-  });
-  server.Get("/status.json", [&newest](const httplib::Request&, httplib::Response& res) {
-    std::lock_guard<std::mutex> lock(newest.m);
-    res.set_header("Cache-Control", "no-store");
-    res.set_content(newest.status.dump(), "application/json");
-  });
-}
 
 // Renders the newest frame of the stream when it has grown; the theta(t) plot gets every
 // frame before it (their bead part only), as in `play`.
@@ -202,16 +128,16 @@ int cmd_serve(const ServeOptions& o) {
   Newest newest;
   newest.status = {
       {"stream", o.stream}, {"frame", -1}, {"frames", r.frames()}, {"indexed", r.indexed()}};
-  httplib::Server server;
+  // (slow, idle and malformed clients: app/serve/guarded_http_server.hpp)
+  GuardedHttpServer server;
   // cpp-httplib's default also sets SO_REUSEPORT, with which a second server on a taken
   // port would share it silently; SO_REUSEADDR alone lets a restart reuse the port.
   server.set_socket_options([](socket_t sock) {
     int yes = 1;
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });
-  add_routes(server, newest, page(o.stream));
-  const int port = o.port == 0 ? server.bind_to_any_port(o.host)
-                               : (server.bind_to_port(o.host, o.port) ? o.port : -1);
+  add_live_view_routes(server, newest, live_view_page(o.stream));
+  const int port = server.bind_and_listen(o.host, o.port);
   if (port <= 0) {
     fmt::print(stderr,
                "error: --host {} --port {}: cannot listen there (in use, or not an address of this "
