@@ -34,6 +34,23 @@ target_compile_options(magchain_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-maybe-uninitialized
   -Werror)
 
+# libFuzzer harnesses (tests/fuzz; scripts/fuzz.sh configures its own build folder with
+# clang): every library is instrumented for coverage and built with AddressSanitizer +
+# UndefinedBehaviorSanitizer; the harnesses link libFuzzer's main. Warnings stay warnings
+# there: the gcc build is the one that holds them to -Werror.
+option(MAGCHAIN_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only)" OFF)
+if(MAGCHAIN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MAGCHAIN_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14; Debian: clang-14, libfuzzer-14-dev)")
+  endif()
+  if(MAGCHAIN_SANITIZE OR MAGCHAIN_TSAN)
+    message(FATAL_ERROR "MAGCHAIN_FUZZ brings its own sanitizers; do not combine it with MAGCHAIN_SANITIZE or MAGCHAIN_TSAN")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  target_compile_options(magchain_warnings INTERFACE -Wno-error)
+endif()
+
 if(MAGCHAIN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
@@ -136,4 +153,7 @@ if(MAGCHAIN_TESTS)
 endif()
 if(MAGCHAIN_BENCH)
   add_subdirectory(bench)
+endif()
+if(MAGCHAIN_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -22,6 +22,7 @@ packages=(
   libopenmpi-dev openmpi-bin  # sweep over MPI ranks (CMake option MAGCHAIN_MPI), mpirun for its tests
   libhwy-dev               # SPH pair passes: Google Highway SIMD with run-time dispatch
   dpkg-dev                 # cpack -G DEB: dpkg-shlibdeps for the package's dependencies
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev libomp-14-dev  # scripts/fuzz.sh: libFuzzer harnesses (tests/fuzz)
 )
 if [ "${1:-}" = "--bench" ]; then
   packages+=(python3-pysph)  # bench_sph_throughput runs the same case in PySPH

@@ -2,6 +2,7 @@
 # The test suite (the second of the README's two commands; .ci/run runs it): installs
 # what is missing, builds, runs every test in the release build.
 #   --long      also the long validations left out of the default run (below)
+# Then every libFuzzer harness runs for 15 s (scripts/fuzz.sh; MAGCHAIN_FUZZ_SECONDS).
 #   --sanitize  then rebuilds with AddressSanitizer + UndefinedBehaviorSanitizer and runs
 #               the suite again, and runs the threaded pipeline under ThreadSanitizer
 # CI runs it without options; the sanitizer passes do not fit CI's 20-minute budget and
@@ -36,6 +37,14 @@ MAGCHAIN_BUILD_TARGET=magchain_tests bash scripts/build.sh build
 export OMP_WAIT_POLICY=PASSIVE
 ctest --test-dir build --output-on-failure -j "$(nproc)" "${exclude[@]}"
 echo "test.sh: release build and tests done at ${SECONDS} s"
+# The libFuzzer harnesses (tests/fuzz), built with clang in build-fuzz, each run briefly
+# from its seed corpus (MAGCHAIN_FUZZ_SECONDS each, default 15; 0 leaves them out): any
+# crash, leak, hang or out-of-memory fails the suite. docs/testing.md, *Fuzzing*.
+fuzz_seconds=${MAGCHAIN_FUZZ_SECONDS:-15}
+if [ "$fuzz_seconds" != 0 ]; then
+  bash scripts/fuzz.sh "$fuzz_seconds"
+  echo "test.sh: fuzzing done at ${SECONDS} s"
+fi
 # The sanitizer builds: -O1 with line tables only (-g1) compiles in about half the time
 # of -O2 -g (measured on the largest test file: 10 s against 19 s) and still gives
 # file:line in the reports.

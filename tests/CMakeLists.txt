@@ -37,11 +37,16 @@ target_link_libraries(magchain_stream_tests PRIVATE magchain_app zstd::libzstd_s
 add_dependencies(magchain_stream_tests magchain)
 gtest_discover_tests(magchain_stream_tests DISCOVERY_TIMEOUT 60)
 
+# The fuzz harnesses' corpora replayed (tests/fuzz/CMakeLists.txt; scripts/fuzz.sh fuzzes).
+if(NOT MAGCHAIN_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # What `ctest` needs: the program and the test programs (scripts/test.sh builds only
 # this target; the benchmarks are built by scripts/main.sh and `cmake --build build`).
 add_custom_target(magchain_tests)
 add_dependencies(magchain_tests magchain magchain_unit_tests magchain_cli_tests magchain_render_tests
-  magchain_pipeline_tests magchain_stream_tests)
+  magchain_pipeline_tests magchain_stream_tests ${MAGCHAIN_FUZZ_REPLAYS})
 
 # Install and relocate (docs/install.md): `cmake --install` into a temporary prefix, the
 # prefix copied elsewhere, `magchain run quick --frames` from the copy against the build
