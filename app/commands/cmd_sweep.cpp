@@ -23,6 +23,7 @@
 #include "app/sweep/sweep_record.hpp"
 #include "app/sweep/sweep_runner.hpp"
 #include "engine/critical_frequency.hpp"
+#include "engine/memory_estimate.hpp"
 #include "engine/model_traits.hpp"
 #include "engine/param_schema.hpp"
 #include "engine/simulation.hpp"
@@ -183,6 +184,8 @@ std::vector<std::string> load_and_check(const SweepOptions& o, const Plan& plan,
       probe.field.omega_is_ratio = true;
       probe.field.omega_ratio = 1;
       resolve_run(probe);
+      probe.beads.count = n_hi;  // the largest trial: refused now if it cannot fit in memory
+      check_memory(probe);
     } catch (const ScenarioError& e) {
       problems = e.messages();
     } catch (const std::exception& e) {
