@@ -383,18 +383,30 @@ TEST_F(Serve, StatusKeepsAnsweringWhileIdleAndSlowClientsHoldConnections) {
   EXPECT_EQ(stop(), 0);
 }
 
-// Beyond the connection limit, a connection is answered 503 at once.
+// Beyond the connection limit, a connection is answered 503 at once. The held ones send
+// half a request's head (the server then waits up to the request's deadline for the rest);
+// a new connection is tried until one is answered 503 (at most 3 s: on a loaded machine
+// the held ones may take a moment to be taken up).
 TEST_F(Serve, ConnectionsBeyondTheLimitAreAnswered503) {
   ASSERT_EQ(magchain("run quick --out run -q --no-frames --set time.rotations=0.05"), 0);
   const int port = start("run/run.mcs --size 160x120");
   ASSERT_GT(port, 0) << slurp(dir_ / "serve.err");
+  const std::string half = "GET /status.json HTTP/1.1\r\nHost: x\r\n";
   std::vector<int> held;
-  for (int i = 0; i < magchain::GuardedHttpServer::kMaxConnections; ++i)
+  for (int i = 0; i < magchain::GuardedHttpServer::kMaxConnections; ++i) {
     held.push_back(connect_to(port));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const std::string over = raw_reply(port, "GET /status.json HTTP/1.1\r\nHost: x\r\n\r\n", 1.0);
+    if (held.back() >= 0) ::send(held.back(), half.data(), half.size(), MSG_NOSIGNAL);
+  }
+  std::string over;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while (std::chrono::steady_clock::now() < end) {
+    over = raw_reply(port, "GET /status.json HTTP/1.1\r\nHost: x\r\n\r\n", 1.0);
+    if (status_line(over) == "HTTP/1.1 503 Service Unavailable") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
   for (int fd : held)
     if (fd >= 0) ::close(fd);
   EXPECT_EQ(status_line(over), "HTTP/1.1 503 Service Unavailable") << over;
+  EXPECT_NE(over.find("Retry-After: 1"), std::string::npos) << over;
   EXPECT_EQ(stop(), 0);
 }
