@@ -9,9 +9,11 @@
 //   u64 bead count, then per bead: radius mass (f64), inertia_body, inertia_body_inv
 //      (9 f64 each, column-major), com centre_body (3 f64), q (x y z w), v L omega force
 //      torque hydro_force hydro_torque (3 f64 each), prescribed hold_position (u8)
-// Everything is read and checked (counts, ids a permutation, bead indices in range)
-// before the model changes.
+// Everything is read and checked (counts, ids a permutation, bead indices in range, every
+// particle number finite, positions near the box) before the model changes.
 #include <array>
+#include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "engine/checkpoint_codec.hpp"
@@ -71,10 +73,29 @@ void SphModel::read_state(CheckpointReader& r) {
   CommonState common = read_common(r);
   const std::uint64_t n = particles_.size();
   r.get_count("sph.particles", n, 0);
+  // Values no run writes (a crafted file; the containers' checksums hold) are refused before
+  // they reach the list's cell arithmetic: every number finite, positions within one box
+  // length of the periodic box [0, L) (a run keeps them wrapped into it).
+  auto read_doubles = [&](const char* what, int axis) {
+    const std::size_t at = r.offset() + 8;
+    std::vector<double> a = r.get_array<double>(what, n);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const double v = a[i];
+      const bool outside = axis >= 0 && !(v >= -box_.L[axis] && v < 2 * box_.L[axis]);
+      if (!std::isfinite(v) || outside) {
+        char value[32];
+        std::snprintf(value, sizeof value, "%.6g", v);
+        r.fail(at + 8 * i, std::string(what) + ": particle " + std::to_string(i) + ": " + value +
+                               (outside ? " is outside the periodic box" : " is not finite"));
+      }
+    }
+    return a;
+  };
   sph::Particles q;
   {
     auto arrays = double_arrays(q);
-    for (std::size_t k = 0; k < arrays.size(); ++k) *arrays[k] = r.get_array<double>(kDoubleNames[k], n);
+    for (std::size_t k = 0; k < arrays.size(); ++k)
+      *arrays[k] = read_doubles(kDoubleNames[k], k < 3 ? static_cast<int>(k) : -1);
   }
   const std::size_t id_at = r.offset() + 8;
   q.id = r.get_array<std::int32_t>("sph.id", n);
@@ -96,15 +117,15 @@ void SphModel::read_state(CheckpointReader& r) {
       r.fail(bead_at + 4 * i, "sph.bead: bead index " + std::to_string(q.bead[i]) +
                                   " out of range (this simulation has " + std::to_string(nbeads) +
                                   " beads)");
-  q.bx = r.get_array<double>("sph.bx", n);
-  q.by = r.get_array<double>("sph.by", n);
-  q.bz = r.get_array<double>("sph.bz", n);
-  auto dx = r.get_array<double>("sph.disp_x", n);
-  auto dy = r.get_array<double>("sph.disp_y", n);
-  auto dz = r.get_array<double>("sph.disp_z", n);
-  const auto lx = r.get_array<double>("sph.build_x", n);
-  const auto ly = r.get_array<double>("sph.build_y", n);
-  const auto lz = r.get_array<double>("sph.build_z", n);
+  q.bx = read_doubles("sph.bx", -1);
+  q.by = read_doubles("sph.by", -1);
+  q.bz = read_doubles("sph.bz", -1);
+  auto dx = read_doubles("sph.disp_x", -1);
+  auto dy = read_doubles("sph.disp_y", -1);
+  auto dz = read_doubles("sph.disp_z", -1);
+  const auto lx = read_doubles("sph.build_x", 0);
+  const auto ly = read_doubles("sph.build_y", 1);
+  const auto lz = read_doubles("sph.build_z", 2);
   const std::size_t builds_at = r.offset();
   const auto builds = r.get<std::int64_t>("sph.list_builds");
   if (builds < 1) r.fail(builds_at, "sph.list_builds: " + std::to_string(builds) + ", at least 1");
@@ -115,7 +136,10 @@ void SphModel::read_state(CheckpointReader& r) {
     B.mass = r.get<double>("sph.bead.mass");
     B.inertia_body = r.get_mat3("sph.bead.inertia_body");
     B.inertia_body_inv = r.get_mat3("sph.bead.inertia_body_inv");
+    const std::size_t com_at = r.offset();
     B.com = r.get_vec3("sph.bead.com");
+    if (!B.com.allFinite() || B.com.cwiseAbs().maxCoeff() > 1e6 * box_.L.maxCoeff())
+      r.fail(com_at, "sph.bead.com: a bead centre that is not finite or far beyond the box");
     B.centre_body = r.get_vec3("sph.bead.centre_body");
     B.q = r.get_quat("sph.bead.q");
     for (Vec3* v : {&B.v, &B.L, &B.omega, &B.force, &B.torque, &B.hydro_force, &B.hydro_torque})

@@ -407,3 +407,40 @@ TEST(Checkpoint, CorruptParticleIdsAreRefusedNotACrash) {
   EXPECT_EQ(refused_at(*sph, blob, &what), it - blob.begin());
   EXPECT_NE(what.find("sph.id"), std::string::npos) << what;
 }
+
+// Found by tests/fuzz/fuzz_checkpoint_file (its regression file is in the corpus): a
+// particle position of 1.24e232 in the list-build positions reached the neighbour list's
+// cell arithmetic (a double-to-int overflow). Every particle number must be finite and
+// positions near the periodic box; the refusal names the array and the byte offset.
+TEST(Checkpoint, AParticlePositionFarOutsideTheBoxOrNotFiniteIsRefusedNotACrash) {
+  Params ps = scenes::sph_beads(6, 6, 6, 0.5, 10, {Vec3(-1.1, 0, 0), Vec3(1.1, 0, 0)});
+  ps.fluid.threads = 1;
+  auto sph = make_simulation(ps);
+  const auto saved = save_checkpoint(*sph);
+  const auto& q = dynamic_cast<SphModel&>(*sph).particles();
+  // The first particles' x: first the current positions (sph.x), last the positions of the
+  // list build (sph.build_x; in the order of that build).
+  std::vector<std::uint8_t> pattern(8 * 4);
+  for (int k = 0; k < 4; ++k) std::memcpy(pattern.data() + 8 * k, &q.x[k], 8);
+  const auto first = std::search(saved.begin(), saved.end(), pattern.begin(), pattern.end());
+  const auto last = std::find_end(saved.begin(), saved.end(), pattern.begin(), pattern.end());
+  ASSERT_NE(first, saved.end());
+  ASSERT_NE(first, last);
+  struct Case {
+    std::ptrdiff_t at;
+    double value;
+    const char* what;
+  };
+  for (const Case c : {Case{first - saved.begin(), 1.24201e232, "sph.x: particle 0: "},
+                       Case{first - saved.begin(), std::nan(""), "sph.x: particle 0: "},
+                       Case{last - saved.begin(), 1.24201e232, "sph.build_x: particle "},
+                       Case{last - saved.begin(), -1e3, "sph.build_x: particle "}}) {
+    auto blob = saved;
+    std::memcpy(blob.data() + c.at, &c.value, 8);
+    std::string what;
+    EXPECT_EQ(refused_at(*sph, blob, &what), c.at) << c.what << c.value;
+    EXPECT_NE(what.find(c.what), std::string::npos) << what;
+  }
+  // The unchanged blob restores.
+  EXPECT_EQ(refused_at(*sph, saved), -1);
+}
