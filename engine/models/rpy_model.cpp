@@ -47,9 +47,9 @@ std::string RpyModel::describe() const {
   std::ostringstream os;
   os << "RPY far field";
   if (params_.lubrication.enabled)
-    os << "; near field below a gap of " << params_.lubrication.cutoff
-       << " a: " << (near_.exact ? "exact squeeze minus its RPY part" : "Eq. 31's f")
-       << ", Eq. 31's g tangential";
+    os << "; near field below a gap of " << params_.lubrication.cutoff << " a: "
+       << (near_.exact ? "the exact squeeze minus its RPY part, Eq. 31's g on the sliding"
+                       : "Eqs. 30-31 (f, g) on the relative translation");
   return os.str();
 }
 

@@ -311,8 +311,9 @@ TEST(ScenarioRange, MinGapNotBelowCutoff) {
 }
 
 TEST(ScenarioRange, UnknownChoice) {
-  expect_single(errors_of(std::string("[fluid]\nmodel = \"lbm\"\n") + kMinimal),
-                "test.toml:2:9: fluid.model: must be one of \"stokes\" | \"sph\", got \"lbm\"");
+  expect_single(
+      errors_of(std::string("[fluid]\nmodel = \"lbm\"\n") + kMinimal),
+      "test.toml:2:9: fluid.model: must be one of \"stokes\" | \"rpy\" | \"sph\", got \"lbm\"");
   expect_single(
       errors_of(std::string("[fluid]\ndynamics = \"fast\"\n") + kMinimal),
       "test.toml:2:12: fluid.dynamics: must be one of \"overdamped\" | \"inertial\", got \"fast\"");
