@@ -17,7 +17,7 @@ cp tests/cli/sph_tiny_sweep.toml "$work/sph_small.toml"
 
 seconds() { /usr/bin/time -f %e "$@" 2>&1 >/dev/null | tail -1; }
 
-echo "machine: $(nproc) cores, $(date -u +%FT%TZ); timings on a shared machine"
+echo "machine: $(nproc) cores, $(date -u +%FT%TZ)"
 stokes=(fig5_sweep --n 4..11 --points 2 --threads 1)
 sph=("$work/sph_small.toml" --n 3 --points 2 --lo 0.7 --hi 1.4 --tol 0.5 --rotations 0.5 --threads 1)
 for name in stokes sph; do
