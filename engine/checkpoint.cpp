@@ -167,6 +167,12 @@ void Simulation::write_common(CheckpointWriter& w) const {
   w.put_quats(b.q);
 }
 
+void Simulation::read_common_only(CheckpointReader& in) {
+  CommonState c = read_common(in);
+  in.expect_end();
+  apply_common(std::move(c));
+}
+
 Simulation::CommonState Simulation::read_common(CheckpointReader& r) const {
   CommonState c;
   c.state.t = r.get<double>("t");

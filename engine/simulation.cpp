@@ -37,6 +37,30 @@ void Simulation::step() {
   state_.step += 1;
 }
 
+int Simulation::substeps_within(double dt, double limit) const {
+  if (!(dt > limit)) return 1;
+  const double need = std::ceil(dt / limit);
+  if (need > params_.time.max_substeps) {
+    std::ostringstream os;
+    os << "step " << state_.step << " (t = " << state_.t << "): the stability limit fell to "
+       << limit << ", which would need " << need
+       << " substeps (time.max_substeps = " << params_.time.max_substeps << ")";
+    throw SimulationError(os.str());
+  }
+  return static_cast<int>(need);
+}
+
+void Simulation::check_beads_finite(bool spin) const {
+  const BeadState& b = state_.beads;
+  for (std::size_t i = 0; i < b.x.size(); ++i)
+    if (!b.x[i].allFinite() || !b.v[i].allFinite() || (spin && !b.w[i].allFinite())) {
+      std::ostringstream os;
+      os << "step " << state_.step << " (t = " << state_.t << "): bead " << i
+         << " has a non-finite position or velocity";
+      throw SimulationError(os.str());
+    }
+}
+
 bool Simulation::beads_overlap() const {
   const double contact = 2 * state_.beads.radius;
   bool overlap = false;
@@ -147,8 +171,9 @@ RunSetup resolve_run(const Params& p) {
                                     : ""));
   s.t_end = p.time.rotations > 0 ? p.time.rotations * 2 * M_PI / s.omega : p.time.duration;
   if (!(s.t_end > 0 && std::isfinite(s.t_end)))
-    throw ParamException(p.time.rotations > 0 ? "time.rotations" : "time.duration",
-                         "the run lasts " + num(s.t_end) + " time units (omega = " + num(s.omega) + ")");
+    throw ParamException(
+        p.time.rotations > 0 ? "time.rotations" : "time.duration",
+        "the run lasts " + num(s.t_end) + " time units (omega = " + num(s.omega) + ")");
   if (const ModelTraits* m = find_model(p.fluid.model); m && m->check_setup) m->check_setup(p, s);
   const double period = s.omega > 0 ? 2 * M_PI / s.omega : s.t_end;
   if (p.time.dt > 0) {

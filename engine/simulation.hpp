@@ -124,6 +124,14 @@ class Simulation {
   void write_common(CheckpointWriter& out) const;
   CommonState read_common(CheckpointReader& in) const;  // changes nothing
   void apply_common(CommonState common);
+  // Substeps of a step dt that keep each under the stability limit; throws SimulationError
+  // when that needs more than time.max_substeps.
+  int substeps_within(double dt, double limit) const;
+  // A bead model's checkpoint: the common state and nothing else.
+  void read_common_only(CheckpointReader& in);
+  // Throws SimulationError naming the step and the bead when a bead's position or velocity
+  // (and, with spin, its angular velocity) is not finite.
+  void check_beads_finite(bool spin) const;
   bool beads_overlap() const;  // two bead centres closer than 2a
 
   // What the current step's clamps did: the pair evaluators set pair_clamps_, the sph

@@ -209,18 +209,7 @@ double RpyModel::stable_dt() const {
 int RpyModel::advance(double dt) {
   const SerialEigen serial;
   const double limit = stable_dt();
-  int n = 1;
-  if (dt > limit) {
-    const double need = std::ceil(dt / limit);
-    if (need > params_.time.max_substeps) {
-      std::ostringstream os;
-      os << "step " << state_.step << " (t = " << state_.t << "): the stability limit fell to "
-         << limit << ", which would need " << need
-         << " substeps (time.max_substeps = " << params_.time.max_substeps << ")";
-      throw SimulationError(os.str());
-    }
-    n = static_cast<int>(need);
-  }
+  const int n = substeps_within(dt, limit);
   const BeadState backup = state_.beads;
   const double h = dt / n;
   for (int k = 0; k < n; ++k) substep(k * h, h);
@@ -247,29 +236,14 @@ void RpyModel::substep(double t0, double h) {
     b.v[i] = uw.segment<3>(k);
     b.w[i] = uw.segment<3>(k + 3);
     b.x[i] += h * b.v[i];
-    const double angle = b.w[i].norm() * h;
-    if (angle > 0)
-      b.q[i] = (Quat(Eigen::AngleAxisd(angle, b.w[i].normalized())) * b.q[i]).normalized();
+    b.q[i] = rotate(b.q[i], b.w[i], h);
   }
 }
 
 void RpyModel::write_state(CheckpointWriter& out) const { write_common(out); }
 
-void RpyModel::read_state(CheckpointReader& in) {
-  CommonState c = read_common(in);
-  in.expect_end();
-  apply_common(std::move(c));
-}
+void RpyModel::read_state(CheckpointReader& in) { read_common_only(in); }
 
-void RpyModel::check_finite() const {
-  const BeadState& b = state_.beads;
-  for (std::size_t i = 0; i < b.x.size(); ++i)
-    if (!b.x[i].allFinite() || !b.v[i].allFinite() || !b.w[i].allFinite()) {
-      std::ostringstream os;
-      os << "step " << state_.step << " (t = " << state_.t << "): bead " << i
-         << " has a non-finite position or velocity";
-      throw SimulationError(os.str());
-    }
-}
+void RpyModel::check_finite() const { check_beads_finite(true); }
 
 }  // namespace magchain

@@ -345,7 +345,7 @@ int SphModel::advance(double dt) {
   for (auto& B : beads_) {
     if (!B.hold_position) {
       B.com += dt * B.v;
-      B.q = sph::rotate(B.q, B.omega, dt);
+      B.q = rotate(B.q, B.omega, dt);
     }
     if (!B.prescribed) B.update_omega();
   }

@@ -126,18 +126,7 @@ double StokesModel::stable_dt() const {
 
 int StokesModel::advance(double dt) {
   const double limit = stable_dt();
-  int n = 1;
-  if (dt > limit) {
-    const double need = std::ceil(dt / limit);
-    if (need > params_.time.max_substeps) {
-      std::ostringstream os;
-      os << "step " << state_.step << " (t = " << state_.t << "): the stability limit fell to "
-         << limit << ", which would need " << need
-         << " substeps (time.max_substeps = " << params_.time.max_substeps << ")";
-      throw SimulationError(os.str());
-    }
-    n = static_cast<int>(need);
-  }
+  const int n = substeps_within(dt, limit);
   const BeadState backup = state_.beads;
   const double h = dt / n;
   for (int k = 0; k < n; ++k) {
@@ -187,29 +176,14 @@ void StokesModel::substep_inertial(double t0, double h) {
   const double rot_decay = std::exp(-zeta_rot_ * h / b.inertia);
   for (std::size_t i = 0; i < n; ++i) {
     b.w[i] *= rot_decay;
-    const double angle = b.w[i].norm() * h;
-    if (angle > 0)
-      b.q[i] = (Quat(Eigen::AngleAxisd(angle, b.w[i].normalized())) * b.q[i]).normalized();
+    b.q[i] = rotate(b.q[i], b.w[i], h);
   }
 }
 
 void StokesModel::write_state(CheckpointWriter& out) const { write_common(out); }
 
-void StokesModel::read_state(CheckpointReader& in) {
-  CommonState c = read_common(in);
-  in.expect_end();
-  apply_common(std::move(c));
-}
+void StokesModel::read_state(CheckpointReader& in) { read_common_only(in); }
 
-void StokesModel::check_finite() const {
-  const BeadState& b = state_.beads;
-  for (std::size_t i = 0; i < b.x.size(); ++i)
-    if (!b.x[i].allFinite() || !b.v[i].allFinite()) {
-      std::ostringstream os;
-      os << "step " << state_.step << " (t = " << state_.t << "): bead " << i
-         << " has a non-finite position or velocity";
-      throw SimulationError(os.str());
-    }
-}
+void StokesModel::check_finite() const { check_beads_finite(false); }
 
 }  // namespace magchain

@@ -12,12 +12,6 @@ void RigidBead::update_omega() {
   omega = R * (inertia_body_inv * (R.transpose() * L));
 }
 
-Quat rotate(const Quat& q, const Vec3& omega, double dt) {
-  const double angle = omega.norm() * dt;
-  if (!(angle > 0)) return q;
-  return (Quat(Eigen::AngleAxisd(angle, omega / omega.norm())) * q).normalized();
-}
-
 namespace {
 
 // Points spread evenly over a sphere of radius r about the origin (a Fibonacci spiral):

@@ -84,7 +84,4 @@ void place_bead_particles(Particles& p, const PeriodicBox& box, const std::vecto
                           std::vector<double>& dispx, std::vector<double>& dispy,
                           std::vector<double>& dispz);
 
-// Orientation after rotating by omega over dt (exact rotation, renormalised).
-Quat rotate(const Quat& q, const Vec3& omega, double dt);
-
 }  // namespace magchain::sph
