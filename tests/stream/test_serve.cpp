@@ -383,30 +383,57 @@ TEST_F(Serve, StatusKeepsAnsweringWhileIdleAndSlowClientsHoldConnections) {
   EXPECT_EQ(stop(), 0);
 }
 
-// Beyond the connection limit, a connection is answered 503 at once. The held ones send
-// half a request's head (the server then waits up to the request's deadline for the rest);
-// a new connection is tried until one is answered 503 (at most 3 s: on a loaded machine
-// the held ones may take a moment to be taken up).
-TEST_F(Serve, ConnectionsBeyondTheLimitAreAnswered503) {
-  ASSERT_EQ(magchain("run quick --out run -q --no-frames --set time.rotations=0.05"), 0);
-  const int port = start("run/run.mcs --size 160x120");
-  ASSERT_GT(port, 0) << slurp(dir_ / "serve.err");
+// Beyond the connection limit, a connection is answered 503 at once. The server runs in
+// this process so the test can see its own count of connections rather than guess how
+// long taking them up takes on a loaded machine. The held ones send half a request's
+// head; the server drops each after its read timeout, so they are opened again as it
+// does. One connection more is tried when the server has held exactly kMaxConnections
+// for 50 ms, and its answer counts only if none of the held ones was dropped meanwhile
+// (at most 60 s of tries).
+TEST(ServeLimits, ConnectionsBeyondTheLimitAreAnswered503) {
+  magchain::GuardedHttpServer server;
+  server.Get("/status.json", [](const httplib::Request&, httplib::Response& res) {
+    res.set_content("{}", "application/json");
+  });
+  const int port = server.bind_and_listen("127.0.0.1", 0);
+  ASSERT_GT(port, 0);
+  std::thread loop([&] { server.listen_after_bind(); });
   const std::string half = "GET /status.json HTTP/1.1\r\nHost: x\r\n";
-  std::vector<int> held;
-  for (int i = 0; i < magchain::GuardedHttpServer::kMaxConnections; ++i) {
-    held.push_back(connect_to(port));
-    if (held.back() >= 0) ::send(held.back(), half.data(), half.size(), MSG_NOSIGNAL);
-  }
+  std::vector<int> held(magchain::GuardedHttpServer::kMaxConnections, -1);
+  const auto all_held = [&] {
+    for (int fd : held) {
+      pollfd p{fd, POLLIN, 0};
+      if (fd < 0 || ::poll(&p, 1, 0) != 0) return false;  // closed (or answered)
+    }
+    return true;
+  };
+  const auto full = [&] {
+    return server.active_connections() == magchain::GuardedHttpServer::kMaxConnections;
+  };
   std::string over;
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(3);
-  while (std::chrono::steady_clock::now() < end) {
+  bool clean = false;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!clean && std::chrono::steady_clock::now() < end) {
+    for (int& fd : held) {  // (re)open the ones the server closed
+      pollfd p{fd, POLLIN, 0};
+      if (fd >= 0 && ::poll(&p, 1, 0) == 0) continue;
+      if (fd >= 0) ::close(fd);
+      fd = connect_to(port);
+      if (fd >= 0) ::send(fd, half.data(), half.size(), MSG_NOSIGNAL);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!full() || !all_held()) continue;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!full() || !all_held()) continue;
     over = raw_reply(port, "GET /status.json HTTP/1.1\r\nHost: x\r\n\r\n", 1.0);
-    if (status_line(over) == "HTTP/1.1 503 Service Unavailable") break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    clean = all_held();
   }
   for (int fd : held)
     if (fd >= 0) ::close(fd);
+  server.stop();
+  loop.join();
+  ASSERT_TRUE(clean) << "the server never held " << magchain::GuardedHttpServer::kMaxConnections
+                     << " connections long enough to try one more";
   EXPECT_EQ(status_line(over), "HTTP/1.1 503 Service Unavailable") << over;
   EXPECT_NE(over.find("Retry-After: 1"), std::string::npos) << over;
-  EXPECT_EQ(stop(), 0);
 }
