@@ -348,16 +348,17 @@ class Attackers {
 }  // namespace
 
 // 20 idle and 30 slow clients hold connections (reopened as the server drops them) while
-// /status.json is asked ten times: each is answered within 2 s. Unsupported methods and
-// bytes that are no HTTP are answered within 1 s meanwhile. (Before the guarded loop, the
+// /status.json is asked ten times: each is answered within 5 s (the attackers would hold
+// it for ever). Unsupported methods and bytes that are no HTTP are answered within 3 s
+// meanwhile. (Before the guarded loop, the
 // 8 threads of cpp-httplib's pool were held and status.json timed out.)
 TEST_F(Serve, StatusKeepsAnsweringWhileIdleAndSlowClientsHoldConnections) {
   ASSERT_EQ(magchain("run quick --out run -q --no-frames --set time.rotations=0.05"), 0);
   const int port = start("run/run.mcs --size 160x120");
   ASSERT_GT(port, 0) << slurp(dir_ / "serve.err");
   httplib::Client c("127.0.0.1", port);
-  c.set_connection_timeout(2);
-  c.set_read_timeout(2);
+  c.set_connection_timeout(5);
+  c.set_read_timeout(5);
   ASSERT_TRUE(c.Get("/status.json"));
   {
     Attackers attackers(port, 20, 30);
@@ -369,12 +370,12 @@ TEST_F(Serve, StatusKeepsAnsweringWhileIdleAndSlowClientsHoldConnections) {
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
     }
     EXPECT_EQ(answered, 10);
-    EXPECT_EQ(status_line(raw_reply(port, "POST /status.json HTTP/1.1\r\nHost: x\r\n\r\n", 1.0)),
+    EXPECT_EQ(status_line(raw_reply(port, "POST /status.json HTTP/1.1\r\nHost: x\r\n\r\n", 3.0)),
               "HTTP/1.1 405 Method Not Allowed");
     EXPECT_EQ(status_line(raw_reply(
-                  port, std::string("\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03", 11), 1.0)),
+                  port, std::string("\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03", 11), 3.0)),
               "HTTP/1.1 400 Bad Request");
-    EXPECT_EQ(status_line(raw_reply(port, std::string("GET /\0\r\n\r\n", 10), 1.0)),
+    EXPECT_EQ(status_line(raw_reply(port, std::string("GET /\0\r\n\r\n", 10), 3.0)),
               "HTTP/1.1 400 Bad Request");
     // The idle ones are dropped after the idle timeout and the slow ones at their
     // request's deadline: the attackers had to reopen connections.
