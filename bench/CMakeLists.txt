@@ -1,9 +1,6 @@
 find_package(benchmark REQUIRED)
-add_executable(bench_stokes bench_stokes.cpp)
-target_link_libraries(bench_stokes PRIVATE magchain_engine benchmark::benchmark magchain_warnings)
-
-add_executable(bench_rpy bench_rpy.cpp)
-target_link_libraries(bench_rpy PRIVATE magchain_engine benchmark::benchmark magchain_warnings)
+add_executable(bench_bead_models bench_bead_models.cpp)
+target_link_libraries(bench_bead_models PRIVATE magchain_engine benchmark::benchmark magchain_warnings)
 
 add_executable(bench_sph_throughput bench_sph_throughput.cpp)
 target_compile_definitions(bench_sph_throughput PRIVATE MAGCHAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

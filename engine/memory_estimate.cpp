@@ -57,33 +57,24 @@ MemoryBound memory_bound() {
 }
 
 MemoryEstimate dense_bead_memory(const Params& p) {
-  MemoryEstimate e;
-  e.key = "beads.count";
   const double n = p.beads.count;
   const bool overdamped_dense = p.fluid.dynamics == "overdamped" && p.lubrication.enabled;
   const bool inertial_dense =
       p.fluid.dynamics == "inertial" && p.lubrication.enabled && p.lubrication.solver == "direct";
-  if (overdamped_dense || inertial_dense) {
-    // Two dense 3N x 3N matrices of doubles: 2 x 9 N^2 x 8 bytes.
-    e.bytes = 144 * n * n + kBytesPerBead * n;
-    e.terms = std::string("144 N^2 bytes: the dense 3N x 3N ") +
+  if (!overdamped_dense && !inertial_dense)
+    return {kBytesPerBead * n, "beads.count", "about 4 kB a bead"};
+  // Two dense 3N x 3N matrices of doubles: 2 x 9 N^2 x 8 bytes.
+  return {144 * n * n + kBytesPerBead * n, "beads.count",
+          std::string("144 N^2 bytes: the dense 3N x 3N ") +
               (overdamped_dense ? "resistance matrix"
                                 : "dissipation matrix (lubrication.solver = \"direct\")") +
-              " and its Cholesky factor";
-  } else {
-    e.bytes = kBytesPerBead * n;
-    e.terms = "about 4 kB a bead";
-  }
-  return e;
+              " and its Cholesky factor"};
 }
 
 MemoryEstimate dense_mobility_memory(const Params& p) {
-  MemoryEstimate e;
-  e.key = "beads.count";
-  const double n = p.beads.count;
-  e.bytes = 7 * 288 * n * n + kBytesPerBead * n;  // 7 matrices of 36 N^2 doubles
-  e.terms = "2016 N^2 bytes: seven dense 6N x 6N matrices (grand mobility, resistance, factors)";
-  return e;
+  const double n = p.beads.count;  // 7 matrices of 36 N^2 doubles
+  return {7 * 288 * n * n + kBytesPerBead * n, "beads.count",
+          "2016 N^2 bytes: seven dense 6N x 6N matrices (grand mobility, resistance, factors)"};
 }
 
 MemoryEstimate lattice_particle_memory(const Params& p) {

@@ -61,6 +61,21 @@ void Simulation::check_beads_finite(bool spin) const {
     }
 }
 
+int Simulation::advance_beads(double dt, double limit, bool spin,
+                              const std::function<void(double, double)>& substep) {
+  const int n = substeps_within(dt, limit);
+  const BeadState backup = state_.beads;
+  const double h = dt / n;
+  for (int k = 0; k < n; ++k) substep(k * h, h);
+  try {
+    check_beads_finite(spin);
+  } catch (const SimulationError&) {
+    state_.beads = backup;
+    throw;
+  }
+  return n;
+}
+
 bool Simulation::beads_overlap() const {
   const double contact = 2 * state_.beads.radius;
   bool overlap = false;

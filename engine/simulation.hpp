@@ -4,6 +4,7 @@
 // particles to the snapshot, the bead part stays as it is.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -133,6 +134,12 @@ class Simulation {
   // (and, with spin, its angular velocity) is not finite.
   void check_beads_finite(bool spin) const;
   bool beads_overlap() const;  // two bead centres closer than 2a
+  // A bead model's advance(): dt in the substeps that keep each under `limit`, each
+  // made by substep(t0, h) with t0 from the step's start; the beads are put back as they
+  // were when the result is not finite (check_beads_finite(spin) throws). The number of
+  // substeps.
+  int advance_beads(double dt, double limit, bool spin,
+                    const std::function<void(double t0, double h)>& substep);
 
   // What the current step's clamps did: the pair evaluators set pair_clamps_, the sph
   // no-slip pass adds to no_slip_limited_; step() turns them into StepStats counters.

@@ -16,7 +16,7 @@ namespace magchain {
 namespace {
 
 // Eigen parallelises its matrix products with OpenMP. For the rpy model's small dense
-// systems that costs far more than it gains (bench_rpy, N = 20: 3.9 ms of CPU a step with
+// systems that costs far more than it gains (bench_bead_models, N = 20: 3.9 ms of CPU a step with
 // two threads on a loaded machine, 0.43 ms with one), and sweeps already run trials side
 // by side. While a step or a resistance runs, this thread's OpenMP team size is 1; it is
 // restored after (the setting is per thread: other threads are not touched).
@@ -208,18 +208,7 @@ double RpyModel::stable_dt() const {
 
 int RpyModel::advance(double dt) {
   const SerialEigen serial;
-  const double limit = stable_dt();
-  const int n = substeps_within(dt, limit);
-  const BeadState backup = state_.beads;
-  const double h = dt / n;
-  for (int k = 0; k < n; ++k) substep(k * h, h);
-  try {
-    check_finite();
-  } catch (const SimulationError&) {
-    state_.beads = backup;
-    throw;
-  }
-  return n;
+  return advance_beads(dt, stable_dt(), true, [this](double t0, double h) { substep(t0, h); });
 }
 
 void RpyModel::substep(double t0, double h) {
@@ -243,7 +232,5 @@ void RpyModel::substep(double t0, double h) {
 void RpyModel::write_state(CheckpointWriter& out) const { write_common(out); }
 
 void RpyModel::read_state(CheckpointReader& in) { read_common_only(in); }
-
-void RpyModel::check_finite() const { check_beads_finite(true); }
 
 }  // namespace magchain

@@ -74,7 +74,6 @@ class RpyModel final : public Simulation {
   void add_near_field(const Vec3s& x, Eigen::MatrixXd& R) const;
   double max_rate(const Vec3s& x) const;
   void substep(double t0, double h);
-  void check_finite() const;
 
   double a_, eta_, zeta_;
   RepulsionLaw rep_;

@@ -125,23 +125,12 @@ double StokesModel::stable_dt() const {
 }
 
 int StokesModel::advance(double dt) {
-  const double limit = stable_dt();
-  const int n = substeps_within(dt, limit);
-  const BeadState backup = state_.beads;
-  const double h = dt / n;
-  for (int k = 0; k < n; ++k) {
+  return advance_beads(dt, stable_dt(), false, [this](double t0, double h) {
     if (inertial_)
-      substep_inertial(k * h, h);
+      substep_inertial(t0, h);
     else
-      substep_overdamped(k * h, h);
-  }
-  try {
-    check_finite();
-  } catch (const SimulationError&) {
-    state_.beads = backup;
-    throw;
-  }
-  return n;
+      substep_overdamped(t0, h);
+  });
 }
 
 void StokesModel::substep_overdamped(double t0, double h) {
@@ -183,7 +172,5 @@ void StokesModel::substep_inertial(double t0, double h) {
 void StokesModel::write_state(CheckpointWriter& out) const { write_common(out); }
 
 void StokesModel::read_state(CheckpointReader& in) { read_common_only(in); }
-
-void StokesModel::check_finite() const { check_beads_finite(false); }
 
 }  // namespace magchain

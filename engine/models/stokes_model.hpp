@@ -68,7 +68,6 @@ class StokesModel final : public Simulation {
   double max_rate(const Vec3s& x) const;
   void substep_overdamped(double t0, double h);
   void substep_inertial(double t0, double h);
-  void check_finite() const;
 
   bool inertial_;
   double zeta_, zeta_rot_;

@@ -23,24 +23,17 @@
 #include <vector>
 
 #include "tests/support/files.hpp"
+#include "tests/support/program.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 namespace {
 
+using magchain::test::describe;
 using magchain::test::slurp;
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using Result = magchain::test::ProgramResult;
+const auto quote = magchain::test::shell_quote;
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
@@ -66,15 +59,10 @@ class OutputTargets : public testing::Test {
   Result run(const std::string& args, const std::string& input = "") {
     const fs::path in = dir_ / "stdin.txt", out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
     std::ofstream(in) << input;
-    const std::string cmd = "cd " + quote(dir_.string()) + " && timeout -s KILL 20 " +
-                            quote(MAGCHAIN_BIN) + " " + args + " <" + quote(in.string()) + " >" +
-                            quote(out.string()) + " 2>" + quote(err.string());
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+    return magchain::test::run_shell_to_files("cd " + quote(dir_.string()) +
+                                                  " && timeout -s KILL 20 " + quote(MAGCHAIN_BIN) +
+                                                  " " + args + " <" + quote(in.string()),
+                                              out, err);
   }
 
   void make_fifo(const fs::path& p) {
@@ -118,10 +106,6 @@ std::vector<json> replies_of(const std::string& out) {
   std::string line;
   while (std::getline(lines, line)) replies.push_back(json::parse(line, nullptr, false));
   return replies;
-}
-
-std::string describe(const Result& r) {
-  return "exit " + std::to_string(r.code) + "\n" + r.out + "\n" + r.err;
 }
 
 }  // namespace

@@ -4,13 +4,12 @@
 // written by another process is followed to its end, SIGINT closes the stream with its
 // index, bad streams get exit 2 or a warning naming the byte offset, and the VTK export
 // holds the frame's points and values.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <fcntl.h>
 
 #include <algorithm>
 #include <chrono>
@@ -26,6 +25,7 @@
 #include "engine/io/state_stream_reader.hpp"
 #include "engine/io/state_stream_writer.hpp"
 #include "tests/support/files.hpp"
+#include "tests/support/program.hpp"
 
 namespace fs = std::filesystem;
 using namespace magchain;
@@ -35,32 +35,24 @@ extern "C" char** environ;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = magchain::test::ProgramResult;
 
 using magchain::test::slurp;
 
 class Play : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("magchain_play_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("magchain_play_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
   Result magchain(const std::string& args) {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = "cd '" + dir_.string() + "' && '" MAGCHAIN_BIN "' " + args + " >'" + out.string() +
-                            "' 2>'" + err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+    return magchain::test::run_shell_to_files(
+        "cd '" + dir_.string() + "' && '" MAGCHAIN_BIN "' " + args + " </dev/null", out, err);
   }
   // Starts magchain with these arguments in the background (stdout/stderr to files).
   pid_t spawn(const std::vector<std::string>& args) {
@@ -71,7 +63,8 @@ class Play : public ::testing::Test {
     argv.push_back(nullptr);
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
-    const std::string out = (dir_ / "bg_stdout.txt").string(), err = (dir_ / "bg_stderr.txt").string();
+    const std::string out = (dir_ / "bg_stdout.txt").string(),
+                      err = (dir_ / "bg_stderr.txt").string();
     posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
@@ -84,11 +77,13 @@ class Play : public ::testing::Test {
   // A run held back by its renderer (a PNG per sample) that writes live/run.mcs for a few
   // seconds; returns once the stream holds its header and a frame or more.
   pid_t spawn_live_run() {
-    const pid_t pid = spawn({"run", "quick", "--out", (dir_ / "live").string(), "-q", "--frames", "--frame-every", "1",
-                             "--size", "320x240", "--set", "time.rotations=0.4", "--set", "render.movie=false"});
+    const pid_t pid = spawn({"run", "quick", "--out", (dir_ / "live").string(), "-q", "--frames",
+                             "--frame-every", "1", "--size", "320x240", "--set",
+                             "time.rotations=0.4", "--set", "render.movie=false"});
     const fs::path stream = dir_ / "live/run.mcs";
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (!(fs::exists(stream) && fs::file_size(stream) > 2000) && std::chrono::steady_clock::now() < deadline)
+    while (!(fs::exists(stream) && fs::file_size(stream) > 2000) &&
+           std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     return pid;
   }
@@ -142,11 +137,13 @@ TEST_F(Play, PlaybackRendersTheSamePngsAsTheRun) {
 TEST_F(Play, SphPlaybackFromTheStoredSliceRendersTheSamePngs) {
   // Two beads in an SPH box; the stream keeps the default 4 a slice of the fluid, the
   // view draws its 2 a slab: the frames are the same bits.
-  std::ofstream(dir_ / "sph.toml") << "name = \"sph\"\n[beads]\ncount = 2\n[fluid]\nmodel = \"sph\"\ndx = 0.5\n"
-                                      "[box]\nlx = 10\nly = 6\nlz = 10\n[field]\nomega_ratio = 0.8\n[time]\nduration = 1.5\n"
-                                      "samples_per_rotation = 20000\n";
-  const Result run = magchain("run sph.toml --out run -q --frames --frame-every 1 --size 200x150 "
-                              "--set render.overlay.speed=false --set render.movie=false");
+  std::ofstream(dir_ / "sph.toml")
+      << "name = \"sph\"\n[beads]\ncount = 2\n[fluid]\nmodel = \"sph\"\ndx = 0.5\n"
+         "[box]\nlx = 10\nly = 6\nlz = 10\n[field]\nomega_ratio = 0.8\n[time]\nduration = 1.5\n"
+         "samples_per_rotation = 20000\n";
+  const Result run = magchain(
+      "run sph.toml --out run -q --frames --frame-every 1 --size 200x150 "
+      "--set render.overlay.speed=false --set render.movie=false");
   ASSERT_EQ(run.code, 0) << run.err;
   StateStreamReader r((dir_ / "run/run.mcs").string());
   EXPECT_EQ(r.header().fluid, FluidStorage::Slice);
@@ -157,7 +154,8 @@ TEST_F(Play, SphPlaybackFromTheStoredSliceRendersTheSamePngs) {
     std::snprintf(name, sizeof name, "frame_%06zu.png", k);
     const std::string a = slurp(dir_ / "run/frames" / name);
     ASSERT_FALSE(a.empty()) << name;
-    EXPECT_TRUE(a == slurp(dir_ / "replay" / name)) << name << " differs between the run and its playback";
+    EXPECT_TRUE(a == slurp(dir_ / "replay" / name))
+        << name << " differs between the run and its playback";
   }
 }
 
@@ -173,30 +171,39 @@ TEST_F(Play, SeekByTimeAndRangesPickTheRightFrames) {
   const double mid = 0.5 * (e[5].t + e[6].t);
   ASSERT_EQ(magchain("play run/run.mcs --vtk mid --time " + std::to_string(mid)).code, 0);
   EXPECT_TRUE(fs::exists(dir_ / "mid/frame_000005.vtp"));
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "mid"), fs::directory_iterator{}), 2);  // + series.pvd
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "mid"), fs::directory_iterator{}),
+            2);  // + series.pvd
   char t6[64];
   std::snprintf(t6, sizeof t6, "%.17g", e[6].t);
   ASSERT_EQ(magchain(std::string("play run/run.mcs --vtk at --time ") + t6).code, 0);
   EXPECT_TRUE(fs::exists(dir_ / "at/frame_000006.vtp"));
   // Ranges by frame and by time.
   ASSERT_EQ(magchain("play run/run.mcs --vtk range --from 2 --to 4").code, 0);
-  for (int k = 2; k <= 4; ++k) EXPECT_TRUE(fs::exists(dir_ / ("range/frame_00000" + std::to_string(k) + ".vtp")));
+  for (int k = 2; k <= 4; ++k)
+    EXPECT_TRUE(fs::exists(dir_ / ("range/frame_00000" + std::to_string(k) + ".vtp")));
   EXPECT_FALSE(fs::exists(dir_ / "range/frame_000005.vtp"));
   EXPECT_FALSE(fs::exists(dir_ / "range/frame_000001.vtp"));
   const Result past = magchain("play run/run.mcs --vtk past --from 2 --to 100000");
   EXPECT_EQ(past.code, 0) << past.err;
-  EXPECT_NE(past.err.find("note: --to 100000 is past the stream's last frame, " + std::to_string(e.size() - 1)),
-            std::string::npos) << past.err;
+  EXPECT_NE(past.err.find("note: --to 100000 is past the stream's last frame, " +
+                          std::to_string(e.size() - 1)),
+            std::string::npos)
+      << past.err;
   char last[32];
   std::snprintf(last, sizeof last, "past/frame_%06zu.vtp", e.size() - 1);
   EXPECT_TRUE(fs::exists(dir_ / last));
-  ASSERT_EQ(magchain("play run/run.mcs --vtk trange --from-time " + std::to_string(mid) + " --to-time " + t6).code, 0);
+  ASSERT_EQ(magchain("play run/run.mcs --vtk trange --from-time " + std::to_string(mid) +
+                     " --to-time " + t6)
+                .code,
+            0);
   EXPECT_TRUE(fs::exists(dir_ / "trange/frame_000006.vtp"));
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "trange"), fs::directory_iterator{}), 2);
   // Out of range, and conflicting selections: exit 2, named.
   const Result far = magchain("play run/run.mcs --frame 100000 --vtk x");
   EXPECT_EQ(far.code, 2);
-  EXPECT_NE(far.err.find("--frame 100000: the stream has " + std::to_string(e.size()) + " frames"), std::string::npos) << far.err;
+  EXPECT_NE(far.err.find("--frame 100000: the stream has " + std::to_string(e.size()) + " frames"),
+            std::string::npos)
+      << far.err;
   EXPECT_EQ(magchain("play run/run.mcs --frame 1 --time 3 --vtk x").code, 2);
   EXPECT_EQ(magchain("play run/run.mcs --time -5 --vtk x").code, 2);
   EXPECT_EQ(magchain("play run/run.mcs --from 5 --to 2 --vtk x").code, 2);
@@ -242,8 +249,8 @@ TEST_F(Play, FollowReadsAStreamThatAnotherProcessIsWriting) {
   ASSERT_EQ(p.code, 0) << p.err;
   StateStreamReader r(stream.string());
   ASSERT_TRUE(r.indexed());
-  EXPECT_NE(p.out.find("play: " + std::to_string(r.frames()) + " frames (0.." + std::to_string(r.frames() - 1) +
-                       ") read, stream closed"),
+  EXPECT_NE(p.out.find("play: " + std::to_string(r.frames()) + " frames (0.." +
+                       std::to_string(r.frames() - 1) + ") read, stream closed"),
             std::string::npos)
       << p.out;
   EXPECT_NE(p.out.find("frame " + std::to_string(r.frames() - 1) + " t = "), std::string::npos);
@@ -267,11 +274,13 @@ TEST_F(Play, FollowStopsAtOnceWhenTheWriterIsKilled) {
   ASSERT_GT(r.frames(), 0u);
   EXPECT_NE(p.err.find("its writer is gone and left no index"), std::string::npos) << p.err;
   EXPECT_EQ(p.err.find("--timeout"), std::string::npos) << p.err;
-  EXPECT_NE(p.out.find("frame " + std::to_string(r.frames() - 1) + " t = "), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("frame " + std::to_string(r.frames() - 1) + " t = "), std::string::npos)
+      << p.out;
   // While a writer has it open, the stream says so.
   {
     magchain::stream::StreamHeader h = r.header();
-    magchain::stream::StateStreamWriter w((dir_ / "mine.mcs").string(), h, magchain::stream::StreamOptions{1});
+    magchain::stream::StateStreamWriter w((dir_ / "mine.mcs").string(), h,
+                                          magchain::stream::StreamOptions{1});
     StateStreamReader mine((dir_ / "mine.mcs").string());
     EXPECT_TRUE(mine.writer_alive());
     w.close();
@@ -281,11 +290,13 @@ TEST_F(Play, FollowStopsAtOnceWhenTheWriterIsKilled) {
 }
 
 TEST_F(Play, SigintClosesTheStreamWithItsIndex) {
-  const pid_t run = spawn({"run", "quick", "--out", (dir_ / "int").string(), "-q", "--frames", "--frame-every", "1", "--size", "320x240",
-                           "--set", "time.rotations=1", "--set", "render.movie=false"});
+  const pid_t run =
+      spawn({"run", "quick", "--out", (dir_ / "int").string(), "-q", "--frames", "--frame-every",
+             "1", "--size", "320x240", "--set", "time.rotations=1", "--set", "render.movie=false"});
   const fs::path stream = dir_ / "int/run.mcs";
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!(fs::exists(stream) && fs::file_size(stream) > 4000) && std::chrono::steady_clock::now() < deadline)
+  while (!(fs::exists(stream) && fs::file_size(stream) > 4000) &&
+         std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ::kill(run, SIGINT);
   EXPECT_EQ(wait_exit(run), 130);
@@ -315,12 +326,16 @@ TEST_F(Play, BadStreamsAreRefusedOrPlayedToTheLastGoodFrame) {
   write("magic.mcs", magic);
   const Result m = magchain("play magic.mcs --info");
   EXPECT_EQ(m.code, 2);
-  EXPECT_NE(m.err.find("magic.mcs: byte 0: not a magchain state stream"), std::string::npos) << m.err;
+  EXPECT_NE(m.err.find("magic.mcs: byte 0: not a magchain state stream"), std::string::npos)
+      << m.err;
   // Cut inside frame 4: frames 0..3 play, the warning names frame 4's offset.
   write("cut.mcs", good.substr(0, e[4].offset + 10));
   const Result c = magchain("play cut.mcs --vtk cut");
   EXPECT_EQ(c.code, 0) << c.err;
-  EXPECT_NE(c.err.find("warning: cut.mcs: byte " + std::to_string(e[4].offset) + ": frame 4 is incomplete"), std::string::npos) << c.err;
+  EXPECT_NE(c.err.find("warning: cut.mcs: byte " + std::to_string(e[4].offset) +
+                       ": frame 4 is incomplete"),
+            std::string::npos)
+      << c.err;
   EXPECT_NE(c.out.find("play: 4 frames (0..3) exported"), std::string::npos) << c.out;
   // A flipped byte in frame 3 of a closed stream: frames 0..2 play, the error names its
   // offset, and the exit says the file is bad.
@@ -329,7 +344,10 @@ TEST_F(Play, BadStreamsAreRefusedOrPlayedToTheLastGoodFrame) {
   write("flip.mcs", flip);
   const Result f = magchain("play flip.mcs --vtk flip");
   EXPECT_EQ(f.code, 2) << f.err;
-  EXPECT_NE(f.err.find("error: flip.mcs: byte " + std::to_string(e[3].offset) + ": frame 3 is corrupt"), std::string::npos) << f.err;
+  EXPECT_NE(
+      f.err.find("error: flip.mcs: byte " + std::to_string(e[3].offset) + ": frame 3 is corrupt"),
+      std::string::npos)
+      << f.err;
   EXPECT_NE(f.out.find("play: 3 frames (0..2) exported"), std::string::npos) << f.out;
   const Result missing = magchain("play nothing.mcs --info");
   EXPECT_EQ(missing.code, 2);
@@ -433,7 +451,9 @@ std::vector<T> as(const std::vector<std::uint8_t>& b) {
 }  // namespace
 
 TEST(Vtk, Base64MatchesKnownEncodings) {
-  auto enc = [](const std::string& s) { return base64_encode(reinterpret_cast<const std::uint8_t*>(s.data()), s.size()); };
+  auto enc = [](const std::string& s) {
+    return base64_encode(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
+  };
   EXPECT_EQ(enc(""), "");
   EXPECT_EQ(enc("f"), "Zg==");
   EXPECT_EQ(enc("fo"), "Zm8=");
@@ -443,9 +463,10 @@ TEST(Vtk, Base64MatchesKnownEncodings) {
 
 TEST_F(Play, VtkExportHoldsTheFramesPointsAndValues) {
   // An SPH chain of 2 beads, every fluid particle stored.
-  std::ofstream(dir_ / "vtk.toml") << "name = \"vtk\"\n[beads]\ncount = 2\n[fluid]\nmodel = \"sph\"\ndx = 0.5\n"
-                                      "[box]\nlx = 10\nly = 6\nlz = 10\n[field]\nomega_ratio = 0.8\n[time]\nduration = 1.0\n"
-                                      "[output]\nstream_fluid = \"all\"\n";
+  std::ofstream(dir_ / "vtk.toml")
+      << "name = \"vtk\"\n[beads]\ncount = 2\n[fluid]\nmodel = \"sph\"\ndx = 0.5\n"
+         "[box]\nlx = 10\nly = 6\nlz = 10\n[field]\nomega_ratio = 0.8\n[time]\nduration = 1.0\n"
+         "[output]\nstream_fluid = \"all\"\n";
   const Result run = magchain("run vtk.toml --out run -q --no-frames");
   ASSERT_EQ(run.code, 0) << run.err;
   const Result p = magchain("play run/run.mcs --vtk vtk");
@@ -467,27 +488,33 @@ TEST_F(Play, VtkExportHoldsTheFramesPointsAndValues) {
   const std::string xml = slurp(dir_ / "vtk" / name);
   // Well formed (Debian's Python XML parser), when Python is there.
   if (std::system("test -x /usr/bin/python3") == 0) {
-    const std::string cmd = "/usr/bin/python3 -c 'import sys, xml.dom.minidom as m; m.parse(sys.argv[1]); m.parse(sys.argv[2])' '" +
-                            (dir_ / "vtk" / name).string() + "' '" + (dir_ / "vtk/series.pvd").string() + "'";
+    const std::string cmd =
+        "/usr/bin/python3 -c 'import sys, xml.dom.minidom as m; m.parse(sys.argv[1]); "
+        "m.parse(sys.argv[2])' '" +
+        (dir_ / "vtk" / name).string() + "' '" + (dir_ / "vtk/series.pvd").string() + "'";
     EXPECT_EQ(std::system(cmd.c_str()), 0);
   }
   // VTK's own reader (Debian's python3-vtk9, when installed; not a dependency): the
   // same point count and the first bead's position and velocity.
   if (std::system("/usr/bin/python3 -c 'import vtk' >/dev/null 2>&1") == 0) {
     char expect[256];
-    std::snprintf(expect, sizeof expect, "%zu %.17g %.17g", n, f.snapshot.beads.x[0].x(), f.snapshot.beads.v[0].z());
+    std::snprintf(expect, sizeof expect, "%zu %.17g %.17g", n, f.snapshot.beads.x[0].x(),
+                  f.snapshot.beads.v[0].z());
     const std::string py =
         "import sys, vtk\n"
         "r = vtk.vtkXMLPolyDataReader(); r.SetFileName(sys.argv[1]); r.Update()\n"
         "d = r.GetOutput()\n"
-        "got = '%d %.17g %.17g' % (d.GetNumberOfPoints(), d.GetPoint(0)[0], d.GetPointData().GetArray('velocity').GetTuple3(0)[2])\n"
-        "sys.exit(0 if r.GetErrorCode() == 0 and d.GetNumberOfVerts() == d.GetNumberOfPoints() and got == sys.argv[2] else 1)\n";
+        "got = '%d %.17g %.17g' % (d.GetNumberOfPoints(), d.GetPoint(0)[0], "
+        "d.GetPointData().GetArray('velocity').GetTuple3(0)[2])\n"
+        "sys.exit(0 if r.GetErrorCode() == 0 and d.GetNumberOfVerts() == d.GetNumberOfPoints() and "
+        "got == sys.argv[2] else 1)\n";
     std::ofstream(dir_ / "check.py") << py;
-    const std::string cmd = "/usr/bin/python3 '" + (dir_ / "check.py").string() + "' '" + (dir_ / "vtk" / name).string() +
-                            "' '" + expect + "'";
+    const std::string cmd = "/usr/bin/python3 '" + (dir_ / "check.py").string() + "' '" +
+                            (dir_ / "vtk" / name).string() + "' '" + expect + "'";
     EXPECT_EQ(std::system(cmd.c_str()), 0) << "VTK's vtkXMLPolyDataReader disagrees: " << expect;
   }
-  const auto piece = xml.substr(xml.find("<Piece "), xml.find('>', xml.find("<Piece ")) - xml.find("<Piece "));
+  const auto piece =
+      xml.substr(xml.find("<Piece "), xml.find('>', xml.find("<Piece ")) - xml.find("<Piece "));
   EXPECT_EQ(attribute(piece, "NumberOfPoints"), std::to_string(n));
   EXPECT_EQ(attribute(piece, "NumberOfVerts"), std::to_string(n));
   auto arrays = data_arrays(xml);
@@ -504,7 +531,8 @@ TEST_F(Play, VtkExportHoldsTheFramesPointsAndValues) {
   ASSERT_EQ(off.size(), n);
   EXPECT_EQ(off.back(), static_cast<std::int64_t>(n));
   EXPECT_EQ(std::count(kind.begin(), kind.end(), kVtkBead), 2);
-  EXPECT_EQ(static_cast<std::size_t>(std::count(kind.begin(), kind.end(), kVtkBeadParticle)), bead_particles);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(kind.begin(), kind.end(), kVtkBeadParticle)),
+            bead_particles);
   EXPECT_EQ(static_cast<std::size_t>(std::count(kind.begin(), kind.end(), kVtkFluid)), fluid);
   const auto& b = f.snapshot.beads;
   for (int i = 0; i < 2; ++i) {
@@ -519,7 +547,8 @@ TEST_F(Play, VtkExportHoldsTheFramesPointsAndValues) {
   for (std::size_t i = 2; i < 2 + bead_particles; ++i) {
     double d0 = 1e9;
     for (int bb = 0; bb < 2; ++bb)
-      d0 = std::min(d0, std::hypot(pts[3 * i] - b.x[bb].x(), pts[3 * i + 1] - b.x[bb].y(), pts[3 * i + 2] - b.x[bb].z()));
+      d0 = std::min(d0, std::hypot(pts[3 * i] - b.x[bb].x(), pts[3 * i + 1] - b.x[bb].y(),
+                                   pts[3 * i + 2] - b.x[bb].z()));
     EXPECT_LT(d0, 1.0 + 1e-6);
   }
   const std::size_t first_fluid = 2 + bead_particles;
@@ -531,7 +560,8 @@ TEST_F(Play, VtkExportHoldsTheFramesPointsAndValues) {
   }
   const std::string pvd = slurp(dir_ / "vtk/series.pvd");
   std::size_t datasets = 0;
-  for (auto q = pvd.find("<DataSet "); q != std::string::npos; q = pvd.find("<DataSet ", q + 1)) ++datasets;
+  for (auto q = pvd.find("<DataSet "); q != std::string::npos; q = pvd.find("<DataSet ", q + 1))
+    ++datasets;
   EXPECT_EQ(datasets, r.frames());
   EXPECT_NE(pvd.find(std::string("file=\"") + name + "\""), std::string::npos);
 }

@@ -44,8 +44,9 @@ int run_shell(const std::string& cmd) {
 class Serve : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("magchain_serve_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("magchain_serve_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -54,8 +55,8 @@ class Serve : public ::testing::Test {
     fs::remove_all(dir_);
   }
   int magchain(const std::string& args) {
-    return run_shell("cd '" + dir_.string() + "' && '" MAGCHAIN_BIN "' " + args + " >/dev/null 2>'" +
-                     (dir_ / "err.txt").string() + "'");
+    return run_shell("cd '" + dir_.string() + "' && '" MAGCHAIN_BIN "' " + args +
+                     " >/dev/null 2>'" + (dir_ / "err.txt").string() + "'");
   }
   // The standard output of `magchain ARGS`.
   std::string output_of(const std::string& args) {
@@ -64,14 +65,16 @@ class Serve : public ::testing::Test {
   }
   // The number of frames of a stream, from its index.
   std::int64_t frames_of(const std::string& stream) {
-    return static_cast<std::int64_t>(nlohmann::json::parse(output_of("play " + stream + " --info --json"))["frames"].size());
+    return static_cast<std::int64_t>(
+        nlohmann::json::parse(output_of("play " + stream + " --info --json"))["frames"].size());
   }
   // Starts `magchain serve ARGS --port 0` and returns the port it printed (0: none in 20 s).
   int start(const std::string& args) {
     const std::string cmd = "cd '" + dir_.string() + "' && exec '" MAGCHAIN_BIN "' serve " + args +
                             " --port 0 >serve.out 2>serve.err";
     const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
-    if (posix_spawn(&pid_, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0) return 0;
+    if (posix_spawn(&pid_, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
+      return 0;
     const std::regex url(R"(http://127\.0\.0\.1:([0-9]+)/)");
     for (int i = 0; i < 200; ++i) {
       std::smatch m;
@@ -109,7 +112,8 @@ class Serve : public ::testing::Test {
 }  // namespace
 
 TEST_F(Serve, TheNewestFrameIsWhatPlayRendersOfIt) {
-  ASSERT_EQ(magchain("run quick --out run -q --no-frames --set time.rotations=0.1"), 0) << slurp(dir_ / "err.txt");
+  ASSERT_EQ(magchain("run quick --out run -q --no-frames --set time.rotations=0.1"), 0)
+      << slurp(dir_ / "err.txt");
   const std::string look = " --size 320x240 --view fig4";
   const int port = start("run/run.mcs" + look);
   ASSERT_GT(port, 0) << slurp(dir_ / "serve.err");
@@ -137,7 +141,8 @@ TEST_F(Serve, TheNewestFrameIsWhatPlayRendersOfIt) {
   EXPECT_EQ(served.height, 240);
   EXPECT_TRUE(served.rgba == played.rgba) << "the served frame differs from play's";
   EXPECT_EQ(stop(), 0);
-  EXPECT_NE(slurp(dir_ / "serve.out").find("serve: stopped"), std::string::npos) << slurp(dir_ / "serve.out");
+  EXPECT_NE(slurp(dir_ / "serve.out").find("serve: stopped"), std::string::npos)
+      << slurp(dir_ / "serve.out");
 }
 
 // A stream that grows (here: a cut-off stream completed underneath the server, as a run
@@ -157,7 +162,8 @@ TEST_F(Serve, AGrowingStreamIsFollowed) {
   }
   ASSERT_GE(early["frame"].get<int>(), 0) << early.dump();
   EXPECT_EQ(early["indexed"], false);
-  std::ofstream(dir_ / "live" / "run.mcs", std::ios::binary | std::ios::app) << whole.substr(whole.size() / 3);
+  std::ofstream(dir_ / "live" / "run.mcs", std::ios::binary | std::ios::app)
+      << whole.substr(whole.size() / 3);
   const std::int64_t frames = frames_of("run/run.mcs");
   const nlohmann::json s = status_at(c, frames - 1);
   EXPECT_EQ(s["frame"], frames - 1) << s.dump();
@@ -170,16 +176,20 @@ TEST_F(Serve, ATakenPortOrAMissingStreamIsRefused) {
   const int port = start("run/run.mcs --size 160x120");
   ASSERT_GT(port, 0);
   // (timeout: a second server that shared the port would serve until killed)
-  EXPECT_EQ(run_shell("cd '" + dir_.string() + "' && timeout 20 '" MAGCHAIN_BIN "' serve run/run.mcs --port " +
+  EXPECT_EQ(run_shell("cd '" + dir_.string() +
+                      "' && timeout 20 '" MAGCHAIN_BIN "' serve run/run.mcs --port " +
                       std::to_string(port) + " >/dev/null 2>err.txt"),
             2);
-  EXPECT_NE(slurp(dir_ / "err.txt").find("--port " + std::to_string(port) + ": cannot listen there"),
-            std::string::npos)
+  EXPECT_NE(
+      slurp(dir_ / "err.txt").find("--port " + std::to_string(port) + ": cannot listen there"),
+      std::string::npos)
       << slurp(dir_ / "err.txt");
   EXPECT_EQ(magchain("serve nothere/run.mcs --timeout 0.3"), 2);
-  EXPECT_NE(slurp(dir_ / "err.txt").find("nothere/run.mcs: cannot open"), std::string::npos) << slurp(dir_ / "err.txt");
+  EXPECT_NE(slurp(dir_ / "err.txt").find("nothere/run.mcs: cannot open"), std::string::npos)
+      << slurp(dir_ / "err.txt");
   EXPECT_EQ(magchain("serve run/run.mcs --set fluid.dx=1"), 2);
-  EXPECT_NE(slurp(dir_ / "err.txt").find("only render.* keys"), std::string::npos) << slurp(dir_ / "err.txt");
+  EXPECT_NE(slurp(dir_ / "err.txt").find("only render.* keys"), std::string::npos)
+      << slurp(dir_ / "err.txt");
   EXPECT_EQ(stop(), 0);
 }
 

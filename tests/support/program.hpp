@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -39,6 +40,21 @@ inline ProgramResult run_shell(const std::string& cmd, const std::filesystem::pa
   while ((n = fread(chunk, 1, sizeof chunk, pipe)) > 0) r.out.append(chunk, n);
   const int status = pclose(pipe);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = slurp(err_file);
+  return r;
+}
+
+// Runs the shell command `cmd` with its standard output and error sent to files (for a
+// program whose output a pipe would change, or one that must not block on a reader).
+inline ProgramResult run_shell_to_files(const std::string& cmd,
+                                        const std::filesystem::path& out_file,
+                                        const std::filesystem::path& err_file) {
+  const std::string full =
+      cmd + " >" + shell_quote(out_file.string()) + " 2>" + shell_quote(err_file.string());
+  const int status = std::system(full.c_str());
+  ProgramResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out_file);
   r.err = slurp(err_file);
   return r;
 }

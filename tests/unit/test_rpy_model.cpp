@@ -15,6 +15,7 @@
 #include "engine/reference/hydrodynamic_reference.hpp"
 #include "engine/reference/rigid_multiblob.hpp"
 #include "engine/theory.hpp"
+#include "tests/support/bead_model_checks.hpp"
 #include "tests/support/scenes.hpp"
 
 using namespace magchain;
@@ -22,22 +23,10 @@ using namespace magchain;
 namespace {
 
 Params rpy_chain(int n, double ratio, double rotations) {
-  Params p = scenes::paper_chain(n, ratio, rotations);
-  p.fluid.model = "rpy";
-  return p;
+  return scenes::model_chain("rpy", n, ratio, rotations);
 }
 
-Params rpy_pair(double gap) {
-  Params p;
-  p.fluid.model = "rpy";
-  p.beads.count = 2;
-  p.beads.layout = "positions";
-  p.beads.positions = {Vec3(0, 0, 0), Vec3(2 + gap, 0, 0)};
-  p.field.omega_is_ratio = false;
-  p.field.omega = 0;
-  p.time.duration = 1;
-  return p;
-}
+Params rpy_pair(double gap) { return scenes::bead_pair(gap, "rpy"); }
 
 RpyModel& as_rpy(Simulation& s) { return dynamic_cast<RpyModel&>(s); }
 
@@ -50,11 +39,6 @@ double model_squeeze(const RpyModel& m, const Vec3s& x) {
   u(6) = -0.5;
   return (R * u)(0) / (6 * M_PI * 0.2 * 0.5);
 }
-
-// The N = 7 chain's critical frequency in the rpy model, over Eq. 27's: the midpoint of
-// the bracket [1.6602, 1.6719] of `magchain sweep fig5_sweep --n 4..11 --set
-// fluid.model=rpy` (docs/validation.md).
-constexpr double kRpyCriticalRatio7 = 1.666;
 
 }  // namespace
 
@@ -170,14 +154,8 @@ TEST(RpyModel, ChainFrictionIsTheMultiblobsWithinItsStatedTolerance) {
   for (const int N : {2, 4, 7}) {
     SCOPED_TRACE(N);
     const Vec3s c = reference::straight_chain(N, 2.005);
-    Params p = rpy_chain(N, 1, 1);
-    p.beads.layout = "positions";
-    p.beads.positions = c;
+    Params p = scenes::beads_at(c, "rpy");
     p.fluid.viscosity = 1;
-    p.field.omega_is_ratio = false;
-    p.field.omega = 0;
-    p.time.rotations = 0;
-    p.time.duration = 1;
     auto sim = make_simulation(p);
     const auto model =
         reference::turning_friction(as_rpy(*sim).resistance(c), c, Vec3::Zero(), Vec3(0, 1, 0));
@@ -195,8 +173,8 @@ TEST(RpyModel, ChainFrictionIsTheMultiblobsWithinItsStatedTolerance) {
     // the tangential logarithm of beads sliding past each other, which it does not do.
     p.lubrication.near_field = "eq31";
     auto eq31 = make_simulation(p);
-    const auto paper = reference::turning_friction(as_rpy(*eq31).resistance(c), c,
-                                                   Vec3::Zero(), Vec3(0, 1, 0));
+    const auto paper =
+        reference::turning_friction(as_rpy(*eq31).resistance(c), c, Vec3::Zero(), Vec3(0, 1, 0));
     std::printf("N = %d: eq31 %.4f (free spins, / Eq. 25)\n", N, paper.free_spin / c25);
     EXPECT_GT(paper.free_spin / blobs.free_spin, 1.15);
   }
@@ -208,8 +186,7 @@ TEST(RpyModel, EachTermSwitchedOffChangesTheResultByExactlyItsOwnPart) {
   auto& m = as_rpy(*sim);
   std::mt19937_64 rng(1);
   std::normal_distribution<double> g(0, 1);
-  Vec3s x;
-  for (int i = 0; i < 6; ++i) x.emplace_back(2.004 * i, 0, 0.3 * std::sin(i));
+  const Vec3s x = scenes::bent_chain(6);
   Eigen::VectorXd uw(36);
   for (int k = 0; k < 36; ++k) uw(k) = 0.01 * g(rng);
   const double psi = 0.4;
@@ -224,13 +201,7 @@ TEST(RpyModel, EachTermSwitchedOffChangesTheResultByExactlyItsOwnPart) {
             1e-13 * (1 + all.cwiseAbs().maxCoeff()));
   // The magnetic part is Eq. 4 summed over the pairs, written out; no torque.
   for (int i = 0; i < 6; ++i) {
-    Vec3 ref = Vec3::Zero();
-    for (int j = 0; j < 6; ++j) {
-      if (j == i) continue;
-      const Vec3 r = x[i] - x[j], e = r.normalized(), mh = field_direction(psi);
-      ref += 1.63 / std::pow(r.norm(), 4) *
-             (2 * mh.dot(e) * mh - (5 * std::pow(mh.dot(e), 2) - 1) * e);
-    }
+    const Vec3 ref = scenes::eq4_force_on(x, i, psi, 1.63);
     EXPECT_LT((Vec3(parts[0].segment<3>(6 * i)) - ref).norm(), 1e-12 * ref.norm());
     EXPECT_EQ(parts[0].segment<3>(6 * i + 3).norm(), 0.0);
   }
@@ -243,12 +214,7 @@ TEST(RpyModel, EachTermSwitchedOffChangesTheResultByExactlyItsOwnPart) {
   const Eigen::VectorXd v_rep = m.velocities(x, psi, RpyTerms{false, true, true, true});
   EXPECT_LT((v - v_mag - v_rep).cwiseAbs().maxCoeff(), 1e-12 * v.cwiseAbs().maxCoeff());
   // Switching the magnetic term off in the scenario removes exactly its part.
-  Params q = p;
-  q.magnetic.enabled = false;
-  q.field.omega_is_ratio = false;
-  q.field.omega = 0.001;
-  q.beads.gap = 0.005;
-  auto sim2 = make_simulation(q);
+  auto sim2 = make_simulation(scenes::without_magnetic(p));
   const Eigen::VectorXd no_mag = as_rpy(*sim2).forces(x, uw, psi, RpyTerms{});
   EXPECT_LT((no_mag + parts[0] - all).cwiseAbs().maxCoeff(),
             1e-13 * (1 + all.cwiseAbs().maxCoeff()));
@@ -258,7 +224,7 @@ TEST(RpyModel, ChainFollowsBelowItsOwnCriticalFrequencyAndBreaksAbove) {
   // Fig. 3's regimes for N = 7 at 0.4, 0.8, 1.6 and 3.2 of the model's own w_c.
   for (const double k : {0.4, 0.8}) {
     SCOPED_TRACE(k);
-    auto sim = make_simulation(rpy_chain(7, k * kRpyCriticalRatio7, 3.0));
+    auto sim = make_simulation(rpy_chain(7, k * scenes::kRpyCriticalRatio7, 3.0));
     const ChainRunResult r = run_chain(*sim, ChainRunOptions{});
     ASSERT_TRUE(r.completed) << r.error;
     EXPECT_FALSE(r.broke);
@@ -267,7 +233,7 @@ TEST(RpyModel, ChainFollowsBelowItsOwnCriticalFrequencyAndBreaksAbove) {
   }
   for (const double k : {1.6, 3.2}) {
     SCOPED_TRACE(k);
-    auto sim = make_simulation(rpy_chain(7, k * kRpyCriticalRatio7, 3.0));
+    auto sim = make_simulation(rpy_chain(7, k * scenes::kRpyCriticalRatio7, 3.0));
     const ChainRunResult r = run_chain(*sim, ChainRunOptions{});
     ASSERT_TRUE(r.completed) << r.error;
     ASSERT_TRUE(r.broke);
@@ -275,30 +241,6 @@ TEST(RpyModel, ChainFollowsBelowItsOwnCriticalFrequencyAndBreaksAbove) {
     // Periodic breakup and re-attachment.
     EXPECT_GE(r.breakups, 2);
     EXPECT_GE(r.reattachments, 1);
-  }
-}
-
-TEST(RpyModel, HalvingTheTimeStepChangesTheSteadyLagLittle) {
-  Params p = rpy_chain(7, 0.6 * kRpyCriticalRatio7, 2.0);
-  auto s1 = make_simulation(p);
-  p.time.dt = 0.5 * s1->setup().dt;
-  auto s2 = make_simulation(p);
-  const auto r1 = run_chain(*s1, ChainRunOptions{});
-  const auto r2 = run_chain(*s2, ChainRunOptions{});
-  ASSERT_TRUE(std::isfinite(r1.steady_phase_lag) && std::isfinite(r2.steady_phase_lag));
-  EXPECT_NEAR(r1.steady_phase_lag, r2.steady_phase_lag, 2e-3 * r2.steady_phase_lag);
-}
-
-TEST(RpyModel, SameInputGivesTheSameBits) {
-  auto a = make_simulation(rpy_chain(7, 1.6, 0.3));
-  auto b = make_simulation(rpy_chain(7, 1.6, 0.3));
-  for (int k = 0; k < 500; ++k) {
-    a->step();
-    b->step();
-  }
-  for (int i = 0; i < 7; ++i) {
-    EXPECT_EQ(a->state().beads.x[i], b->state().beads.x[i]);
-    EXPECT_EQ(a->state().beads.w[i], b->state().beads.w[i]);
   }
 }
 

@@ -11,6 +11,7 @@
 #include "engine/models/stokes_model.hpp"
 #include "engine/param_schema.hpp"
 #include "engine/theory.hpp"
+#include "tests/support/bead_model_checks.hpp"
 #include "tests/support/scenes.hpp"
 
 using namespace magchain;
@@ -18,17 +19,6 @@ using namespace magchain;
 namespace {
 
 StokesModel& as_stokes(Simulation& s) { return dynamic_cast<StokesModel&>(s); }
-
-Params two_beads(double gap) {
-  Params p;
-  p.beads.count = 2;
-  p.beads.layout = "positions";
-  p.beads.positions = {Vec3(0, 0, 0), Vec3(2 + gap, 0, 0)};
-  p.field.omega_is_ratio = false;
-  p.field.omega = 0;
-  p.time.duration = 1;
-  return p;
-}
 
 }  // namespace
 
@@ -39,11 +29,9 @@ TEST(StokesModel, TotalForceIsTheSumOfItsTerms) {
   auto& m = as_stokes(*sim);
   std::mt19937_64 rng(1);
   std::normal_distribution<double> g(0, 1);
-  Vec3s x, v;
-  for (int i = 0; i < 6; ++i) {
-    x.emplace_back(2.004 * i, 0, 0.3 * std::sin(i));
-    v.emplace_back(0.01 * g(rng), 0.01 * g(rng), 0.01 * g(rng));
-  }
+  const Vec3s x = scenes::bent_chain(6);
+  Vec3s v;
+  for (int i = 0; i < 6; ++i) v.emplace_back(0.01 * g(rng), 0.01 * g(rng), 0.01 * g(rng));
   const double psi = 0.4;
   const ForceTerms none{false, false, false, false};
   ForceTerms only_mag = none, only_rep = none, only_lub = none, only_drag = none;
@@ -62,23 +50,11 @@ TEST(StokesModel, TotalForceIsTheSumOfItsTerms) {
   }
   // The magnetic term alone equals Eq. 4 summed over pairs, evaluated here directly.
   for (int i = 0; i < 6; ++i) {
-    Vec3 ref = Vec3::Zero();
-    for (int j = 0; j < 6; ++j) {
-      if (j == i) continue;
-      const Vec3 r = x[i] - x[j];
-      const double R = r.norm();
-      const Vec3 e = r / R, mh = field_direction(psi);
-      ref += 1.63 / std::pow(R, 4) * (2 * mh.dot(e) * mh - (5 * std::pow(mh.dot(e), 2) - 1) * e);
-    }
+    const Vec3 ref = scenes::eq4_force_on(x, i, psi, 1.63);
     EXPECT_LT((parts[0][i] - ref).norm(), 1e-12 * ref.norm());
   }
   // Switching a term off in the scenario removes exactly that term.
-  Params q = p;
-  q.magnetic.enabled = false;
-  q.field.omega_is_ratio = false;
-  q.field.omega = 0.001;
-  q.beads.gap = 0.005;
-  auto sim2 = make_simulation(q);
+  auto sim2 = make_simulation(scenes::without_magnetic(p));
   const Vec3s no_mag = as_stokes(*sim2).forces(x, v, psi, ForceTerms{});
   for (int i = 0; i < 6; ++i) EXPECT_LT((no_mag[i] + parts[0][i] - all[i]).norm(), 1e-13);
 }
@@ -105,7 +81,7 @@ double reference_gap(double t_end) {
 
 // Gap of the bead model after t_end; dt = 0 for the automatic step.
 double simulated_gap(double t_end, double dt, Vec3* momentum = nullptr) {
-  Params p = two_beads(0.002);
+  Params p = scenes::bead_pair(0.002);
   p.magnetic.enabled = false;
   p.beads.gap = 0.002;
   p.time.duration = t_end;
@@ -216,19 +192,6 @@ TEST(StokesModel, SimulatedCriticalFrequencyIsNearEq27) {
   EXPECT_FALSE(chain_breaks(scenes::paper_chain(7, 1, 1), 7, r.lo, o.rotations));
 }
 
-TEST(StokesModel, SameInputGivesTheSameBits) {
-  auto a = make_simulation(scenes::paper_chain(7, 1.6, 0.3));
-  auto b = make_simulation(scenes::paper_chain(7, 1.6, 0.3));
-  for (int k = 0; k < 2000; ++k) {
-    a->step();
-    b->step();
-  }
-  for (int i = 0; i < 7; ++i) {
-    EXPECT_EQ(a->state().beads.x[i], b->state().beads.x[i]);
-    EXPECT_EQ(a->state().beads.v[i], b->state().beads.v[i]);
-  }
-}
-
 // A chain given no time to lag (a run far shorter than the steady window of one
 // rotation) must not read as steady at lag 0; the same chain over 1.5 rotations does
 // reach its steady lag.
@@ -246,17 +209,6 @@ TEST(StokesModel, ARunShorterThanARotationHasNoSteadyLag) {
   EXPECT_TRUE(r.window_covered);
   ASSERT_TRUE(std::isfinite(r.steady_phase_lag));
   EXPECT_GT(r.steady_phase_lag, 0.5 * theory::steady_phase_lag(0.5, 1.0));
-}
-
-TEST(StokesModel, HalvingTheTimeStepChangesTheSteadyLagLittle) {
-  Params p = scenes::paper_chain(7, 0.6, 2.0);
-  auto s1 = make_simulation(p);
-  p.time.dt = 0.5 * s1->setup().dt;
-  auto s2 = make_simulation(p);
-  const auto r1 = run_chain(*s1, ChainRunOptions{});
-  const auto r2 = run_chain(*s2, ChainRunOptions{});
-  ASSERT_TRUE(std::isfinite(r1.steady_phase_lag) && std::isfinite(r2.steady_phase_lag));
-  EXPECT_NEAR(r1.steady_phase_lag, r2.steady_phase_lag, 2e-3 * r2.steady_phase_lag);
 }
 
 TEST(StokesModel, InertialAndOverdampedAgreeAtLowReynoldsNumber) {
