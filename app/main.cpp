@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <iostream>
+#include <vector>
 
 #include "app/commands/commands.hpp"
 #include "engine/sph/simd_target.hpp"
@@ -317,29 +319,31 @@ int main(int argc, char** argv) {
                                         "; this CPU runs " + sph::available_simd_names() +
                                         "; compiled: " + compiled_simd_list());
 
+  // Each subcommand with its options, and what runs it once they are parsed.
+  struct Subcommand {
+    CLI::App* cli;
+    std::function<int()> run;
+  };
   RunOptions run;
-  auto* run_cmd = add_run_command(app, run);
-
   TheoryOptions theory;
-  auto* theory_cmd = add_theory_command(app, theory);
-
   SweepOptions sweep;
-  auto* sweep_cmd = add_sweep_command(app, sweep);
-
   ServeOptions serve;
-  auto* serve_cmd = add_serve_command(app, serve);
-
   StepOptions step;
-  auto* step_cmd = add_step_command(app, step);
-
   PlayOptions play;
-  auto* play_cmd = add_play_command(app, play);
-
   ChartOptions chart;
-  auto* chart_cmd = add_chart_command(app, chart);
-
-  auto* keys_cmd =
-      app.add_subcommand("keys", "list every scenario key with its default, unit and range");
+  const std::vector<Subcommand> subcommands = {
+      {add_run_command(app, run), [&] { return cmd_run(run); }},
+      {add_theory_command(app, theory), [&] { return cmd_theory(theory); }},
+      {add_sweep_command(app, sweep), [&] { return cmd_sweep(sweep); }},
+      {add_serve_command(app, serve), [&] { return cmd_serve(serve); }},
+      {add_step_command(app, step), [&] { return cmd_step(step); }},
+      {add_play_command(app, play), [&] { return cmd_play(play); }},
+      {add_chart_command(app, chart), [&] { return cmd_chart(chart); }},
+      {app.add_subcommand("keys", "list every scenario key with its default, unit and range"),
+       [] { return cmd_keys(); }},
+  };
+  CLI::App* const run_cmd = subcommands[0].cli;
+  CLI::App* const sweep_cmd = subcommands[2].cli;
 
   if (refuse_unknown_subcommand(app, argc, argv)) return kExitBadInput;
   try {
@@ -350,7 +354,8 @@ int main(int argc, char** argv) {
   }
   if (*sweep_cmd)
     for (const char* name : {"n", "tol", "rotations", "lo", "hi", "points"})
-      if (sweep_cmd->get_option(std::string("--") + name)->count() > 0) sweep.given.emplace_back(name);
+      if (sweep_cmd->get_option(std::string("--") + name)->count() > 0)
+        sweep.given.emplace_back(name);
   if (*run_cmd && run.scenario.empty() == run.resume.empty()) {
     std::cerr << (run.scenario.empty()
                       ? "error: run: give a SCENARIO, or --resume STREAM|CHECKPOINT\n"
@@ -361,22 +366,8 @@ int main(int argc, char** argv) {
   // cannot be written, e.g. a full disk) ends with a message, not std::terminate.
   int code = kExitBadInput;
   try {
-    if (*run_cmd)
-      code = cmd_run(run);
-    else if (*theory_cmd)
-      code = cmd_theory(theory);
-    else if (*sweep_cmd)
-      code = cmd_sweep(sweep);
-    else if (*play_cmd)
-      code = cmd_play(play);
-    else if (*serve_cmd)
-      code = cmd_serve(serve);
-    else if (*keys_cmd)
-      code = cmd_keys();
-    else if (*chart_cmd)
-      code = cmd_chart(chart);
-    else if (*step_cmd)
-      code = cmd_step(step);
+    for (const Subcommand& c : subcommands)
+      if (*c.cli) code = c.run();
   } catch (const std::exception& e) {
     // fmt's own words for a stream it cannot write, which here is the standard output.
     const std::string what = e.what();

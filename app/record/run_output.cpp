@@ -30,7 +30,8 @@ void flush_or_throw(std::ofstream& out, const std::string& path) {
   errno = 0;
   out.flush();
   if (!out)
-    throw std::runtime_error(path + ": cannot write" + (errno ? std::string(": ") + std::strerror(errno) : ""));
+    throw std::runtime_error(path + ": cannot write" +
+                             (errno ? std::string(": ") + std::strerror(errno) : ""));
 }
 
 const char* series_header() {
@@ -38,11 +39,14 @@ const char* series_header() {
          "breakups,reattachments,substeps";
 }
 
-SeriesWriter::SeriesWriter(const std::string& path, bool append)
+CsvFile::CsvFile(const std::string& path, bool append, const std::string& header)
     : path_(path), out_(checked_output(path, append), append ? std::ios::app : std::ios::trunc) {
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
-  if (!append) out_ << series_header() << '\n';
+  if (!append) out_ << header << '\n';
 }
+
+SeriesWriter::SeriesWriter(const std::string& path, bool append)
+    : CsvFile(path, append, series_header()) {}
 
 namespace {
 // NaN (undefined, e.g. the central angle of a broken chain) is an empty field.
@@ -69,29 +73,27 @@ const char* fluid_series_header() {
 }
 
 FluidSeriesWriter::FluidSeriesWriter(const std::string& path, bool append)
-    : path_(path), out_(checked_output(path, append), append ? std::ios::app : std::ios::trunc) {
-  if (!out_) throw std::runtime_error(path + ": cannot open for writing");
-  if (!append) out_ << fluid_series_header() << '\n';
-}
+    : CsvFile(path, append, fluid_series_header()) {}
 
 void FluidSeriesWriter::write(double t, std::int64_t step, const FluidSummary& f) {
-  out_ << cell(t) << ',' << step << ',' << cell(f.kinetic_energy) << ',' << cell(f.max_speed)
-       << ',' << cell(f.density_error_max) << ',' << cell(f.density_error_rms) << ','
+  out_ << cell(t) << ',' << step << ',' << cell(f.kinetic_energy) << ',' << cell(f.max_speed) << ','
+       << cell(f.density_error_max) << ',' << cell(f.density_error_rms) << ','
        << cell(f.momentum.x()) << ',' << cell(f.momentum.y()) << ',' << cell(f.momentum.z())
        << '\n';
 }
 
-BondWriter::BondWriter(const std::string& path, int beads, bool append)
-    : path_(path),
-      out_(checked_output(path, append), append ? std::ios::app : std::ios::trunc),
-      bonds_(std::max(0, beads - 1)) {
-  if (!out_) throw std::runtime_error(path + ": cannot open for writing");
-  if (append) return;
-  out_ << "t";
-  for (int k = 1; k <= bonds_; ++k) out_ << ",lag_" << k;
-  for (int k = 1; k <= bonds_; ++k) out_ << ",gap_" << k;
-  out_ << '\n';
+namespace {
+// bonds.csv's header: t, then lag_k and gap_k of each of the chain's bonds.
+std::string bond_header(int bonds) {
+  std::string h = "t";
+  for (int k = 1; k <= bonds; ++k) h += ",lag_" + std::to_string(k);
+  for (int k = 1; k <= bonds; ++k) h += ",gap_" + std::to_string(k);
+  return h;
 }
+}  // namespace
+
+BondWriter::BondWriter(const std::string& path, int beads, bool append)
+    : CsvFile(path, append, bond_header(std::max(0, beads - 1))), bonds_(std::max(0, beads - 1)) {}
 
 void BondWriter::write(const ChainSample& s) {
   const auto& g = s.geometry;
@@ -117,14 +119,19 @@ std::string warnings_line(const StepStats& s) {
   auto add = [&](std::int64_t n, const std::string& text) {
     if (n != 0) parts += (parts.empty() ? "" : "; ") + text;
   };
-  add(s.overlap_steps, fmt::format("beads overlapped at the end of {} of {} steps", s.overlap_steps, s.counted_steps));
+  add(s.overlap_steps, fmt::format("beads overlapped at the end of {} of {} steps", s.overlap_steps,
+                                   s.counted_steps));
   add(s.clamp_steps,
-      fmt::format("the repulsion was taken at its clamped gap (a pair at or inside contact) in {} steps", s.clamp_steps));
-  add(s.min_gap_steps, fmt::format("a lubricated gap was below lubrication.min_gap in {} steps", s.min_gap_steps));
-  add(s.limiter_steps, fmt::format("the no-slip stability limiter acted in {} steps ({} particle evaluations)",
-                                   s.limiter_steps, s.limited_rows));
-  add(s.split_steps,
-      fmt::format("{} steps were split by the pairs' stiffness ({} extra substeps)", s.split_steps, s.forced_substeps));
+      fmt::format(
+          "the repulsion was taken at its clamped gap (a pair at or inside contact) in {} steps",
+          s.clamp_steps));
+  add(s.min_gap_steps,
+      fmt::format("a lubricated gap was below lubrication.min_gap in {} steps", s.min_gap_steps));
+  add(s.limiter_steps,
+      fmt::format("the no-slip stability limiter acted in {} steps ({} particle evaluations)",
+                  s.limiter_steps, s.limited_rows));
+  add(s.split_steps, fmt::format("{} steps were split by the pairs' stiffness ({} extra substeps)",
+                                 s.split_steps, s.forced_substeps));
   return parts.empty() ? "" : "  warnings: " + parts + "\n";
 }
 
@@ -147,19 +154,21 @@ nlohmann::json run_summary(const Simulation& sim, const ChainRunResult& r, doubl
   // The bond is known when an intact chain broke (a break of a chain already in pieces
   // names none): 1-based, else null.
   const bool bond_known = r.broke && r.first_breakup_bond > 0;
-  j["first_breakup_bond"] = bond_known ? nlohmann::json(r.first_breakup_bond) : nlohmann::json(nullptr);
-  j["first_breakup_beads"] = bond_known ? nlohmann::json(r.first_breakup_beads) : nlohmann::json(nullptr);
+  j["first_breakup_bond"] =
+      bond_known ? nlohmann::json(r.first_breakup_bond) : nlohmann::json(nullptr);
+  j["first_breakup_beads"] =
+      bond_known ? nlohmann::json(r.first_breakup_beads) : nlohmann::json(nullptr);
   j["first_breakup_central"] =
-      bond_known ? nlohmann::json(BreakupTracker::is_central_bond(r.first_breakup_bond, p.beads.count))
-                 : nlohmann::json(nullptr);
+      bond_known
+          ? nlohmann::json(BreakupTracker::is_central_bond(r.first_breakup_bond, p.beads.count))
+          : nlohmann::json(nullptr);
   j["breakups"] = r.breakups;
   j["reattachments"] = r.reattachments;
   j["steady_phase_lag"] = number_or_null(r.steady_phase_lag);
   j["steady_central_angle"] = number_or_null(r.steady_central_angle);
-  j["eq20_phase_lag"] =
-      std::isfinite(s.omega_c_eq27) && s.omega_c_eq27 > 0
-          ? number_or_null(theory::steady_phase_lag(s.omega, s.omega_c_eq27))
-          : nlohmann::json(nullptr);
+  j["eq20_phase_lag"] = std::isfinite(s.omega_c_eq27) && s.omega_c_eq27 > 0
+                            ? number_or_null(theory::steady_phase_lag(s.omega, s.omega_c_eq27))
+                            : nlohmann::json(nullptr);
   j["theta_c"] = std::acos(1 / std::sqrt(3.0));
   j["steps"] = r.steps;
   j["t"] = r.t;
@@ -221,13 +230,15 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   rename_output(tmp, path);
 }
 
-void remove_numbered_frames(const std::string& dir, const std::string& extension, std::int64_t from) {
+void remove_numbered_frames(const std::string& dir, const std::string& extension,
+                            std::int64_t from) {
   namespace fs = std::filesystem;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
     // (frame_NNNNNN.png.part: a frame that was being written when its run was killed)
-    const bool part = name.size() > extension.size() + 5 && name.compare(name.size() - 5, 5, ".part") == 0 &&
+    const bool part = name.size() > extension.size() + 5 &&
+                      name.compare(name.size() - 5, 5, ".part") == 0 &&
                       fs::path(name.substr(0, name.size() - 5)).extension() == extension;
     if (name.rfind("frame_", 0) != 0 || (e.path().extension() != extension && !part)) continue;
     if (from > 0 && std::strtoll(name.c_str() + 6, nullptr, 10) < from) continue;

@@ -13,43 +13,42 @@ namespace magchain {
 // Flushes a CSV file; a failed write (a full disk) throws std::runtime_error naming it.
 void flush_or_throw(std::ofstream& out, const std::string& path);
 
-// series.csv of a fluid-only run (no beads): the state of the fluid per sample.
-class FluidSeriesWriter {
+// A CSV file of a run, opened for writing with its header, or with append (run --resume)
+// continued without it; throws std::runtime_error naming the file when it cannot be
+// opened, and flush() when it cannot be written.
+class CsvFile {
  public:
-  // append: continue an existing file (run --resume), without writing the header.
-  explicit FluidSeriesWriter(const std::string& path, bool append = false);  // throws std::runtime_error
-  void write(double t, std::int64_t step, const FluidSummary& f);
-  void flush() { flush_or_throw(out_, path_); }  // throws std::runtime_error naming the file
+  CsvFile(const std::string& path, bool append, const std::string& header);
+  void flush() { flush_or_throw(out_, path_); }
 
- private:
+ protected:
   std::string path_;
   std::ofstream out_;
+};
+
+// series.csv of a fluid-only run (no beads): the state of the fluid per sample.
+class FluidSeriesWriter : public CsvFile {
+ public:
+  explicit FluidSeriesWriter(const std::string& path, bool append = false);
+  void write(double t, std::int64_t step, const FluidSummary& f);
 };
 const char* fluid_series_header();
 
 // bonds.csv: per sample, the lag behind B and the surface gap of every bond, in chain
 // order (bond k joins the k-th and (k+1)-th bead along the chain); empty while broken.
-class BondWriter {
+class BondWriter : public CsvFile {
  public:
-  BondWriter(const std::string& path, int beads, bool append = false);  // throws std::runtime_error
+  BondWriter(const std::string& path, int beads, bool append = false);
   void write(const ChainSample& s);
-  void flush() { flush_or_throw(out_, path_); }  // throws std::runtime_error naming the file
 
  private:
-  std::string path_;
-  std::ofstream out_;
   int bonds_;
 };
 
-class SeriesWriter {
+class SeriesWriter : public CsvFile {
  public:
-  explicit SeriesWriter(const std::string& path, bool append = false);  // throws std::runtime_error
+  explicit SeriesWriter(const std::string& path, bool append = false);
   void write(const ChainSample& s, std::int64_t substeps);
-  void flush() { flush_or_throw(out_, path_); }  // throws std::runtime_error naming the file
-
- private:
-  std::string path_;
-  std::ofstream out_;
 };
 
 // The header of series.csv, in column order.
@@ -63,8 +62,8 @@ nlohmann::json warnings_json(const StepStats& stats);
 // The run's console line about them ("  warnings: ..."), or "" when no clamp acted.
 std::string warnings_line(const StepStats& stats);
 
-nlohmann::json run_summary(const Simulation& sim, const ChainRunResult& result,
-                           double wall_seconds, bool interrupted);
+nlohmann::json run_summary(const Simulation& sim, const ChainRunResult& result, double wall_seconds,
+                           bool interrupted);
 
 // Writes text to path atomically (path.tmp, then rename). Throws std::runtime_error.
 void write_file_atomically(const std::string& path, const std::string& text);
@@ -72,6 +71,7 @@ void write_file_atomically(const std::string& path, const std::string& text);
 // Removes the files frame_*<extension> of a folder (the PNG frames of `run`, the VTK
 // frames of `play --vtk`), so that a new run or export is not mixed with an earlier one's;
 // with `from`, only those numbered from it on (a run resumed in place that ends sooner).
-void remove_numbered_frames(const std::string& dir, const std::string& extension, std::int64_t from = 0);
+void remove_numbered_frames(const std::string& dir, const std::string& extension,
+                            std::int64_t from = 0);
 
 }  // namespace magchain

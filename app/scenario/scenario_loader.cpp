@@ -1,12 +1,13 @@
 #include "app/scenario/scenario_loader.hpp"
 
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "app/scenario/toml_depth_guard.hpp"
 #include "engine/param_schema.hpp"
@@ -72,37 +73,27 @@ bool is_table_prefix(const std::string& path) {
   return false;
 }
 
+// out = the value of a TOML value node, as a T, when there is one (the node is of that type).
+template <class T, class Value>
+bool take(const Value* v, ParamValue& out) {
+  if (!v) return false;
+  out = static_cast<T>(v->get());
+  return true;
+}
+
 // Converts a TOML node to the value kind a key expects; "" on success.
 std::string convert(const toml::node& node, ParamKind kind, ParamValue& out) {
   switch (kind) {
     case ParamKind::Bool:
-      if (auto v = node.as_boolean()) {
-        out = v->get();
-        return "";
-      }
-      return "expected a boolean (true or false)";
+      return take<bool>(node.as_boolean(), out) ? "" : "expected a boolean (true or false)";
     case ParamKind::Int:
-      if (auto v = node.as_integer()) {
-        out = static_cast<std::int64_t>(v->get());
-        return "";
-      }
-      return "expected an integer";
+      return take<std::int64_t>(node.as_integer(), out) ? "" : "expected an integer";
     case ParamKind::Real:
-      if (auto v = node.as_floating_point()) {
-        out = v->get();
-        return "";
-      }
-      if (auto v = node.as_integer()) {
-        out = static_cast<double>(v->get());
-        return "";
-      }
-      return "expected a number";
+      return take<double>(node.as_floating_point(), out) || take<double>(node.as_integer(), out)
+                 ? ""
+                 : "expected a number";
     case ParamKind::String:
-      if (auto v = node.as_string()) {
-        out = v->get();
-        return "";
-      }
-      return "expected a string";
+      return take<std::string>(node.as_string(), out) ? "" : "expected a string";
     case ParamKind::Vec3List: {
       const auto* arr = node.as_array();
       if (!arr) return "expected a list of [x, y, z]";
@@ -132,11 +123,15 @@ std::string convert(const toml::node& node, ParamKind kind, ParamValue& out) {
 // A value in the form the document holds it (the inverse of convert).
 std::unique_ptr<toml::node> to_toml(const ParamValue& value) {
   struct Visit {
-    std::unique_ptr<toml::node> operator()(bool v) const { return std::make_unique<toml::value<bool>>(v); }
+    std::unique_ptr<toml::node> operator()(bool v) const {
+      return std::make_unique<toml::value<bool>>(v);
+    }
     std::unique_ptr<toml::node> operator()(std::int64_t v) const {
       return std::make_unique<toml::value<std::int64_t>>(v);
     }
-    std::unique_ptr<toml::node> operator()(double v) const { return std::make_unique<toml::value<double>>(v); }
+    std::unique_ptr<toml::node> operator()(double v) const {
+      return std::make_unique<toml::value<double>>(v);
+    }
     std::unique_ptr<toml::node> operator()(const std::string& v) const {
       return std::make_unique<toml::value<std::string>>(v);
     }
@@ -267,7 +262,8 @@ class Loader {
     auto& cut = sc.params.lubrication.sph_cutoff;
     if (cut > 0) return;
     cut = effective_sph_cutoff(sc.params);
-    if (given_.count("lubrication.sph_cutoff")) set_leaf("lubrication.sph_cutoff", toml::value<double>(cut));
+    if (given_.count("lubrication.sph_cutoff"))
+      set_leaf("lubrication.sph_cutoff", toml::value<double>(cut));
   }
 
   // The text is walked twice (as written, then with the overrides): a message of the
@@ -289,7 +285,8 @@ class Loader {
 
   void walk(const toml::table& table, const std::string& prefix, Scenario& sc) {
     for (auto&& [k, node] : table) {
-      const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      const std::string key =
+          prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (k.str().find('.') != std::string_view::npos) {
         // "fluid.viscosity" = 1 is one key with a dot in TOML, not a nested key.
         errors_.push_back(where(node, key) + ": unknown key (a quoted key may not contain '.')");
@@ -330,8 +327,8 @@ class Loader {
     } catch (const toml::parse_error& e) {
       const auto& b = e.source().begin;
       std::ostringstream os;
-      os << source_ << ":" << b.line << ":" << b.column << ": TOML syntax error: "
-         << e.description();
+      os << source_ << ":" << b.line << ":" << b.column
+         << ": TOML syntax error: " << e.description();
       throw ScenarioError({os.str()});
     }
     // Every value of the text is checked as it stands there, before the overrides
@@ -398,7 +395,8 @@ std::string resolve_scenario_path(const std::string& name) {
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
-  if (!std::filesystem::is_regular_file(path) || !in) throw ScenarioError({path + ": cannot open the scenario file"});
+  if (!std::filesystem::is_regular_file(path) || !in)
+    throw ScenarioError({path + ": cannot open the scenario file"});
   std::stringstream ss;
   std::error_code ec;
   const auto bytes = std::filesystem::file_size(path, ec);
@@ -428,7 +426,8 @@ std::string override_key(const std::string& kv) {
   return key;
 }
 
-std::string param_error_message(const std::string& source, const std::vector<std::string>& overrides,
+std::string param_error_message(const std::string& source,
+                                const std::vector<std::string>& overrides,
                                 const ParamException& e) {
   for (const auto& kv : overrides)
     if (override_key(kv) == e.key()) return "--set " + std::string(e.what());

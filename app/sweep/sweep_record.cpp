@@ -96,19 +96,26 @@ SweepRecord SweepRecord::create(const fs::path& dir, const nlohmann::json& heade
   return r;
 }
 
+namespace {
+// The bytes of one of the record's files; throws SweepRecordError naming it.
+std::string read_record_file(const fs::path& dir, const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in)
+    throw SweepRecordError(
+        fmt::format("--resume {}: cannot read {}: {}", dir.string(), file.string(), errno_text()));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
 SweepRecord SweepRecord::open(const fs::path& dir) {
   if (!fs::is_directory(dir))
     throw SweepRecordError(fmt::format("--resume {}: not a folder", dir.string()));
   SweepRecord r(dir, {});
   const fs::path hp = r.header_path();
-  std::ifstream in(hp, std::ios::binary);
-  if (!in)
-    throw SweepRecordError(
-        fmt::format("--resume {}: cannot read {}: {}", dir.string(), hp.string(), errno_text()));
-  std::stringstream ss;
-  ss << in.rdbuf();
   try {
-    r.header_ = nlohmann::json::parse(ss.str());
+    r.header_ = nlohmann::json::parse(read_record_file(dir, hp));
   } catch (const nlohmann::json::parse_error& e) {
     throw SweepRecordError(
         fmt::format("{}: not a magchain sweep record (not JSON: byte {})", hp.string(), e.byte));
@@ -127,13 +134,7 @@ SweepRecord SweepRecord::open(const fs::path& dir) {
           fmt::format("{}: not a magchain sweep record (no \"{}\")", hp.string(), key));
 
   const fs::path lp = dir / "trials.jsonl";
-  std::ifstream log(lp, std::ios::binary);
-  if (!log)
-    throw SweepRecordError(
-        fmt::format("--resume {}: cannot read {}: {}", dir.string(), lp.string(), errno_text()));
-  std::stringstream ls;
-  ls << log.rdbuf();
-  const std::string text = ls.str();
+  const std::string text = read_record_file(dir, lp);
   std::size_t pos = 0, valid = 0;
   int line = 0;
   while (pos < text.size()) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "engine/hydro/rpy_mobility.hpp"
 #include "engine/reference/periodic_mobility.hpp"
 
 namespace magchain::reference {
@@ -55,24 +56,11 @@ double shortest_edge(const Vec3s& v) {
   return best;
 }
 
-// The Rotne-Prager-Yamakawa tensor of two blobs of radius b at separation r.
+// The Rotne-Prager-Yamakawa tensor of two blobs of radius b at separation r (the rpy
+// model's translational block, engine/hydro/rpy_mobility.hpp), and a blob's own.
 Mat3 rpy(const Vec3& r, double b, double eta) {
-  const double R = r.norm();
-  if (R == 0) return Mat3::Identity() / (6 * M_PI * eta * b);
-  const Vec3 e = r / R;
-  const Mat3 ee = e * e.transpose();
-  if (R >= 2 * b) {
-    const double q = b * b / (R * R);
-    return ((1 + 2 * q / 3) * Mat3::Identity() + (1 - 2 * q) * ee) / (8 * M_PI * eta * R);
-  }
-  const double q = R / (32 * b);
-  return ((1 - 9 * q) * Mat3::Identity() + 3 * q * ee) / (6 * M_PI * eta * b);
-}
-
-Mat3 skew(const Vec3& p) {
-  Mat3 s;
-  s << 0, -p.z(), p.y(), p.z(), 0, -p.x(), -p.y(), p.x(), 0;
-  return s;
+  if (r.norm() == 0) return Mat3::Identity() / (6 * M_PI * eta * b);
+  return hydro::rpy_tt(r, b, eta);
 }
 
 // The resistance of spheres whose blobs sit at centre + radius * shell (blob radius b).
@@ -96,7 +84,7 @@ Eigen::MatrixXd resistance(const Vec3s& centres, double radius, const Vec3s& she
       const auto row = 3 * static_cast<Eigen::Index>(s * nb + k);
       const auto col = 6 * static_cast<Eigen::Index>(s);
       K.block<3, 3>(row, col) = Mat3::Identity();
-      K.block<3, 3>(row, col + 3) = -skew(radius * shell[k]);  // W x p = -[p]x W
+      K.block<3, 3>(row, col + 3) = -hydro::cross_matrix(radius * shell[k]);  // W x p = -[p]x W
     }
   const Eigen::LLT<Eigen::MatrixXd> llt(M);
   if (llt.info() != Eigen::Success)

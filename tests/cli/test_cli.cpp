@@ -93,7 +93,8 @@ class Cli : public testing::Test {
   // Runs `magchain ARGS` in cwd_ (args are passed to the shell as they are).
   Result run(const std::string& args) {
     return magchain::test::run_shell(
-        "cd " + quote(cwd_.string()) + " && " + quote(MAGCHAIN_BIN) + " " + args, root_ / "stderr.txt");
+        "cd " + quote(cwd_.string()) + " && " + quote(MAGCHAIN_BIN) + " " + args,
+        root_ / "stderr.txt");
   }
 
   fs::path root_, cwd_;
@@ -105,6 +106,13 @@ using CliBadInput = Cli;
 using CliKeys = Cli;
 using CliSweep = Cli;
 using CliBug = Cli;
+
+// The PNG at `path` is width x height pixels.
+void expect_png_size(const fs::path& path, int width, int height) {
+  const magchain::Image img = magchain::read_png(path.string());
+  EXPECT_EQ(img.width, width) << path;
+  EXPECT_EQ(img.height, height) << path;
+}
 
 nlohmann::json read_json(const fs::path& path) {
   try {
@@ -191,12 +199,11 @@ TEST_F(CliTheory, PlotWritesAPngOfTheAskedSize) {
   const Result r = run("theory --plot w.png --plot-size 400x300 --n-max 12");
   ASSERT_EQ(r.code, 0) << describe(r);
   EXPECT_NE(r.err.find("plot: w.png"), std::string::npos) << r.err;
-  const magchain::Image img = magchain::read_png((cwd_ / "w.png").string());
-  EXPECT_EQ(img.width, 400);
-  EXPECT_EQ(img.height, 300);
+  expect_png_size(cwd_ / "w.png", 400, 300);
   const Result missing = run("theory --plot nowhere/w.png");
   EXPECT_EQ(missing.code, 2) << describe(missing);
-  EXPECT_NE(missing.err.find("--plot nowhere/w.png: the folder nowhere does not exist"), std::string::npos)
+  EXPECT_NE(missing.err.find("--plot nowhere/w.png: the folder nowhere does not exist"),
+            std::string::npos)
       << missing.err;
   const Result tiny = run("theory --plot t.png --plot-size 10x10");
   EXPECT_EQ(tiny.code, 2) << describe(tiny);
@@ -248,8 +255,8 @@ TEST_F(CliRun, QuickBreaksAtItsCentre) {
   const std::size_t columns = split(kSeriesHeader, ',').size();
   for (std::size_t i = 1; i < series.size(); ++i) {
     // Empty cells (NaN) may trail, so count separators.
-    const auto commas = static_cast<std::size_t>(
-        std::count(series[i].begin(), series[i].end(), ','));
+    const auto commas =
+        static_cast<std::size_t>(std::count(series[i].begin(), series[i].end(), ','));
     ASSERT_EQ(commas + 1, columns) << "row " << i << ": " << series[i];
   }
 
@@ -287,8 +294,9 @@ TEST_F(CliRun, DefaultOutputFolderIsOutSlashName) {
 
 TEST_F(CliRun, SlowFieldIsFollowed) {
   const fs::path out = root_ / "slow";
-  const Result r = run("run quick --no-frames --set field.omega_ratio=0.4 --set time.rotations=3 --out " +
-                       quote(out.string()) + " -q");
+  const Result r =
+      run("run quick --no-frames --set field.omega_ratio=0.4 --set time.rotations=3 --out " +
+          quote(out.string()) + " -q");
   ASSERT_EQ(r.code, 0) << describe(r);
   const nlohmann::json j = read_json(out / "summary.json");
   ASSERT_TRUE(j.contains("broke")) << j.dump(2);
@@ -318,10 +326,12 @@ TEST_F(CliRun, Deterministic) {
 
 TEST_F(CliBadInput, UnknownKeyInSet) {
   const fs::path out = root_ / "o";
-  const Result r = run("run quick --no-frames --set fluid.viscosty=0.5 --out " + quote(out.string()));
+  const Result r =
+      run("run quick --no-frames --set fluid.viscosty=0.5 --out " + quote(out.string()));
   EXPECT_EQ(r.code, 2) << describe(r);
-  EXPECT_TRUE(contains(r.err, "--set fluid.viscosty: unknown key (did you mean "
-                              "'fluid.viscosity'?)"))
+  EXPECT_TRUE(contains(r.err,
+                       "--set fluid.viscosty: unknown key (did you mean "
+                       "'fluid.viscosity'?)"))
       << r.err;
   EXPECT_FALSE(fs::exists(out));
   EXPECT_TRUE(listing(cwd_).empty());
@@ -369,7 +379,8 @@ TEST_F(CliBadInput, BadFileValueUnderAnOverrideIsRefused) {
 
 TEST_F(CliBadInput, NegativeViscosity) {
   const fs::path out = root_ / "o";
-  const Result r = run("run quick --no-frames --set fluid.viscosity=-0.2 --out " + quote(out.string()));
+  const Result r =
+      run("run quick --no-frames --set fluid.viscosity=-0.2 --out " + quote(out.string()));
   EXPECT_EQ(r.code, 2) << describe(r);
   EXPECT_TRUE(contains(r.err, "--set fluid.viscosity: must be in (0, 1e+12], got -0.2")) << r.err;
   EXPECT_FALSE(fs::exists(out));
@@ -405,8 +416,7 @@ TEST_F(CliBadInput, NonexistentScenarioFile) {
   EXPECT_TRUE(listing(cwd_).empty());
   const Result by_name = run("run no_such_scenario_name");
   EXPECT_EQ(by_name.code, 2) << describe(by_name);
-  EXPECT_TRUE(contains(by_name.err, "no_such_scenario_name: no such scenario file"))
-      << by_name.err;
+  EXPECT_TRUE(contains(by_name.err, "no_such_scenario_name: no such scenario file")) << by_name.err;
 }
 
 TEST_F(CliBadInput, OutBelowARegularFile) {
@@ -446,11 +456,14 @@ TEST_F(CliBadInput, UnknownOptionOrMissingScenario) {
   EXPECT_EQ(unknown.code, 2) << describe(unknown);
   const Result unknown_cmd = run("frobnicate quick");
   EXPECT_EQ(unknown_cmd.code, 2) << describe(unknown_cmd);
-  EXPECT_TRUE(contains(unknown_cmd.err, "unknown subcommand \"frobnicate\" (one of run, theory, sweep, serve, step, play, chart, keys)"))
+  EXPECT_TRUE(contains(unknown_cmd.err,
+                       "unknown subcommand \"frobnicate\" (one of run, theory, sweep, serve, step, "
+                       "play, chart, keys)"))
       << unknown_cmd.err;
   const Result both = run("run quick --resume elsewhere/run.mcs");
   EXPECT_EQ(both.code, 2) << describe(both);
-  EXPECT_TRUE(contains(both.err, "give a SCENARIO or --resume STREAM|CHECKPOINT, not both")) << both.err;
+  EXPECT_TRUE(contains(both.err, "give a SCENARIO or --resume STREAM|CHECKPOINT, not both"))
+      << both.err;
   // Each refusal names the option the user typed, in a line (no 309-digit bound).
   const std::pair<const char*, const char*> refused[] = {
       {"run quick -q --frame-every -1", "--frame-every: Value -1 not in range 1 to 1000000000"},
@@ -465,7 +478,9 @@ TEST_F(CliBadInput, UnknownOptionOrMissingScenario) {
   const Result long_name = run("run quick -q --set name=" + std::string(300, 'x'));
   EXPECT_EQ(long_name.code, 2) << describe(long_name);
   EXPECT_TRUE(contains(long_name.err, "error: the output folder out/xxx")) << long_name.err;
-  EXPECT_TRUE(contains(long_name.err, "(out/ and the scenario's name; --out gives another): cannot create the folder"))
+  EXPECT_TRUE(
+      contains(long_name.err,
+               "(out/ and the scenario's name; --out gives another): cannot create the folder"))
       << long_name.err;
   for (const auto& [command, message] : refused) {
     const Result r = run(command);
@@ -493,8 +508,8 @@ TEST_F(CliBadInput, EarlierOutputsAreKept) {
   ASSERT_FALSE(series.empty());
   ASSERT_FALSE(summary.empty());
 
-  for (const char* bad : {"--set fluid.viscosity=-1", "--set fluid.viscosty=1",
-                          "--set novalue", "--set time.dt=1e9"}) {
+  for (const char* bad : {"--set fluid.viscosity=-1", "--set fluid.viscosty=1", "--set novalue",
+                          "--set time.dt=1e9"}) {
     const Result r = run("run quick --no-frames --out " + quote(out.string()) + " -q " + bad);
     EXPECT_EQ(r.code, 2) << bad << "\n" << describe(r);
     EXPECT_TRUE(read_file(out / "series.csv") == series) << bad << ": series.csv changed";
@@ -519,7 +534,8 @@ TEST_F(CliKeys, ListsEveryKey) {
       keys.insert(line.substr(0, line.find(' ')));
       type_columns.insert(line.find_first_not_of(' ', line.find(' ')));
     }
-  EXPECT_EQ(type_columns.size(), 1u) << "the columns line up, the longest key's included\n" << r.out;
+  EXPECT_EQ(type_columns.size(), 1u) << "the columns line up, the longest key's included\n"
+                                     << r.out;
   for (const char* key :
        {"name", "beads.count", "beads.positions", "fluid.model", "fluid.viscosity", "field.omega",
         "field.omega_ratio", "lubrication.min_gap", "lubrication.cutoff", "time.rotations",
@@ -551,7 +567,8 @@ TEST_F(CliSweep, SingleBeadCount) {
   const auto reports = lines_of(r.err);
   ASSERT_EQ(reports.size(), static_cast<std::size_t>(std::stoi(cells[6]))) << r.err;
   for (std::size_t k = 0; k < reports.size(); ++k) {
-    const std::string head = "sweep: N = 5, trial " + std::to_string(k + 1) + ": omega/w_c(Eq. 27) = ";
+    const std::string head =
+        "sweep: N = 5, trial " + std::to_string(k + 1) + ": omega/w_c(Eq. 27) = ";
     EXPECT_EQ(reports[k].rfind(head, 0), 0u) << reports[k];
   }
   EXPECT_TRUE(contains(r.err, "= " + cells[4] + " follows (")) << r.err;
@@ -561,12 +578,11 @@ TEST_F(CliSweep, SingleBeadCount) {
 // --plot draws the simulated w_c(N) with its brackets over Eq. 27; a bad --plot is refused
 // before the sweep starts.
 TEST_F(CliSweep, PlotWritesTheSweepAfterItsTable) {
-  const Result r = run("sweep quick --n 4..5 --tol 0.1 --rotations 2 --plot s.png --plot-size 320x240");
+  const Result r =
+      run("sweep quick --n 4..5 --tol 0.1 --rotations 2 --plot s.png --plot-size 320x240");
   ASSERT_EQ(r.code, 0) << describe(r);
   EXPECT_EQ(lines_of(r.out).size(), 4u) << r.out;  // the header line, the columns, N = 4 and 5
-  const magchain::Image img = magchain::read_png((cwd_ / "s.png").string());
-  EXPECT_EQ(img.width, 320);
-  EXPECT_EQ(img.height, 240);
+  expect_png_size(cwd_ / "s.png", 320, 240);
   const Result bad = run("sweep quick --n 4..11 --plot s.png/");
   EXPECT_EQ(bad.code, 2) << describe(bad);
   EXPECT_NE(bad.err.find("names a folder"), std::string::npos) << bad.err;
@@ -577,8 +593,8 @@ TEST_F(CliSweep, PlotWritesTheSweepAfterItsTable) {
 // Bugs found while writing these tests (they fail until the program is fixed)
 // ---------------------------------------------------------------------------------------------
 
-// Regression (fixed): app/scenario/scenario_loader.cpp, resolve_scenario_path: `fs::exists(name)` also accepts a
-// folder, so after `magchain run quick --out quick` (or with any folder named like a
+// Regression (fixed): app/scenario/scenario_loader.cpp, resolve_scenario_path: `fs::exists(name)`
+// also accepts a folder, so after `magchain run quick --out quick` (or with any folder named like a
 // scenario in the working directory) `magchain run quick` reads the folder as an empty
 // scenario and fails with "quick: give one of field.omega or field.omega_ratio".
 TEST_F(CliBug, ScenarioNameIsNotShadowedByAFolder) {
@@ -587,12 +603,13 @@ TEST_F(CliBug, ScenarioNameIsNotShadowedByAFolder) {
   EXPECT_EQ(r.code, 0) << describe(r);
 }
 
-// Regression (fixed): app/main.cpp: --set is a vector option that takes several values per occurrence,
-// so `magchain run --set key=value quick` swallows the scenario as a second --set value
+// Regression (fixed): app/main.cpp: --set is a vector option that takes several values per
+// occurrence, so `magchain run --set key=value quick` swallows the scenario as a second --set value
 // and fails with "scenario is required".
 TEST_F(CliBug, SetBeforeTheScenario) {
   const fs::path out = root_ / "o";
-  const Result r = run("run --set time.rotations=1 quick --no-frames --out " + quote(out.string()) + " -q");
+  const Result r =
+      run("run --set time.rotations=1 quick --no-frames --out " + quote(out.string()) + " -q");
   EXPECT_EQ(r.code, 0) << describe(r);
   EXPECT_TRUE(fs::exists(out / "summary.json"));
 }
@@ -633,8 +650,9 @@ TEST_F(CliRun, FluidOnlySphRunWritesTheFluidSeries) {
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = lines_of(read_file(cwd_ / "o" / "series.csv"));
   ASSERT_GE(rows.size(), 3u);
-  EXPECT_EQ(rows[0], "t,step,kinetic_energy,max_speed,density_error_max,density_error_rms,"
-                     "momentum_x,momentum_y,momentum_z");
+  EXPECT_EQ(rows[0],
+            "t,step,kinetic_energy,max_speed,density_error_max,density_error_rms,"
+            "momentum_x,momentum_y,momentum_z");
   const auto last = split(rows.back(), ',');
   EXPECT_LT(to_double(last[3]), 1e-6 * 2.0);  // at rest: max speed below 1e-6 cs
   const auto j = nlohmann::json::parse(read_file(cwd_ / "o" / "summary.json"));
@@ -670,9 +688,10 @@ void stream_is_closed(const fs::path& stream) {
 // SIGINT (Ctrl-C) or SIGTERM (kill, a batch system's limit) 1 s into a run that would
 // take minutes: exit 128 + the signal's number, series, summary and stream closed.
 void expect_signal_ends_the_run_cleanly(const fs::path& cwd, const char* signal, int exit_code) {
-  const std::string cmd = "cd " + quote(cwd.string()) + " && timeout --preserve-status -s " + signal +
-                          " 1 " + quote(MAGCHAIN_BIN) +
-                          " run fig3_0.4w --set time.rotations=500 --no-frames --out o -q >/dev/null 2>&1";
+  const std::string cmd =
+      "cd " + quote(cwd.string()) + " && timeout --preserve-status -s " + signal + " 1 " +
+      quote(MAGCHAIN_BIN) +
+      " run fig3_0.4w --set time.rotations=500 --no-frames --out o -q >/dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status)) << signal;
   EXPECT_EQ(WEXITSTATUS(status), exit_code) << signal;
@@ -687,13 +706,18 @@ void expect_signal_ends_the_run_cleanly(const fs::path& cwd, const char* signal,
   stream_is_closed(cwd / "o" / "run.mcs");
 }
 
-TEST_F(CliRun, InterruptKeepsTheOutputsAndSaysSo) { expect_signal_ends_the_run_cleanly(cwd_, "INT", 130); }
+TEST_F(CliRun, InterruptKeepsTheOutputsAndSaysSo) {
+  expect_signal_ends_the_run_cleanly(cwd_, "INT", 130);
+}
 
-TEST_F(CliRun, TerminateKeepsTheOutputsAndSaysSo) { expect_signal_ends_the_run_cleanly(cwd_, "TERM", 143); }
+TEST_F(CliRun, TerminateKeepsTheOutputsAndSaysSo) {
+  expect_signal_ends_the_run_cleanly(cwd_, "TERM", 143);
+}
 
 TEST_F(CliRun, SphChainRunWritesTheChainSeriesAndTheFluidSummary) {
-  const Result r = run("run sph_fig3_3.2w --set beads.count=3 --set box.lx=12 --set box.ly=6 "
-                       "--set box.lz=12 --set time.rotations=0.02 --no-frames --out o -q");
+  const Result r =
+      run("run sph_fig3_3.2w --set beads.count=3 --set box.lx=12 --set box.ly=6 "
+          "--set box.lz=12 --set time.rotations=0.02 --no-frames --out o -q");
   ASSERT_EQ(r.code, 0) << describe(r);
   const auto rows = lines_of(read_file(cwd_ / "o" / "series.csv"));
   ASSERT_GE(rows.size(), 3u);
@@ -719,13 +743,14 @@ TEST_F(CliBadInput, ASecondRunIntoABusyFolderIsRefused) {
   const std::string script =
       "cd " + quote(cwd_.string()) + " && { " + bin +
       " run fig3_0.4w --set time.rotations=500 --no-frames --out o -q >first.txt 2>&1 & } && "
-      "for i in $(seq 600); do [ -s o/series.csv ] && break; sleep 0.1; done; " + bin +
-      " run quick --no-frames --out o -q >second.txt 2>&1; echo $? >second_rc.txt; " + bin +
+      "for i in $(seq 600); do [ -s o/series.csv ] && break; sleep 0.1; done; " +
+      bin + " run quick --no-frames --out o -q >second.txt 2>&1; echo $? >second_rc.txt; " + bin +
       " run --resume o/run.mcs -q >third.txt 2>&1; echo $? >third_rc.txt; "
       "kill -INT %1; wait %1; echo $? >first_rc.txt";
   ASSERT_EQ(std::system(("bash -c " + quote(script)).c_str()), 0);
   EXPECT_EQ(read_file(cwd_ / "second_rc.txt"), "2\n") << read_file(cwd_ / "second.txt");
-  EXPECT_TRUE(contains(read_file(cwd_ / "second.txt"), "another magchain run is writing into this folder"))
+  EXPECT_TRUE(
+      contains(read_file(cwd_ / "second.txt"), "another magchain run is writing into this folder"))
       << read_file(cwd_ / "second.txt");
   EXPECT_EQ(read_file(cwd_ / "third_rc.txt"), "2\n") << read_file(cwd_ / "third.txt");
   EXPECT_EQ(read_file(cwd_ / "first_rc.txt"), "130\n") << read_file(cwd_ / "first.txt");
@@ -771,7 +796,8 @@ TEST_F(CliBadInput, AResumeInPlaceRefusesToKeepACorruptFrame) {
   const Result good = run("run quick --no-frames --set time.dt=0.25 --out o -q");
   ASSERT_EQ(good.code, 0) << describe(good);
   std::string stream = read_file(cwd_ / "o" / "run.mcs");
-  stream[stream.size() / 5] = static_cast<char>(stream[stream.size() / 5] ^ 0x10);  // long before the last checkpoint
+  stream[stream.size() / 5] =
+      static_cast<char>(stream[stream.size() / 5] ^ 0x10);  // long before the last checkpoint
   write_file(cwd_ / "o" / "run.mcs", stream);
   const Result r = run("run --resume o/run.mcs -q");
   EXPECT_EQ(r.code, 2) << describe(r);
@@ -806,7 +832,8 @@ TEST_F(CliBadInput, WriteErrorsAreReportedNamingTheFile) {
       << r.err;
   const Result keys = run("keys >/dev/full");
   EXPECT_EQ(keys.code, 1) << describe(keys);
-  EXPECT_TRUE(contains(keys.err, "cannot write the standard output: No space left on device")) << keys.err;
+  EXPECT_TRUE(contains(keys.err, "cannot write the standard output: No space left on device"))
+      << keys.err;
   const Result ode = limited("theory quick --ode ode.csv");
   EXPECT_EQ(ode.code, 1) << describe(ode);
   EXPECT_TRUE(contains(ode.err, "--ode ode.csv: cannot write")) << ode.err;
@@ -885,9 +912,7 @@ TEST_F(Cli, ChartDrawsACsvsSeriesAndNamesTheLineOfABadRow) {
   const Result r = run("chart c.csv --plot c.png --plot-size 400x300 --log-y --integer-x");
   ASSERT_EQ(r.code, 0) << describe(r);
   EXPECT_NE(r.err.find("chart: c.png (2 series, 4 points, 400x300)"), std::string::npos) << r.err;
-  const magchain::Image img = magchain::read_png((cwd_ / "c.png").string());
-  EXPECT_EQ(img.width, 400);
-  EXPECT_EQ(img.height, 300);
+  expect_png_size(cwd_ / "c.png", 400, 300);
   const std::pair<const char*, const char*> bad[] = {
       {"series,style,x,y\n", "bad.csv:1: expected the header"},
       {"series,style,x,y,y_low,y_high\nA,line,4,0.1,,\nA,dots,5,0.1,,\n",

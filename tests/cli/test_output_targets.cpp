@@ -41,13 +41,7 @@ bool contains(const std::string& text, const std::string& part) {
 
 class OutputTargets : public testing::Test {
  protected:
-  void SetUp() override {
-    std::string tmpl = testing::TempDir() + "magchain_targets_XXXXXX";
-    std::vector<char> buf(tmpl.begin(), tmpl.end());
-    buf.push_back('\0');
-    ASSERT_NE(mkdtemp(buf.data()), nullptr) << "mkdtemp " << tmpl;
-    dir_ = fs::path(buf.data());
-  }
+  void SetUp() override { dir_ = magchain::test::make_temp_dir("magchain_targets_"); }
   void TearDown() override {
     for (int fd : sockets_) ::close(fd);
     std::error_code ec;

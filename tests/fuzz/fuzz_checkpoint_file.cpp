@@ -7,7 +7,6 @@
 // only when small (a stokes chain of at most 64 beads, an SPH box of at most 5000
 // particles), to keep each input fast. Refusals (std::runtime_error from the container,
 // ScenarioError, ParamException, CheckpointError) are the expected answers.
-#include <unistd.h>
 #include <zlib.h>
 
 #include <cstddef>
@@ -25,14 +24,9 @@
 #include "engine/memory_estimate.hpp"
 #include "engine/param_schema.hpp"
 #include "engine/simulation.hpp"
+#include "tests/fuzz/scratch_file.hpp"
 
 namespace {
-
-const std::string& scratch_path() {
-  static const std::string path =
-      "/tmp/magchain_fuzz_checkpoint_" + std::to_string(::getpid()) + ".mcsave";
-  return path;
-}
 
 bool small_enough(const magchain::Params& p) {
   if (p.fluid.model == "stokes") return p.beads.count <= 64;
@@ -61,11 +55,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         crc32(crc32(0L, Z_NULL, 0), bytes.data(), static_cast<uInt>(body)));
     std::memcpy(bytes.data() + body, &crc, 4);
   }
-  const std::string& path = scratch_path();
-  std::FILE* out = std::fopen(path.c_str(), "wb");
-  if (!out) return 0;
-  std::fwrite(bytes.data(), 1, bytes.size(), out);
-  std::fclose(out);
+  const std::string path =
+      magchain::fuzz::write_scratch("checkpoint", ".mcsave", bytes.data(), bytes.size());
+  if (path.empty()) return 0;
   try {
     exercise(path);
   } catch (const magchain::ScenarioError&) {

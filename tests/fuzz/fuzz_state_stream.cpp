@@ -5,7 +5,6 @@
 // path, as the program does). A refusal (std::runtime_error naming a byte offset) is the
 // expected answer; anything else (another exception, a crash, a sanitizer report, an
 // allocation beyond libFuzzer's limit) is a finding.
-#include <unistd.h>
 
 #include <cmath>
 #include <cstddef>
@@ -15,14 +14,9 @@
 #include <string>
 
 #include "engine/io/state_stream_reader.hpp"
+#include "tests/fuzz/scratch_file.hpp"
 
 namespace {
-
-const std::string& scratch_path() {
-  static const std::string path =
-      "/tmp/magchain_fuzz_stream_" + std::to_string(::getpid()) + ".mcs";
-  return path;
-}
 
 void exercise(const std::string& path) {
   magchain::stream::StateStreamReader r(path);
@@ -45,11 +39,8 @@ void exercise(const std::string& path) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string& path = scratch_path();
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) return 0;
-  std::fwrite(data, 1, size, f);
-  std::fclose(f);
+  const std::string path = magchain::fuzz::write_scratch("stream", ".mcs", data, size);
+  if (path.empty()) return 0;
   try {
     exercise(path);
   } catch (const std::runtime_error&) {

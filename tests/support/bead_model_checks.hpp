@@ -1,7 +1,7 @@
 // Pieces shared by the tests of the bead models (tests/unit/test_stokes_model.cpp,
 // test_rpy_model.cpp, test_bead_models.cpp): a bent chain on which every pair term acts,
-// the induced-dipole force written out from Eq. 4 as the independent value, and the
-// scenario with the magnetic term switched off.
+// the induced-dipole force written out from Eq. 4 as the independent value, a scalar
+// RK4 for a relaxing pair's gap, and the scenario with the magnetic term switched off.
 #pragma once
 #include <cmath>
 
@@ -35,6 +35,19 @@ inline Vec3 eq4_force_on(const Vec3s& x, int i, double psi, double F0) {
     f += F0 / std::pow(r.norm(), 4) * (2 * me * m - (5 * me * me - 1) * e);
   }
   return f;
+}
+
+// The gap s(t_end) of ds/dt = rate(s) from s0, by RK4 in steps of h: the scalar
+// reference for a pair that only relaxes along its line of centres.
+template <class Rate>
+double rk4_gap(Rate rate, double s0, double t_end, double h) {
+  double s = s0;
+  for (double t = 0; t < t_end - 1e-12; t += h) {
+    const double k1 = rate(s), k2 = rate(s + 0.5 * h * k1), k3 = rate(s + 0.5 * h * k2),
+                 k4 = rate(s + h * k3);
+    s += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return s;
 }
 
 // `p` with the magnetic term switched off; the field then needs an explicit frequency

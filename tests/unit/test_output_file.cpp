@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "engine/io/output_file.hpp"
+#include "tests/support/files.hpp"
 
 namespace fs = std::filesystem;
 using namespace magchain;
@@ -27,13 +28,7 @@ namespace {
 
 class OutputFile : public testing::Test {
  protected:
-  void SetUp() override {
-    std::string tmpl = testing::TempDir() + "magchain_outfile_XXXXXX";
-    std::vector<char> buf(tmpl.begin(), tmpl.end());
-    buf.push_back('\0');
-    ASSERT_NE(mkdtemp(buf.data()), nullptr);
-    dir_ = buf.data();
-  }
+  void SetUp() override { dir_ = magchain::test::make_temp_dir("magchain_outfile_"); }
   void TearDown() override {
     if (sock_ >= 0) ::close(sock_);
     std::error_code ec;

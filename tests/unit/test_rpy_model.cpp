@@ -126,13 +126,7 @@ TEST(RpyModel, APairRelaxesAsTheScalarOdeOfTheExactSqueeze) {
     return 2 * rep.force(s) / (zeta * reference::approach_lambda(s, 1));
   };
   const double t_end = 10;
-  double s = 0.002;
-  const double h = 2e-3;
-  for (double t = 0; t < t_end - 1e-12; t += h) {
-    const double k1 = rate(s), k2 = rate(s + 0.5 * h * k1), k3 = rate(s + 0.5 * h * k2),
-                 k4 = rate(s + h * k3);
-    s += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-  }
+  const double s = scenes::rk4_gap(rate, 0.002, t_end, 2e-3);
   Params p = rpy_pair(0.002);
   p.magnetic.enabled = false;
   p.time.duration = t_end;
@@ -222,25 +216,20 @@ TEST(RpyModel, EachTermSwitchedOffChangesTheResultByExactlyItsOwnPart) {
 
 TEST(RpyModel, ChainFollowsBelowItsOwnCriticalFrequencyAndBreaksAbove) {
   // Fig. 3's regimes for N = 7 at 0.4, 0.8, 1.6 and 3.2 of the model's own w_c.
-  for (const double k : {0.4, 0.8}) {
+  for (const double k : {0.4, 0.8, 1.6, 3.2}) {
     SCOPED_TRACE(k);
     auto sim = make_simulation(rpy_chain(7, k * scenes::kRpyCriticalRatio7, 3.0));
     const ChainRunResult r = run_chain(*sim, ChainRunOptions{});
     ASSERT_TRUE(r.completed) << r.error;
-    EXPECT_FALSE(r.broke);
-    ASSERT_TRUE(std::isfinite(r.steady_phase_lag));
-    EXPECT_LT(r.steady_central_angle, M_PI / 4);
-  }
-  for (const double k : {1.6, 3.2}) {
-    SCOPED_TRACE(k);
-    auto sim = make_simulation(rpy_chain(7, k * scenes::kRpyCriticalRatio7, 3.0));
-    const ChainRunResult r = run_chain(*sim, ChainRunOptions{});
-    ASSERT_TRUE(r.completed) << r.error;
-    ASSERT_TRUE(r.broke);
-    EXPECT_TRUE(BreakupTracker::is_central_bond(r.first_breakup_bond, 7)) << r.first_breakup_bond;
-    // Periodic breakup and re-attachment.
-    EXPECT_GE(r.breakups, 2);
-    EXPECT_GE(r.reattachments, 1);
+    ASSERT_EQ(r.broke, k > 1);
+    if (k < 1) {  // follows, bent by less than 45 degrees at its centre
+      ASSERT_TRUE(std::isfinite(r.steady_phase_lag));
+      EXPECT_LT(r.steady_central_angle, M_PI / 4);
+    } else {  // breaks at its centre, periodically, and re-attaches
+      EXPECT_TRUE(BreakupTracker::is_central_bond(r.first_breakup_bond, 7)) << r.first_breakup_bond;
+      EXPECT_GE(r.breakups, 2);
+      EXPECT_GE(r.reattachments, 1);
+    }
   }
 }
 

@@ -69,14 +69,7 @@ double reference_gap(double t_end) {
   auto rate = [&](double s) {
     return 2 * rep.force(s) / (zeta + 2 * lub.resistance(s, 1, 1).normal);
   };
-  double s = 0.002;
-  const double h = 1e-4;
-  for (double t = 0; t < t_end - 1e-12; t += h) {
-    const double k1 = rate(s), k2 = rate(s + 0.5 * h * k1), k3 = rate(s + 0.5 * h * k2),
-                 k4 = rate(s + h * k3);
-    s += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-  }
-  return s;
+  return scenes::rk4_gap(rate, 0.002, t_end, 1e-4);
 }
 
 // Gap of the bead model after t_end; dt = 0 for the automatic step.
