@@ -63,6 +63,25 @@ bool refuse_unknown_subcommand(CLI::App& app, int argc, char** argv) {
   return true;
 }
 
+// --set key=value, repeatable: an override of a scenario key, or of a render.* key only.
+void add_set_option(CLI::App* cmd, std::vector<std::string>& overrides, bool render_only = false) {
+  cmd->add_option("--set", overrides,
+                  render_only ? "override a render.* key: --set render.key=value"
+                              : "override a scenario key: --set key=value")
+      ->take_all()
+      ->allow_extra_args(false);
+}
+
+// --plot PNG (drawing `what`) and --plot-size WxH, which needs it.
+void add_plot_options(CLI::App* cmd, std::string& plot, std::string& plot_size,
+                      const std::string& what) {
+  auto* plot_option =
+      cmd->add_option("--plot", plot, "draw " + what + " to this PNG")->check(kNotEmpty);
+  cmd->add_option("--plot-size", plot_size, "--plot: image size WxH")
+      ->capture_default_str()
+      ->needs(plot_option);
+}
+
 // --view --size --colormap --slab --color-max --whole-box --no-overlay (run and play).
 void add_view_options(CLI::App* cmd, magchain::ViewOptions& v) {
   cmd->add_option("--view", v.view,
@@ -91,9 +110,7 @@ CLI::App* add_run_command(CLI::App& app, magchain::RunOptions& run) {
       "checkpoint file (magchain step's save)");
   run_cmd->add_option("--out", run.out, "output folder (default out/<scenario name>)")
       ->check(kNotEmpty);
-  run_cmd->add_option("--set", run.overrides, "override a scenario key: --set key=value")
-      ->take_all()
-      ->allow_extra_args(false);
+  add_set_option(run_cmd, run.overrides);
   run_cmd->add_flag("--quiet,-q", run.quiet, "no progress on stderr");
   auto* frames_flag = run_cmd->add_flag(
       "--frames", run.frames, "write DIR/frames/frame_NNNNNN.png while simulating (render.frames)");
@@ -121,9 +138,7 @@ CLI::App* add_theory_command(CLI::App& app, magchain::TheoryOptions& theory) {
       "theory", "critical frequencies w_c(N) of every model (Eqs. 21, 27, 33-37)");
   theory_cmd->add_option("scenario", theory.scenario,
                          "scenario file or name (default: built-in defaults)");
-  theory_cmd->add_option("--set", theory.overrides, "override a scenario key: --set key=value")
-      ->take_all()
-      ->allow_extra_args(false);
+  add_set_option(theory_cmd, theory.overrides);
   theory_cmd->add_flag("--csv", theory.csv, "CSV: N,eq21,eq27,eq33,eq34,eq35,eq36 (dimensionless)");
   theory_cmd->add_option("--n-min", theory.n_min, "smallest N")
       ->capture_default_str()
@@ -136,13 +151,8 @@ CLI::App* add_theory_command(CLI::App& app, magchain::TheoryOptions& theory) {
                    "integrate the straight-chain ODE (Eq. 24) at the scenario's N, omega and "
                    "run length; write t,psi,chi,lag to this CSV")
       ->check(kNotEmpty);
-  auto* theory_plot = theory_cmd
-                          ->add_option("--plot", theory.plot,
-                                       "draw w_c(N) of every model to this PNG (Fig. 5 style)")
-                          ->check(kNotEmpty);
-  theory_cmd->add_option("--plot-size", theory.plot_size, "--plot: image size WxH")
-      ->capture_default_str()
-      ->needs(theory_plot);
+  add_plot_options(theory_cmd, theory.plot, theory.plot_size,
+                   "w_c(N) of every model (Fig. 5 style)");
   return theory_cmd;
 }
 
@@ -170,9 +180,7 @@ CLI::App* add_sweep_command(CLI::App& app, magchain::SweepOptions& sweep) {
       app.add_subcommand("sweep", "simulated critical frequency w_c(N) by bisection on omega");
   sweep_cmd->add_option("scenario", sweep.scenario,
                         "scenario file or name (--resume: the recorded one by default)");
-  sweep_cmd->add_option("--set", sweep.overrides, "override a scenario key: --set key=value")
-      ->take_all()
-      ->allow_extra_args(false);
+  add_set_option(sweep_cmd, sweep.overrides);
   sweep_cmd->add_option("--n", sweep.n_range, "bead counts, A..B or A")->capture_default_str();
   sweep_cmd->add_flag("--csv", sweep.csv, "CSV: N,wc_sim,wc_eq27,...");
   sweep_cmd->add_option("--tol", sweep.tolerance, "relative bracket width to stop at")
@@ -216,13 +224,8 @@ CLI::App* add_sweep_command(CLI::App& app, magchain::SweepOptions& sweep) {
                    "often (seconds of wall time; 0: never), and a trial cut off continues from it")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e7));
-  auto* sweep_plot = sweep_cmd
-                         ->add_option("--plot", sweep.plot,
-                                      "draw the simulated w_c(N) and Eq. 27 to this PNG (Fig. 5)")
-                         ->check(kNotEmpty);
-  sweep_cmd->add_option("--plot-size", sweep.plot_size, "--plot: image size WxH")
-      ->capture_default_str()
-      ->needs(sweep_plot);
+  add_plot_options(sweep_cmd, sweep.plot, sweep.plot_size,
+                   "the simulated w_c(N) and Eq. 27 (Fig. 5)");
   return sweep_cmd;
 }
 
@@ -244,9 +247,7 @@ CLI::App* add_serve_command(CLI::App& app, magchain::ServeOptions& serve) {
       ->add_option("--timeout", serve.timeout, "wait this many seconds for the stream to appear")
       ->capture_default_str()
       ->check(kPositive);
-  serve_cmd->add_option("--set", serve.overrides, "override a render.* key: --set render.key=value")
-      ->take_all()
-      ->allow_extra_args(false);
+  add_set_option(serve_cmd, serve.overrides, true);
   add_view_options(serve_cmd, serve);
   return serve_cmd;
 }
@@ -260,9 +261,7 @@ CLI::App* add_step_command(CLI::App& app, magchain::StepOptions& step) {
                    "scenario file or name, a checkpoint file (save PATH) or a state stream (its "
                    "last checkpoint)")
       ->required();
-  step_cmd->add_option("--set", step.overrides, "override a scenario key: --set key=value")
-      ->take_all()
-      ->allow_extra_args(false);
+  add_set_option(step_cmd, step.overrides);
   step_cmd->add_flag("--quiet,-q", step.quiet, "no greeting on stderr");
   return step_cmd;
 }
@@ -284,9 +283,7 @@ CLI::App* add_play_command(CLI::App& app, magchain::PlayOptions& play) {
           "--vtk", play.vtk,
           "export the selected frames as DIR/frame_NNNNNN.vtp and DIR/series.pvd (VTK XML)")
       ->check(kNotEmpty);
-  play_cmd->add_option("--set", play.overrides, "override a render.* key: --set render.key=value")
-      ->take_all()
-      ->allow_extra_args(false);
+  add_set_option(play_cmd, play.overrides, true);
   add_view_options(play_cmd, play);
   play_cmd->add_option("--frame", play.frame, "only stream frame K (from 0)")->check(kNonNegative);
   play_cmd->add_option("--time", play.time, "only the last frame at or before time T")
