@@ -440,22 +440,11 @@ std::string check_value(const ParamSpec& spec, const ParamValue& value) {
 
 namespace {
 
-// The SPH fluid (paper Sec. III A): lattice, box, Mach number.
+// SPH beads (paper Sec. III A): a few lattice spacings across each, and room for the
+// chain in the box.
 template <class Err>
-void validate_sph(const Params& p, Err&& err) {
+void validate_sph_beads(const Params& p, Err&& err) {
   const double dx = p.fluid.dx, rcut = 3 * dx * p.fluid.h_over_dx;
-  try {
-    sph::simd_target_from_name(p.fluid.simd);
-  } catch (const std::invalid_argument& e) {
-    err("fluid.simd", e.what());
-  }
-  if (p.fluid.no_slip_curvature && p.fluid.no_slip_reference != "rigid")
-    err("fluid.no_slip_curvature",
-        "the curvature term extrapolates the velocity relative to the rigid motion: it needs "
-        "fluid.no_slip_reference = \"rigid\" (got \"" +
-            p.fluid.no_slip_reference +
-            "\"; the authors' rule has no curvature term: set fluid.no_slip_curvature = false "
-            "with it)");
   if (p.beads.count > 0) {
     // A bead is a rigid set of lattice particles: it needs a few lattice spacings across.
     if (p.beads.radius < 1.5 * dx) {
@@ -477,6 +466,12 @@ void validate_sph(const Params& p, Err&& err) {
       err(p.box.lx <= p.box.lz ? "box.lx" : "box.lz", os.str());
     }
   }
+}
+
+// The SPH lattice: a whole number of spacings along each side, three cells across.
+template <class Err>
+void validate_sph_lattice(const Params& p, Err&& err) {
+  const double dx = p.fluid.dx, rcut = 3 * dx * p.fluid.h_over_dx;
   const std::pair<const char*, double> sides[] = {
       {"box.lx", p.box.lx}, {"box.ly", p.box.ly}, {"box.lz", p.box.lz}};
   double particles = 1;
@@ -497,6 +492,11 @@ void validate_sph(const Params& p, Err&& err) {
     particles *= std::round(n);
   }
   if (particles > 2e8) err("fluid.dx", "more than 2e8 particles");
+}
+
+// Lossy stream quanta of the fluid.
+template <class Err>
+void validate_sph_stream_quanta(const Params& p, Err&& err) {
   // Lossy stream quanta: every stored value must fit 2^31 quanta. Positions lie in the
   // box; speeds stay below cs / 2 (beyond, the run stops as unstable). Checked here, not
   // only when a frame is written, so that a run is not refused after it has started.
@@ -515,8 +515,11 @@ void validate_sph(const Params& p, Err&& err) {
     too_fine("output.stream_quantum_v", p.output.stream_quantum_v, p.fluid.sound_speed,
              "velocities (below the speed of sound)");
   }
-  // (The memory the particles need is checked before the model is made, against this
-  // machine's bound: engine/memory_estimate.hpp.)
+}
+
+// The SPH flows: periodic in the box, and slow against the speed of sound.
+template <class Err>
+void validate_sph_flow(const Params& p, Err&& err) {
   // Flows must be periodic in the box: whole wavelengths across every side they vary along.
   const double k = p.flow.wavenumber;
   auto whole_waves = [&](const char* key, double L) {
@@ -566,6 +569,29 @@ void validate_sph(const Params& p, Err&& err) {
        << speed / p.fluid.sound_speed << " above 0.1";
     err("fluid.sound_speed", os.str());
   }
+}
+
+// The SPH fluid (paper Sec. III A): lattice, box, Mach number.
+template <class Err>
+void validate_sph(const Params& p, Err&& err) {
+  try {
+    sph::simd_target_from_name(p.fluid.simd);
+  } catch (const std::invalid_argument& e) {
+    err("fluid.simd", e.what());
+  }
+  if (p.fluid.no_slip_curvature && p.fluid.no_slip_reference != "rigid")
+    err("fluid.no_slip_curvature",
+        "the curvature term extrapolates the velocity relative to the rigid motion: it needs "
+        "fluid.no_slip_reference = \"rigid\" (got \"" +
+            p.fluid.no_slip_reference +
+            "\"; the authors' rule has no curvature term: set fluid.no_slip_curvature = false "
+            "with it)");
+  validate_sph_beads(p, err);
+  validate_sph_lattice(p, err);
+  validate_sph_stream_quanta(p, err);
+  // (The memory the particles need is checked before the model is made, against this
+  // machine's bound: engine/memory_estimate.hpp.)
+  validate_sph_flow(p, err);
 }
 
 }  // namespace

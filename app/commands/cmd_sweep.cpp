@@ -392,6 +392,42 @@ std::vector<int> gather_slots(MpiSweep* mpi, int threads, std::vector<std::strin
   return slots;
 }
 
+// Threads of this rank: one trial each. Alone, as many as the trials a round offers (one
+// per bead count and frequency tried); under mpirun, the node's cores shared.
+int rank_threads(const SweepOptions& o, const Plan& plan, std::size_t counts, bool under_mpi,
+                 int ranks_on_node) {
+  const int useful = std::max(1, static_cast<int>(counts) * std::max(2, plan.search.points));
+  return o.threads > 0 ? o.threads
+         : under_mpi   ? std::max(1, cores() / ranks_on_node)
+                       : std::min(cores(), useful);
+}
+
+// Rank 0 (or the only process): the sweep's trials on the local pool, or on every rank's
+// slots under mpirun, each reported on stderr as it ends (stdout keeps only the table or
+// the CSV) and recorded before it is reported. False (after its message, and an MPI
+// abort) when the sweep fails.
+bool run_trials(const Params& params, const std::vector<int>& ns,
+                const CriticalSweepOptions& search, MpiSweep* mpi, LocalTrialPool& local,
+                const std::vector<int>& slots, int ranks, SweepRecord* record,
+                std::vector<CriticalSweepResult>& results) {
+  const auto start = std::chrono::steady_clock::now();
+  long kill_after = 0;  // tests: MAGCHAIN_SWEEP_KILL_AFTER=n sends SIGKILL after n records
+  if (const char* k = std::getenv("MAGCHAIN_SWEEP_KILL_AFTER")) kill_after = std::atol(k);
+  SweepProgress progress = trial_reporter(record, ranks, kill_after, start);
+  try {
+    std::unique_ptr<TrialPool> remote = mpi ? mpi->pool(local, slots) : nullptr;
+    TrialPool& pool = remote ? *remote : static_cast<TrialPool&>(local);
+    results = run_sweep(params, ns, search, pool,
+                        record ? record->trials() : std::vector<TrialOutcome>{}, progress);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: sweep: {}\n", e.what());
+    if (mpi) mpi->abort(kExitFailure);
+    return false;
+  }
+  if (mpi) mpi->stop_workers();
+  return true;
+}
+
 }  // namespace
 
 int cmd_sweep(const SweepOptions& o) {
@@ -440,19 +476,14 @@ int cmd_sweep(const SweepOptions& o) {
 
   std::vector<int> ns;
   for (int n = n_lo; n <= n_hi; ++n) ns.push_back(n);
-  // Threads of this rank: one trial each. Alone, as many as the trials a round offers
-  // (today's default: one per bead count); under mpirun, the node's cores shared.
-  const int useful = std::max(1, static_cast<int>(ns.size()) * std::max(2, plan.search.points));
-  const int threads = o.threads > 0 ? o.threads
-                      : mpi         ? std::max(1, cores() / on_node)
-                                    : std::min(cores(), useful);
+  const int threads = rank_threads(o, plan, ns.size(), mpi != nullptr, on_node);
   // A model with fluid particles runs each trial on fluid.threads OpenMP threads.
   const ModelTraits* model = find_model(sc.params.fluid.model);
   const bool threaded = model != nullptr && model->fluid_particles;
   const int per_trial = sc.params.fluid.threads > 0 ? sc.params.fluid.threads : cores();
 
   TrialCheckpoints checkpoints;
-  if (!record_dir.empty() && o.checkpoint_every > 0) {
+  if (!record_dir.empty() && o.checkpoint_every > 0) {  // beside the record
     checkpoints.dir = (fs::path(record_dir) / "checkpoints").string();
     checkpoints.every_s = o.checkpoint_every;
   }
@@ -477,30 +508,11 @@ int cmd_sweep(const SweepOptions& o) {
   }
   warn_if_oversubscribed(threads, on_node, threaded ? per_trial : 0);
 
-  const CriticalSweepOptions& search = plan.search;
   if (!o.csv) print_heading(plan, sc, slots, ranks, threads);
-
-  // A trial's report on stderr as it ends (stdout keeps only the table or the CSV); the
-  // record gets it before the report.
-  const auto start = std::chrono::steady_clock::now();
-  long kill_after =
-      0;  // tests: MAGCHAIN_SWEEP_KILL_AFTER=n sends SIGKILL to this process after n records
-  if (const char* k = std::getenv("MAGCHAIN_SWEEP_KILL_AFTER")) kill_after = std::atol(k);
-  SweepProgress progress = trial_reporter(record.get(), ranks, kill_after, start);
-
   std::vector<CriticalSweepResult> results;
-  try {
-    std::unique_ptr<TrialPool> remote = mpi ? mpi->pool(local, slots) : nullptr;
-    TrialPool& pool = remote ? *remote : static_cast<TrialPool&>(local);
-    results = run_sweep(sc.params, ns, search, pool,
-                        record ? record->trials() : std::vector<TrialOutcome>{}, progress);
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: sweep: {}\n", e.what());
-    if (mpi) mpi->abort(kExitFailure);
+  if (!run_trials(sc.params, ns, plan.search, mpi.get(), local, slots, ranks, record.get(),
+                  results))
     return kExitFailure;
-  }
-  if (mpi) mpi->stop_workers();
-
   return report_results(o, sc.params, results, record.get());
 }
 
