@@ -44,26 +44,14 @@ Mat3 rpy_rr(const Vec3& r, double a, double eta) {
 }
 
 void rpy_grand_mobility(const Vec3s& x, double a, double eta, Eigen::MatrixXd& M) {
-  const auto n = static_cast<Eigen::Index>(x.size());
-  M.setZero(6 * n, 6 * n);
-  const double self_t = 1 / (6 * M_PI * eta * a), self_r = 1 / (8 * M_PI * eta * a * a * a);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    M.block<3, 3>(6 * i, 6 * i).diagonal().setConstant(self_t);
-    M.block<3, 3>(6 * i + 3, 6 * i + 3).diagonal().setConstant(self_r);
-    for (Eigen::Index j = i + 1; j < n; ++j) {
-      const Vec3 r = x[static_cast<std::size_t>(i)] - x[static_cast<std::size_t>(j)];
-      const Mat3 tt = rpy_tt(r, a, eta), rr = rpy_rr(r, a, eta);
-      const Mat3 rt = rpy_rt(r, a, eta);  // W_i per F_j; W_j per F_i is rt(-r) = -rt
-      M.block<3, 3>(6 * i, 6 * j) = tt;
-      M.block<3, 3>(6 * j, 6 * i) = tt;
-      M.block<3, 3>(6 * i + 3, 6 * j + 3) = rr;
-      M.block<3, 3>(6 * j + 3, 6 * i + 3) = rr;
-      M.block<3, 3>(6 * i + 3, 6 * j) = rt;
-      M.block<3, 3>(6 * j, 6 * i + 3) = rt.transpose();
-      M.block<3, 3>(6 * j + 3, 6 * i) = -rt;
-      M.block<3, 3>(6 * i, 6 * j + 3) = -rt.transpose();
-    }
-  }
+  const Mat3 I = Mat3::Identity();
+  assemble_grand_mobility(
+      x.size(),
+      [&](std::size_t i, std::size_t j) {
+        const Vec3 r = x[i] - x[j];
+        return PairBlocks{rpy_tt(r, a, eta), rpy_rt(r, a, eta), rpy_rr(r, a, eta)};
+      },
+      PairBlocks{I / (6 * M_PI * eta * a), Mat3::Zero(), I / (8 * M_PI * eta * a * a * a)}, M);
 }
 
 }  // namespace magchain::hydro

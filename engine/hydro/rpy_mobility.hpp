@@ -32,8 +32,39 @@ Mat3 rpy_tt(const Vec3& r, double a, double eta);
 Mat3 rpy_rt(const Vec3& r, double a, double eta);
 Mat3 rpy_rr(const Vec3& r, double a, double eta);
 
-// The 6N x 6N grand mobility of spheres of radius a at x, ordered
-// (U_1, W_1, U_2, W_2, ...) per (F_1, T_1, F_2, T_2, ...). M is resized.
+// The blocks of sphere i per force or torque on sphere j.
+struct PairBlocks {
+  Mat3 tt, rt, rr;  // U_i per F_j, W_i per F_j, W_i per T_j
+};
+
+// The 6N x 6N grand mobility of n spheres, ordered (U_1, W_1, U_2, W_2, ...) per
+// (F_1, T_1, F_2, T_2, ...), from the blocks of each pair i < j (pair(i, j), r = x_i - x_j;
+// the blocks of j per i are tt, -rt and rr, as tt and rr are even in r and rt odd) and of
+// each sphere itself. M is resized.
+template <class Pair>
+void assemble_grand_mobility(std::size_t n, Pair&& pair, const PairBlocks& self, Eigen::MatrixXd& M) {
+  const auto N = static_cast<Eigen::Index>(n);
+  M.setZero(6 * N, 6 * N);
+  for (Eigen::Index i = 0; i < N; ++i) {
+    M.block<3, 3>(6 * i, 6 * i) = self.tt;
+    M.block<3, 3>(6 * i + 3, 6 * i) = self.rt;
+    M.block<3, 3>(6 * i, 6 * i + 3) = self.rt.transpose();
+    M.block<3, 3>(6 * i + 3, 6 * i + 3) = self.rr;
+    for (Eigen::Index j = i + 1; j < N; ++j) {
+      const PairBlocks b = pair(static_cast<std::size_t>(i), static_cast<std::size_t>(j));
+      M.block<3, 3>(6 * i, 6 * j) = b.tt;
+      M.block<3, 3>(6 * j, 6 * i) = b.tt.transpose();
+      M.block<3, 3>(6 * i + 3, 6 * j + 3) = b.rr;
+      M.block<3, 3>(6 * j + 3, 6 * i + 3) = b.rr.transpose();
+      M.block<3, 3>(6 * i + 3, 6 * j) = b.rt;
+      M.block<3, 3>(6 * j, 6 * i + 3) = b.rt.transpose();
+      M.block<3, 3>(6 * j + 3, 6 * i) = -b.rt;
+      M.block<3, 3>(6 * i, 6 * j + 3) = -b.rt.transpose();
+    }
+  }
+}
+
+// The grand mobility of spheres of radius a at x in unbounded fluid.
 void rpy_grand_mobility(const Vec3s& x, double a, double eta, Eigen::MatrixXd& M);
 
 // [v]x: the matrix of v x .

@@ -1,20 +1,12 @@
-// Far-field mobility of equal spheres in a periodic orthorhombic box: the Rotne-Prager
-// tensor summed over all periodic images by Ewald's method (Hasimoto 1959; Beenakker
-// 1986, J. Chem. Phys. 85, 1581), with the convention of Hasimoto's Green's function:
-// the cell's mean velocity is zero (no k = 0 term).
+// Far-field mobility of equal spheres in a periodic orthorhombic box, in the form the
+// references use: the translational block of the Ewald-summed Rotne-Prager tensor
+// (engine/hydro/periodic_rpy.hpp, Hasimoto 1959, Beenakker 1986), with Hasimoto's
+// convention that the cell's mean velocity is zero (no k = 0 term).
 //
 // Results are dimensionless, 6 pi eta a times the mobility (velocity per force), so a
 // lone sphere in unbounded fluid has the identity. In a cubic box of side L the self
 // mobility is 1 - 2.837297 a/L + (4 pi/3)(a/L)^3, the first terms of Hasimoto's 1/K
 // (tested), and two spheres far apart in a large box feel the free Rotne-Prager tensor.
-//
-// The split (xi the Ewald parameter, rho = xi r, Gaussian width sigma = 1/(sqrt 2 xi)):
-//   real space: the Stokeslet minus the Stokeslet of a Gaussian blob, written through
-//     the biharmonic potential B with G = (-I lap + grad grad) B / eta, B = -r/(8 pi)
-//     (radial derivatives in the .cpp);
-//   wave space: (1/V) sum_k (I - k k/k^2)(1 - a^2 k^2/3) exp(-k^2/(4 xi^2))/k^2 cos(k.r).
-// The Rotne-Prager tensor of two spheres at r >= 2a is (1 + a^2/3 lap) G (a^2/6 per
-// sphere); every image pair in the boxes used here is that far apart.
 #pragma once
 #include "engine/vec.hpp"
 
