@@ -171,6 +171,11 @@ std::vector<ParamSpec> make_schema() {
                    "in every bead)",
                    {"lattice", "shells", "cell_pattern", "quarter_pattern"},
                    [](Params& p) -> std::string& { return p.fluid.bead_particles; }));
+  t.push_back(text("fluid.rpy_box",
+                   "rpy: unbounded fluid, or the periodic box box.lx x box.ly x box.lz (the RPY "
+                   "mobility Ewald-summed over the images, as in an SPH box of that size; bead "
+                   "pairs at their nearest image)",
+                   {"free", "periodic"}, [](Params& p) -> std::string& { return p.fluid.rpy_box; }));
   t.push_back(text("fluid.dynamics", "bead dynamics of the stokes model",
                    {"overdamped", "inertial"},
                    [](Params& p) -> std::string& { return p.fluid.dynamics; }));
@@ -625,6 +630,23 @@ void validate_rpy_keys(const Params& p, std::vector<ParamError>& errors) {
                       "the rpy model builds a dense 6N x 6N mobility per step: "
                       "at most 400 beads (got " +
                           std::to_string(p.beads.count) + ")"});
+  if (p.fluid.rpy_box == "periodic") {
+    // The Ewald sums need sides of at least 4 radii (a pair closer than 2a is then its own
+    // nearest image); the straight chain must fit across the box in x and z as it turns.
+    const double a = p.beads.radius;
+    const std::pair<const char*, double> sides[] = {
+        {"box.lx", p.box.lx}, {"box.ly", p.box.ly}, {"box.lz", p.box.lz}};
+    for (const auto& [key, L] : sides)
+      if (!(L >= 4 * a))
+        errors.push_back({key, "the periodic rpy box needs sides of at least 4 bead radii (got " +
+                                   std::to_string(L) + ")"});
+    const double span = (2 * a + p.beads.gap) * p.beads.count;
+    if (p.beads.layout == "straight" && span + 2 * a > std::min(p.box.lx, p.box.lz))
+      errors.push_back({p.box.lx <= p.box.lz ? "box.lx" : "box.lz",
+                        "the chain of " + std::to_string(p.beads.count) + " beads (length " +
+                            std::to_string(span) + ") and a radius at each end must fit across the "
+                            "periodic rpy box in x and z"});
+  }
 }
 
 void validate_rpy_lubrication(const Params& p, std::vector<ParamError>& errors) {

@@ -23,6 +23,9 @@ struct FluidParams {
   // "stokes" (bead-level, free-draining), "rpy" (bead-level with hydrodynamic
   // interactions) or "sph" (paper Sec. III)
   std::string model = "stokes";
+  // rpy: unbounded fluid ("free") or the periodic box box.lx x box.ly x box.lz
+  // ("periodic": the Ewald-summed RPY mobility, bead pairs at their nearest image).
+  std::string rpy_box = "free";
   std::string dynamics = "overdamped";  // "overdamped" or "inertial" (stokes; rpy: overdamped)
   double viscosity = 0.2;               // eta0
   double density = 1.0;                 // rho0

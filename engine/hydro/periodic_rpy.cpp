@@ -54,7 +54,7 @@ void add(PeriodicRpy::Blocks& s, const PeriodicRpy::Blocks& b, double c = 1) {
 }  // namespace
 
 PeriodicRpy::PeriodicRpy(double a, double eta, const Vec3& box, double xi)
-    : a_(a), eta_(eta), xi_(xi > 0 ? xi : std::sqrt(kPi) / std::cbrt(box.prod())), L_(box) {
+    : a_(a), eta_(eta), xi_(xi > 0 ? xi : 1.5 * std::sqrt(kPi) / std::cbrt(box.prod())), L_(box) {
   if (!(a > 0 && eta > 0 && xi >= 0 && box.allFinite() && box.minCoeff() >= 4 * a))
     throw std::invalid_argument(
         "periodic RPY mobility: needs radius > 0, viscosity > 0 and box sides of at least 4 "

@@ -30,7 +30,8 @@ namespace magchain::hydro {
 class PeriodicRpy {
  public:
   // Spheres of radius a in fluid of viscosity eta in the box (sides >= 4a); xi = 0 takes
-  // sqrt(pi) / V^(1/3). Throws std::invalid_argument otherwise.
+  // 1.5 sqrt(pi) / V^(1/3) (the fastest of 1 to 4 times sqrt(pi) / V^(1/3), measured on a
+  // 32 x 16 x 32 box: 24 us a pair). Throws std::invalid_argument otherwise.
   PeriodicRpy(double a, double eta, const Vec3& box, double xi = 0);
 
   // The blocks of sphere i per force or torque on sphere j and all its images;

@@ -41,11 +41,28 @@ RpyModel::RpyModel(const Params& p, const RunSetup& setup, SimState initial)
       rep_{p.repulsion.F, p.repulsion.range, p.repulsion.cutoff_ranges, p.repulsion.shifted},
       near_{{p.fluid.viscosity, p.lubrication.cutoff, p.lubrication.min_gap, p.lubrication.shifted},
             p.lubrication.near_field == "exact",
-            p.beads.radius} {}
+            p.beads.radius} {
+  if (p.fluid.rpy_box == "periodic")
+    box_.emplace(p.beads.radius, p.fluid.viscosity, Vec3(p.box.lx, p.box.ly, p.box.lz));
+}
+
+void RpyModel::build_mobility(const Vec3s& x) const {
+  if (box_)
+    box_->grand_mobility(x, M_);
+  else
+    hydro::rpy_grand_mobility(x, a_, eta_, M_);
+}
+
+Vec3 RpyModel::bead_pair_separation(std::size_t i, std::size_t j) const {
+  return separation(state_.beads.x)(i, j);
+}
 
 std::string RpyModel::describe() const {
   std::ostringstream os;
   os << "RPY far field";
+  if (box_)
+    os << " in the periodic box " << params_.box.lx << " x " << params_.box.ly << " x "
+       << params_.box.lz << " (Ewald)";
   if (params_.lubrication.enabled)
     os << "; near field below a gap of " << params_.lubrication.cutoff << " a: "
        << (near_.exact ? "the exact squeeze minus its RPY part, Eq. 31's g on the sliding"
@@ -54,15 +71,14 @@ std::string RpyModel::describe() const {
 }
 
 Eigen::MatrixXd RpyModel::mobility(const Vec3s& x) const {
-  Eigen::MatrixXd M;
-  hydro::rpy_grand_mobility(x, a_, eta_, M);
-  return M;
+  build_mobility(x);
+  return M_;
 }
 
 std::vector<hydro::NearFieldPair> RpyModel::near_field_pairs(const Vec3s& x) const {
   std::vector<hydro::NearFieldPair> pairs;
   if (!params_.lubrication.enabled) return pairs;
-  for_each_bead_pair(x.size(), FreeSeparation{x},
+  for_each_bead_pair(x.size(), separation(x),
                      [&](std::size_t i, std::size_t j, const Vec3& r, double R) {
                        const double s = R - 2 * a_;
                        if (!(s < near_.lub.reach())) return;
@@ -94,7 +110,7 @@ Eigen::MatrixXd RpyModel::resistance(const Vec3s& x, RpyTerms t) const {
   const auto n = static_cast<Eigen::Index>(6 * x.size());
   Eigen::MatrixXd R = Eigen::MatrixXd::Zero(n, n);
   if (t.far_field) {
-    hydro::rpy_grand_mobility(x, a_, eta_, M_);
+    build_mobility(x);
     llt_.compute(M_);
     R = llt_.solve(Eigen::MatrixXd::Identity(n, n));
     R = 0.5 * (R + R.transpose()).eval();
@@ -105,9 +121,17 @@ Eigen::MatrixXd RpyModel::resistance(const Vec3s& x, RpyTerms t) const {
 
 Eigen::VectorXd RpyModel::conservative(const Vec3s& x, double psi, RpyTerms t) const {
   Vec3s f(x.size(), Vec3::Zero());
-  if (t.magnetic && params_.magnetic.enabled)
-    add_dipole_forces(x, field_direction(psi), params_.magnetic.F0, a_, f);
-  if (t.repulsion && params_.repulsion.enabled) add_repulsion_forces(x, a_, rep_, f, &pair_clamps_);
+  const bool mag = t.magnetic && params_.magnetic.enabled;
+  const bool rep = t.repulsion && params_.repulsion.enabled;
+  if (box_) {  // each pair at its nearest image, as in an SPH box
+    const DipoleEvaluator dipole{field_direction(psi), params_.magnetic.F0, a_};
+    const RepulsionEvaluator repulsion{rep_, a_, &pair_clamps_};
+    if (mag) add_summed_pair_forces(x.size(), separation(x), f, dipole);
+    if (rep) add_summed_pair_forces(x.size(), separation(x), f, repulsion);
+  } else {
+    if (mag) add_dipole_forces(x, field_direction(psi), params_.magnetic.F0, a_, f);
+    if (rep) add_repulsion_forces(x, a_, rep_, f, &pair_clamps_);
+  }
   Eigen::VectorXd out = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(6 * x.size()));
   for (std::size_t i = 0; i < x.size(); ++i)
     out.segment<3>(static_cast<Eigen::Index>(6 * i)) = f[i];
@@ -129,7 +153,7 @@ Eigen::VectorXd RpyModel::forces(const Vec3s& x, const Eigen::VectorXd& uw, doub
 // without inverting M.
 Eigen::VectorXd RpyModel::velocities(const Vec3s& x, double psi, RpyTerms t) const {
   const Eigen::VectorXd f = conservative(x, psi, t);
-  hydro::rpy_grand_mobility(x, a_, eta_, M_);
+  build_mobility(x);
   const Eigen::VectorXd u = M_ * f;
   const auto pairs = near_field_pairs(x);
   if (pairs.empty()) return u;
@@ -181,7 +205,7 @@ double RpyModel::max_rate(const Vec3s& x) const {
   const double reach = 2 * a_ + std::max(rep_.cutoff(), params_.lubrication.cutoff) + 2 * a_;
   const Vec3 mhat = field_dir();
   for_each_bead_pair(
-      x.size(), FreeSeparation{x}, [&](std::size_t i, std::size_t j, const Vec3& r, double R) {
+      x.size(), separation(x), [&](std::size_t i, std::size_t j, const Vec3& r, double R) {
         if (R >= reach) return;
         const double s = std::max(R - 2 * a_, RepulsionEvaluator::clamp_gap(rep_));
         double rij = 0;

@@ -3,7 +3,8 @@
 // the force balance
 //   R(x) (U, W) = (F, 0),   R = M_RPY(x)^-1 + sum over close pairs of the near field,
 // with M_RPY the 6N x 6N Rotne-Prager-Yamakawa grand mobility in unbounded fluid
-// (engine/hydro/rpy_mobility.hpp), the near field the exact squeeze minus its RPY part
+// (engine/hydro/rpy_mobility.hpp) or, with fluid.rpy_box = "periodic", Ewald-summed in
+// the box (engine/hydro/periodic_rpy.hpp; every bead pair then at its nearest image), the near field the exact squeeze minus its RPY part
 // and Eq. 31's tangential term on the surfaces' sliding (engine/hydro/near_field.hpp),
 // and F the stokes model's forces: the induced dipoles (Eq. 4), repulsion (Eq. 32). No
 // torque acts (m is parallel to B); the beads spin in each other's flow (W from the
@@ -17,9 +18,11 @@
 #pragma once
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <optional>
 #include <vector>
 
 #include "engine/hydro/near_field.hpp"
+#include "engine/hydro/periodic_rpy.hpp"
 #include "engine/pair_sweep.hpp"
 #include "engine/repulsion.hpp"
 #include "engine/simulation.hpp"
@@ -68,9 +71,21 @@ class RpyModel final : public Simulation {
 
  protected:
   int advance(double dt) override;
+  Vec3 bead_pair_separation(std::size_t i, std::size_t j) const override;
 
  private:
   Eigen::VectorXd conservative(const Vec3s& x, double psi, RpyTerms terms) const;
+  // The grand mobility at x into M_.
+  void build_mobility(const Vec3s& x) const;
+  // r_ij at positions x: the nearest image in the periodic box.
+  struct Separation {
+    const Vec3s& x;
+    const hydro::PeriodicRpy* box;
+    Vec3 operator()(std::size_t i, std::size_t j) const {
+      return box ? box->nearest_image(x[i] - x[j]) : Vec3(x[i] - x[j]);
+    }
+  };
+  Separation separation(const Vec3s& x) const { return {x, box_ ? &*box_ : nullptr}; }
   void add_near_field(const Vec3s& x, Eigen::MatrixXd& R) const;
   double max_rate(const Vec3s& x) const;
   void substep(double t0, double h);
@@ -78,6 +93,7 @@ class RpyModel final : public Simulation {
   double a_, eta_, zeta_;
   RepulsionLaw rep_;
   hydro::NearFieldLaw near_;
+  std::optional<hydro::PeriodicRpy> box_;  // fluid.rpy_box = "periodic"
   // Workspace of the solve, reused between calls.
   mutable Eigen::MatrixXd M_, MJt_, G_;
   mutable Eigen::LLT<Eigen::MatrixXd> llt_;

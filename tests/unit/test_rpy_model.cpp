@@ -233,6 +233,32 @@ TEST(RpyModel, ChainFollowsBelowItsOwnCriticalFrequencyAndBreaksAbove) {
   }
 }
 
+// In a periodic box a chain moves as in unbounded fluid when the box is large (no net
+// force acts, so the images' mean flow cancels and what is left falls as 1/L^3), and a
+// pair split by the box's boundary moves as the same pair side by side (the pairs and the
+// mobility at their nearest image).
+TEST(RpyModel, APeriodicBoxIsUnboundedFluidWhenLargeAndHasNoSeamAtItsBoundary) {
+  Vec3s x = scenes::bent_chain(4);
+  Params free = scenes::beads_at(x, "rpy");
+  Params box = free;
+  box.fluid.rpy_box = "periodic";
+  box.box.lx = box.box.ly = box.box.lz = 200;
+  const auto v_free = as_rpy(*make_simulation(free)).velocities(x, 0.4);
+  const auto v_box = as_rpy(*make_simulation(box)).velocities(x, 0.4);
+  EXPECT_GT(v_free.cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_LT((v_box - v_free).cwiseAbs().maxCoeff(), 1e-4 * v_free.cwiseAbs().maxCoeff());
+  box.box.lx = box.box.lz = 16;
+  box.box.ly = 8;
+  auto sim = make_simulation(box);
+  const auto side_by_side = as_rpy(*sim).velocities(x, 0.4);
+  EXPECT_GT((side_by_side - v_free).cwiseAbs().maxCoeff(), 1e-3 * v_free.cwiseAbs().maxCoeff());
+  Vec3s split = x;
+  split[0] += Vec3(16, -8, 16);  // bead 0 one box over: its image is where it was
+  split[3] += Vec3(-16, 0, 0);
+  const auto across = as_rpy(*sim).velocities(split, 0.4);
+  EXPECT_LT((across - side_by_side).cwiseAbs().maxCoeff(), 1e-10 * side_by_side.cwiseAbs().maxCoeff());
+}
+
 TEST(RpyModel, BadKeysAreRefusedNamingTheKey) {
   auto first_key = [](const Params& p) -> std::string {
     const auto errors = validate(p);
@@ -249,6 +275,15 @@ TEST(RpyModel, BadKeysAreRefusedNamingTheKey) {
   EXPECT_EQ(first_key(p), "accepted");
   p = rpy_chain(401, 1, 1);
   EXPECT_EQ(first_key(p), "beads.count");
+  p = rpy_chain(7, 1, 1);
+  p.fluid.rpy_box = "periodic";
+  p.box.lx = p.box.lz = 32;
+  p.box.ly = 3.5;  // below 4 radii
+  EXPECT_EQ(first_key(p), "box.ly");
+  p.box.ly = 16;
+  EXPECT_EQ(first_key(p), "accepted");
+  p.box.lx = 12;  // the chain of 7 does not fit across
+  EXPECT_EQ(first_key(p), "box.lx");
   // Values outside a key's choices, through the schema the loader uses.
   const ParamSpec* near = find_param("lubrication.near_field");
   ASSERT_NE(near, nullptr);
