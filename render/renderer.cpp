@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -422,6 +423,9 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
   const int w = settings_.width, h = settings_.height;
   const bool particles = s.fluid && !s.fluid->x.empty();
   const bool marks = settings_.arrows || settings_.flow_lines;
+  // A bead-level model's implied flow (implied_flow.hpp).
+  const std::function<Vec3(const Vec3&)> implied =
+      particles ? nullptr : implied_velocity(s.beads, info.model);
   // The SPH interpolant of the velocity on the plane y = y0 (sph_slice_field.hpp): the
   // picture of render.fluid = "field", and the velocity the flow marks follow.
   SliceGrid grid;
@@ -491,7 +495,7 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
     const double spacing = step / g.ppu;
     const double x0 = g.cx - 0.5 * w / g.ppu, z0 = g.cz - 0.5 * h / g.ppu;
     std::vector<unsigned char> inside;
-    const std::vector<float> speed = stokes_speed_grid(s.beads, x0, z0, g.y0, spacing, nx, nz, &inside);
+    const std::vector<float> speed = speed_grid(s.beads, implied, x0, z0, g.y0, spacing, nx, nz, &inside);
     float vmax = 0;
     for (std::size_t i = 0; i < speed.size(); ++i)
       if (!inside[i]) vmax = std::max(vmax, speed[i]);
@@ -507,7 +511,7 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
         const Vec3 p(x, g.y0, z);
         for (const auto& b : s.beads.x)
           if ((p - b).norm() < s.beads.radius) return false;
-        out = stokes_implied_velocity(s.beads, p);
+        out = implied(p);
         return true;
       };
     }

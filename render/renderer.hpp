@@ -28,6 +28,7 @@ struct FrameInfo {
   double particle_spacing = 0;  // dx of the fluid lattice (sph)
   double smoothing_length = 0;  // h of the SPH kernel; 0: the lattice spacing (h = dx)
   Vec3 box = Vec3::Zero();      // periodic box lengths (sph); zero for bead-level models
+  std::string model;            // the bead model whose implied flow fig2 draws ("rpy"; else stokes's)
 };
 
 // Where the view looks, in world units of the x-z plane (the field's plane).

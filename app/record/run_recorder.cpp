@@ -23,6 +23,7 @@ RunRecorder::RunRecorder(const RunPlan& plan, RecorderOptions options)
   base_info_.particle_spacing = lattice.spacing;
   base_info_.smoothing_length = lattice.smoothing_length;
   base_info_.box = lattice.box;
+  base_info_.model = plan.sc.params.fluid.model;
 }
 
 RunRecorder::~RunRecorder() = default;

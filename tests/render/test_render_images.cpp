@@ -181,6 +181,45 @@ TEST(ImpliedFlow, StokesletAndRotletMatchTheFormula) {
     }
 }
 
+// rpy: the beads' loads from the model's mobility, each sphere's Rotne-Prager field; for
+// a lone sphere that is Stokes's exact solution (translation: u = V (3a/(2r) - a^3/(2r^3))
+// along V, V (3a/(4r) + a^3/(4r^3)) across; rotation: a^3 Omega x r / r^3), so the flow
+// meets the sphere's rigid motion on its surface.
+TEST(ImpliedFlow, RpyDrawsEachSpheresRotnePragerFieldExactForALoneSphere) {
+  BeadState b;
+  b.radius = 1.0;
+  b.x = {Vec3(0, 0, 0)};
+  b.v = {Vec3(0.2, 0, 0)};
+  b.w = {Vec3(0, 0.3, 0)};
+  const BeadLoads loads = rpy_bead_loads(b);
+  EXPECT_NEAR(loads.force[0].x(), 6 * M_PI * 0.2, 1e-12);   // 6 pi eta a V over eta
+  EXPECT_NEAR(loads.torque[0].y(), 8 * M_PI * 0.3, 1e-12);  // 8 pi eta a^3 Omega over eta
+  const Vec3 along = rpy_implied_velocity(b, loads, Vec3(3, 0, 0));
+  EXPECT_NEAR(along.x(), 0.2 * (1.5 / 3 - 0.5 / 27), 1e-14);
+  EXPECT_NEAR(along.z(), -0.3 / 9, 1e-14);  // the rotlet: 0.3 y x 3 x / 27
+  const Vec3 across = rpy_implied_velocity(b, loads, Vec3(0, 0, 3));
+  EXPECT_NEAR(across.x(), 0.2 * (0.75 / 3 + 0.25 / 27) + 0.3 / 9, 1e-14);
+  for (const Vec3& dir : {Vec3(1, 0, 0), Vec3(0, 0, 1), Vec3(0.6, 0, 0.8)}) {
+    const Vec3 p = dir * (1 + 1e-12);
+    EXPECT_LT((rpy_implied_velocity(b, loads, p) - (b.v[0] + b.w[0].cross(p))).norm(), 1e-10);
+  }
+  // The renderer draws it for a frame of the rpy model, stokes's otherwise.
+  RenderSettings s = small("fig2", 160, 120);
+  s.overlay.enabled = false;
+  s.color_max = 0.2;
+  Snapshot snap;
+  snap.beads.radius = 1;
+  snap.beads.x = {Vec3(-1.5, 0, 0), Vec3(1.5, 0, 0.4)};
+  snap.beads.v = {Vec3(0.1, 0, 0), Vec3(-0.05, 0, 0.02)};
+  snap.beads.w = {Vec3::Zero(), Vec3(0, 0.02, 0)};
+  snap.beads.q = {Quat::Identity(), Quat::Identity()};
+  Renderer r(s);
+  FrameInfo rpy;
+  rpy.model = "rpy";
+  const Image a = r.render(snap, FrameInfo{}), c = r.render(snap, rpy);
+  EXPECT_GT(compare_images(a, c, 2).differing_fraction, 0.1);
+}
+
 TEST(ImpliedFlow, RenderedColourIsTheFormulasSpeed) {
   // One bead moving along x, fig2, one flow sample per pixel, fixed colour scale:
   // the pixel at a known point shows the colour of the analytic speed there.
