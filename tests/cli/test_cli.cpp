@@ -685,16 +685,19 @@ void stream_is_closed(const fs::path& stream) {
   EXPECT_TRUE(contains(out, "closed (seek index present)")) << out;
 }
 
-// SIGINT (Ctrl-C) or SIGTERM (kill, a batch system's limit) 1 s into a run that would
-// take minutes: exit 128 + the signal's number, series, summary and stream closed.
+// SIGINT (Ctrl-C) or SIGTERM (kill, a batch system's limit) into a run that would take
+// minutes, once its series has more than 10 rows (however long a loaded machine takes to
+// get there, up to a minute): exit 128 + the signal's number, series, summary and stream
+// closed.
 void expect_signal_ends_the_run_cleanly(const fs::path& cwd, const char* signal, int exit_code) {
-  const std::string cmd =
-      "cd " + quote(cwd.string()) + " && timeout --preserve-status -s " + signal + " 1 " +
-      quote(MAGCHAIN_BIN) +
-      " run fig3_0.4w --set time.rotations=500 --no-frames --out o -q >/dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(status)) << signal;
-  EXPECT_EQ(WEXITSTATUS(status), exit_code) << signal;
+  const std::string script =
+      "cd " + quote(cwd.string()) + " && { " + quote(MAGCHAIN_BIN) +
+      " run fig3_0.4w --set time.rotations=500 --no-frames --out o -q >/dev/null 2>&1 & } && "
+      "for i in $(seq 600); do [ -f o/series.csv ] && [ $(wc -l <o/series.csv) -gt 11 ] && "
+      "break; sleep 0.1; done; kill -s " +
+      std::string(signal) + " %1; wait %1; echo $? >rc.txt";
+  ASSERT_EQ(std::system(("bash -c " + quote(script)).c_str()), 0) << signal;
+  EXPECT_EQ(read_file(cwd / "rc.txt"), std::to_string(exit_code) + "\n") << signal;
   const auto j = nlohmann::json::parse(read_file(cwd / "o" / "summary.json"));
   EXPECT_TRUE(j["interrupted"].get<bool>()) << signal;
   EXPECT_FALSE(j["completed"].get<bool>()) << signal;
