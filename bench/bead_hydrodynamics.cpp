@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   std::vector<double> flow_edges;
   double stream = 0;
   std::string bead_particles = Params().fluid.bead_particles;
+  std::string viscous_operator = Params().fluid.viscous_operator;
   bench::add_list(app, "--dx-over-a", resolutions, "a/dx of each run", bench::kCount);
   bench::add_list(
       app, "--placements", placements,
@@ -81,6 +82,8 @@ int main(int argc, char** argv) {
   app.add_option("--bead-particles", bead_particles,
                  "fluid.bead_particles (the bead's construction)")
       ->check(CLI::IsMember(find_param("fluid.bead_particles")->choices));
+  app.add_option("--viscous-operator", viscous_operator, "fluid.viscous_operator (Eq. 28's term)")
+      ->check(CLI::IsMember(find_param("fluid.viscous_operator")->choices));
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
   if (drag_window[0] >= drag_window[1] || torque_window[0] >= torque_window[1]) {
     fmt::print(stderr, "--drag-window, --torque-window: from must be below to\n");
@@ -107,15 +110,17 @@ int main(int argc, char** argv) {
       p.fluid.no_slip_min_distance = min_distance;
     };
   }
-  edit = [rule_edit = edit, bead_particles](Params& p) {
+  edit = [rule_edit = edit, bead_particles, viscous_operator](Params& p) {
     if (rule_edit) rule_edit(p);
     p.fluid.bead_particles = bead_particles;
+    p.fluid.viscous_operator = viscous_operator;
   };
   fmt::print(
-      "box {}^3, phi = {:.5f}, rule {}{}, bead particles {}; drag averaged over t = "
-      "{:g}-{:g}, torque over {:g}-{:g}\n",
+      "box {}^3, phi = {:.5f}, rule {}{}, bead particles {}, viscous operator {}; drag averaged "
+      "over t = {:g}-{:g}, torque over {:g}-{:g}\n",
       box, 4.0 / 3.0 * M_PI / (box * box * box), rule,
       min_distance >= 0 ? fmt::format(", d_min {:g} dx", min_distance) : "", bead_particles,
+      viscous_operator,
       drag_window[0], drag_window[1], torque_window[0], torque_window[1]);
   fmt::print("{:>6} {:>9} {:>10} {:>10} {:>9}\n", "a/dx", "placement", "drag/K", "torque",
              "wall s");
