@@ -3,11 +3,14 @@
 # resume/: starting from a saved state and continuing in place; report/: what a run or a
 # command prints and charts at its end, and the movie; pipeline/: the engine, render and
 # stream-writer threads; play/: reading a recorded stream back; scenario/: scenario
-# files, --set and the view options; serve/: the HTTP side of `magchain serve`.
+# files, --set and the view options; serve/: the HTTP side of `magchain serve`; live/: the
+# browser session of `magchain live` (input events, the Dear ImGui panel, frames, routes).
 add_library(magchain_app STATIC
   commands/cmd_run.cpp commands/cmd_play.cpp commands/cmd_serve.cpp commands/cmd_step.cpp
   commands/cmd_sweep.cpp commands/cmd_theory.cpp commands/cmd_keys.cpp commands/step_command.cpp
-  commands/cmd_chart.cpp
+  commands/cmd_chart.cpp commands/cmd_live.cpp
+  live/live_input.cpp live/live_panel.cpp live/live_frames.cpp live/live_session.cpp
+  live/live_routes.cpp live/live_page.cpp live/jpeg_frame.cpp
   run/run_plan.cpp run/output_folder.cpp run/interrupt.cpp
   record/run_output.cpp record/run_recorder.cpp
   resume/simulation_source.cpp resume/checkpoint_file.cpp resume/run_resume.cpp resume/resume_frames.cpp
@@ -23,9 +26,13 @@ magchain_precompile(magchain_app <fmt/core.h>)
 find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint files
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # magchain serve
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)  # magchain live's frames
+pkg_check_modules(IMGUI_APP REQUIRED IMPORTED_TARGET imgui)  # magchain live's panel
+target_include_directories(magchain_app SYSTEM PRIVATE ${IMGUI_APP_INCLUDE_DIRS})
 target_include_directories(magchain_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(magchain_app PUBLIC magchain_engine magchain_render tomlplusplus::tomlplusplus fmt::fmt
-  nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads PRIVATE ZLIB::ZLIB PkgConfig::HTTPLIB magchain_warnings)
+  nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads PRIVATE ZLIB::ZLIB PkgConfig::HTTPLIB
+  PkgConfig::TURBOJPEG PkgConfig::IMGUI_APP magchain_warnings)
 
 if(MAGCHAIN_HAVE_MPI)  # the top-level CMakeLists.txt: option MAGCHAIN_MPI
   target_link_libraries(magchain_app PRIVATE MPI::MPI_CXX)

@@ -249,6 +249,41 @@ CLI::App* add_serve_command(CLI::App& app, magchain::ServeOptions& serve) {
   return serve_cmd;
 }
 
+// The subcommand `live` and its options, parsed into live.
+CLI::App* add_live_command(CLI::App& app, magchain::LiveOptions& live) {
+  auto* cmd = app.add_subcommand(
+      "live",
+      "an interactive session in a web browser: the engine runs, a Dear ImGui panel controls it");
+  cmd->add_option(
+         "source", live.source,
+         "scenario file or name, a checkpoint file (save PATH) or a state stream (its last "
+         "checkpoint)")
+      ->required();
+  cmd->add_option(
+         "--out", live.out,
+         "output folder: series, stream, commands.txt, checkpoints (default out/<scenario name>)")
+      ->check(kNotEmpty);
+  cmd->add_option("--set", live.overrides, "override a scenario key: --set key=value")
+      ->take_all()
+      ->allow_extra_args(false);
+  cmd->add_option("--host", live.host, "address to listen on (0.0.0.0: every network)")
+      ->capture_default_str()
+      ->check(kNotEmpty);
+  cmd->add_option("--port", live.port, "TCP port (0: any free one)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65535));
+  cmd->add_option("--samples-per-frame", live.samples_per_frame,
+                  "samples the engine advances per frame while running (the panel changes it)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 50));
+  cmd->add_flag("--paused", live.paused, "start paused");
+  cmd->add_option("--jpeg-quality", live.jpeg_quality, "JPEG quality of the frames sent (1-100)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  add_view_options(cmd, live);
+  return cmd;
+}
+
 // The subcommand `step` and its options, parsed into step.
 CLI::App* add_step_command(CLI::App& app, magchain::StepOptions& step) {
   auto* step_cmd = app.add_subcommand(
@@ -329,6 +364,9 @@ int main(int argc, char** argv) {
   ServeOptions serve;
   auto* serve_cmd = add_serve_command(app, serve);
 
+  LiveOptions live;
+  auto* live_cmd = add_live_command(app, live);
+
   StepOptions step;
   auto* step_cmd = add_step_command(app, step);
 
@@ -350,7 +388,8 @@ int main(int argc, char** argv) {
   }
   if (*sweep_cmd)
     for (const char* name : {"n", "tol", "rotations", "lo", "hi", "points"})
-      if (sweep_cmd->get_option(std::string("--") + name)->count() > 0) sweep.given.emplace_back(name);
+      if (sweep_cmd->get_option(std::string("--") + name)->count() > 0)
+        sweep.given.emplace_back(name);
   if (*run_cmd && run.scenario.empty() == run.resume.empty()) {
     std::cerr << (run.scenario.empty()
                       ? "error: run: give a SCENARIO, or --resume STREAM|CHECKPOINT\n"
@@ -377,6 +416,8 @@ int main(int argc, char** argv) {
       code = cmd_chart(chart);
     else if (*step_cmd)
       code = cmd_step(step);
+    else if (*live_cmd)
+      code = cmd_live(live);
   } catch (const std::exception& e) {
     // fmt's own words for a stream it cannot write, which here is the standard output.
     const std::string what = e.what();

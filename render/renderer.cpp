@@ -1,8 +1,8 @@
 #include "render/renderer.hpp"
 
-#include <imgui.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <fmt/core.h>
+#include <imgui.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,13 +12,13 @@
 #include <stdexcept>
 
 #include "engine/spanning_tree.hpp"
+#include "render/axis_ticks.hpp"
 #include "render/colormap.hpp"
 #include "render/data_dir.hpp"
+#include "render/flow_marks.hpp"
 #include "render/framebuffer.hpp"
 #include "render/gl.hpp"
 #include "render/gl_context.hpp"
-#include "render/axis_ticks.hpp"
-#include "render/flow_marks.hpp"
 #include "render/implied_flow.hpp"
 #include "render/sph_slice_field.hpp"
 
@@ -114,7 +114,8 @@ struct ShapeBuilder {
     vertex(x0 - nx, z0 - nz, c, -reach, half);
     vertex(x1 - nx, z1 - nz, c, -reach, half);
   }
-  void dashed(double x0, double z0, double x1, double z1, double dash, double gap, double width_px, Rgba c) {
+  void dashed(double x0, double z0, double x1, double z1, double dash, double gap, double width_px,
+              Rgba c) {
     const double len = std::hypot(x1 - x0, z1 - z0);
     if (!(len > 0)) return;
     const double ux = (x1 - x0) / len, uz = (z1 - z0) / len;
@@ -177,7 +178,8 @@ struct Renderer::Gl {
   void set_view(GLuint prog, const ViewGeometry& g, int w, int h) {
     glUseProgram(prog);
     const float sx = static_cast<float>(2.0 * g.ppu / w), sy = static_cast<float>(2.0 * g.ppu / h);
-    glUniform4f(glGetUniformLocation(prog, "u_view"), static_cast<float>(g.cx), static_cast<float>(g.cz), sx, sy);
+    glUniform4f(glGetUniformLocation(prog, "u_view"), static_cast<float>(g.cx),
+                static_cast<float>(g.cz), sx, sy);
     const GLint vp = glGetUniformLocation(prog, "u_viewport");
     if (vp >= 0) glUniform2f(vp, static_cast<float>(w), static_cast<float>(h));
     const GLint ppu = glGetUniformLocation(prog, "u_ppu");
@@ -189,19 +191,23 @@ struct Renderer::Gl {
     set_view(shape, g, w, h);
     glBindVertexArray(vao);
     glBindBuffer(GL_ARRAY_BUFFER, shape_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(sb.v.size() * sizeof(ShapeVertex)), sb.v.data(), GL_STREAM_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(sb.v.size() * sizeof(ShapeVertex)),
+                 sb.v.data(), GL_STREAM_DRAW);
     const GLsizei stride = sizeof(ShapeVertex);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(0));
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(2 * sizeof(float)));
+    glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(2 * sizeof(float)));
     glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
+    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(6 * sizeof(float)));
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(sb.v.size()));
     for (GLuint i = 0; i < 3; ++i) glDisableVertexAttribArray(i);
   }
 
-  void draw_discs(const std::vector<DiscInstance>& d, const ViewGeometry& g, int w, int h, double ring_px) {
+  void draw_discs(const std::vector<DiscInstance>& d, const ViewGeometry& g, int w, int h,
+                  double ring_px) {
     if (d.empty()) return;
     set_view(disc, g, w, h);
     glUniform1f(glGetUniformLocation(disc, "u_ring_px"), static_cast<float>(ring_px));
@@ -210,16 +216,20 @@ struct Renderer::Gl {
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
     glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(d.size() * sizeof(DiscInstance)), d.data(), GL_STREAM_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(d.size() * sizeof(DiscInstance)),
+                 d.data(), GL_STREAM_DRAW);
     const GLsizei stride = sizeof(DiscInstance);
     glEnableVertexAttribArray(1);
     glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(0));
     glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(2 * sizeof(float)));
+    glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(2 * sizeof(float)));
     glEnableVertexAttribArray(3);
-    glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
+    glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(3 * sizeof(float)));
     glEnableVertexAttribArray(4);
-    glVertexAttribPointer(4, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(7 * sizeof(float)));
+    glVertexAttribPointer(4, 4, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(7 * sizeof(float)));
     for (GLuint i = 1; i <= 4; ++i) glVertexAttribDivisor(i, 1);
     glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(d.size()));
     for (GLuint i = 1; i <= 4; ++i) glVertexAttribDivisor(i, 0);
@@ -227,8 +237,9 @@ struct Renderer::Gl {
   }
 
   // A rectangle [x0, x1] x [z0, z1] textured with an nx x nz speed field.
-  void draw_field(const std::vector<float>& speed, int nx, int nz, bool nearest, double x0, double z0,
-                  double x1, double z1, double vmax, const ViewGeometry& g, int w, int h) {
+  void draw_field(const std::vector<float>& speed, int nx, int nz, bool nearest, double x0,
+                  double z0, double x1, double z1, double vmax, const ViewGeometry& g, int w,
+                  int h) {
     set_view(field, g, w, h);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, speed_tex());
@@ -252,7 +263,8 @@ struct Renderer::Gl {
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float), reinterpret_cast<void*>(0));
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float), reinterpret_cast<void*>(2 * sizeof(float)));
+    glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float),
+                          reinterpret_cast<void*>(2 * sizeof(float)));
     glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     glDisableVertexAttribArray(0);
     glDisableVertexAttribArray(1);
@@ -261,7 +273,8 @@ struct Renderer::Gl {
   GLuint speed_tex() const { return speed_texture; }
 };
 
-Renderer::Renderer(RenderSettings settings, std::string dir) : settings_(std::move(settings)), gl_(std::make_unique<Gl>()) {
+Renderer::Renderer(RenderSettings settings, std::string dir)
+    : settings_(std::move(settings)), gl_(std::make_unique<Gl>()) {
   color_table(settings_.colormap);  // throws on an unknown map
   gl_->context = make_offscreen_context();
   Gl& g = *gl_;
@@ -380,7 +393,7 @@ Image Renderer::render(const Snapshot& s, const FrameInfo& info, const ViewGeome
     draw_fig4(s, info, g);
   else
     draw_fig2(s, info, g);
-  if (settings_.overlay.enabled) draw_overlay(s, info, g);
+  if (settings_.overlay.enabled || panel_.widgets) draw_imgui(s, info, g);
   return gl.target.read();
 }
 
@@ -389,18 +402,21 @@ namespace {
 // Samples without fluid (bead interiors) take the mean of their neighbours with fluid, a
 // few rings deep, so the linear filtering between samples does not blend a dark rim of
 // zero speed into the liquid at a bead's edge (the bead is drawn over its interior).
-void fill_from_neighbours(std::vector<float>& speed, std::vector<unsigned char> empty, int nx, int nz) {
+void fill_from_neighbours(std::vector<float>& speed, std::vector<unsigned char> empty, int nx,
+                          int nz) {
   for (int pass = 0; pass < 3; ++pass) {
     std::vector<unsigned char> next = empty;
     for (int k = 0; k < nz; ++k)
       for (int i = 0; i < nx; ++i) {
-        const std::size_t c = static_cast<std::size_t>(k) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
+        const std::size_t c = static_cast<std::size_t>(k) * static_cast<std::size_t>(nx) +
+                              static_cast<std::size_t>(i);
         if (!empty[c]) continue;
         float sum = 0;
         int n = 0;
         for (int b = std::max(0, k - 1); b <= std::min(nz - 1, k + 1); ++b)
           for (int a = std::max(0, i - 1); a <= std::min(nx - 1, i + 1); ++a) {
-            const std::size_t d = static_cast<std::size_t>(b) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(a);
+            const std::size_t d = static_cast<std::size_t>(b) * static_cast<std::size_t>(nx) +
+                                  static_cast<std::size_t>(a);
             if (!empty[d]) {
               sum += speed[d];
               ++n;
@@ -463,8 +479,9 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
     }
     vmax_ = settings_.color_max > 0 ? settings_.color_max : (vmax > 0 ? vmax : 1.0);
     if (!pts.empty()) {
-      const double diameter = settings_.point_size > 0 ? settings_.point_size
-                              : info.particle_spacing > 0 ? info.particle_spacing : 1.0 / 3.0;
+      const double diameter = settings_.point_size > 0    ? settings_.point_size
+                              : info.particle_spacing > 0 ? info.particle_spacing
+                                                          : 1.0 / 3.0;
       const double px = std::clamp(diameter * g.ppu, 1.0, 64.0);
       gl.set_view(gl.points, g, w, h);
       glUniform1f(glGetUniformLocation(gl.points, "u_point_px"), static_cast<float>(px));
@@ -475,11 +492,14 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
       glEnable(GL_PROGRAM_POINT_SIZE);
       glBindVertexArray(gl.vao);
       glBindBuffer(GL_ARRAY_BUFFER, gl.points_vbo);
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(float)), pts.data(), GL_STREAM_DRAW);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(float)), pts.data(),
+                   GL_STREAM_DRAW);
       glEnableVertexAttribArray(0);
-      glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 3 * sizeof(float), reinterpret_cast<void*>(0));
+      glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 3 * sizeof(float),
+                            reinterpret_cast<void*>(0));
       glEnableVertexAttribArray(1);
-      glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 3 * sizeof(float), reinterpret_cast<void*>(2 * sizeof(float)));
+      glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 3 * sizeof(float),
+                            reinterpret_cast<void*>(2 * sizeof(float)));
       glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(pts.size() / 3));
       glDisableVertexAttribArray(0);
       glDisableVertexAttribArray(1);
@@ -491,12 +511,14 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
     const double spacing = step / g.ppu;
     const double x0 = g.cx - 0.5 * w / g.ppu, z0 = g.cz - 0.5 * h / g.ppu;
     std::vector<unsigned char> inside;
-    const std::vector<float> speed = stokes_speed_grid(s.beads, x0, z0, g.y0, spacing, nx, nz, &inside);
+    const std::vector<float> speed =
+        stokes_speed_grid(s.beads, x0, z0, g.y0, spacing, nx, nz, &inside);
     float vmax = 0;
     for (std::size_t i = 0; i < speed.size(); ++i)
       if (!inside[i]) vmax = std::max(vmax, speed[i]);
     vmax_ = settings_.color_max > 0 ? settings_.color_max : (vmax > 0 ? vmax : 1.0);
-    gl.draw_field(speed, nx, nz, false, x0, z0, x0 + nx * spacing, z0 + nz * spacing, vmax_, g, w, h);
+    gl.draw_field(speed, nx, nz, false, x0, z0, x0 + nx * spacing, z0 + nz * spacing, vmax_, g, w,
+                  h);
   }
   if (marks && (particles || s.beads.size())) {
     PlaneVelocity u;
@@ -515,8 +537,11 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
   }
   std::vector<DiscInstance> discs;
   for (const auto& x : s.beads.x)
-    discs.push_back({static_cast<float>(x.x()), static_cast<float>(x.z()), static_cast<float>(s.beads.radius),
-                     {0.86f, 0.86f, 0.86f, 1.0f}, {0.22f, 0.22f, 0.22f, 1.0f}});
+    discs.push_back({static_cast<float>(x.x()),
+                     static_cast<float>(x.z()),
+                     static_cast<float>(s.beads.radius),
+                     {0.86f, 0.86f, 0.86f, 1.0f},
+                     {0.22f, 0.22f, 0.22f, 1.0f}});
   gl.draw_discs(discs, g, w, h, 1.5);
 }
 
@@ -566,8 +591,8 @@ void Renderer::draw_fig4(const Snapshot& s, const FrameInfo& info, const ViewGeo
     sb.sector(g.cx, g.cz, psi + side - open, psi + side + open, reach, {0.80f, 0.80f, 0.84f, 1.0f});
   // Field direction, dashed, through the chain's centre.
   const double ex = std::cos(psi), ez = std::sin(psi);
-  sb.dashed(g.cx - reach * ex, g.cz - reach * ez, g.cx + reach * ex, g.cz + reach * ez, 0.6 * a, 0.4 * a,
-            2.5, {0.10f, 0.30f, 0.90f, 1.0f});
+  sb.dashed(g.cx - reach * ex, g.cz - reach * ez, g.cx + reach * ex, g.cz + reach * ez, 0.6 * a,
+            0.4 * a, 2.5, {0.10f, 0.30f, 0.90f, 1.0f});
   // Bonds of the backbone; broken ones (surface gap at the breakup threshold) marked.
   for (const auto& [i, j] : backbone(s.beads.x)) {
     const Vec3& p = s.beads.x[static_cast<std::size_t>(i)];
@@ -588,20 +613,33 @@ void Renderer::draw_fig4(const Snapshot& s, const FrameInfo& info, const ViewGeo
   // Bead centres: red circles (like Fig. 4, not at the beads' size).
   std::vector<DiscInstance> discs;
   for (const auto& x : s.beads.x)
-    discs.push_back({static_cast<float>(x.x()), static_cast<float>(x.z()), static_cast<float>(0.45 * a),
-                     {1.0f, 1.0f, 1.0f, 0.0f}, {0.85f, 0.08f, 0.08f, 1.0f}});
+    discs.push_back({static_cast<float>(x.x()),
+                     static_cast<float>(x.z()),
+                     static_cast<float>(0.45 * a),
+                     {1.0f, 1.0f, 1.0f, 0.0f},
+                     {0.85f, 0.08f, 0.08f, 1.0f}});
   gl.draw_discs(discs, g, w, h, 2.0);
 }
 
-void Renderer::draw_overlay(const Snapshot& s, const FrameInfo& info, const ViewGeometry&) {
+// One ImGui frame: the panel's input, the overlay (when enabled), the panel's widgets.
+void Renderer::draw_imgui(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g) {
   ImGui::SetCurrentContext(gl_->imgui);
   ImGuiIO& io = ImGui::GetIO();
-  const float w = static_cast<float>(settings_.width), h = static_cast<float>(settings_.height);
-  io.DisplaySize = ImVec2(w, h);
+  io.DisplaySize =
+      ImVec2(static_cast<float>(settings_.width), static_cast<float>(settings_.height));
   io.DeltaTime = 1.0f / 30.0f;
+  if (panel_.input) panel_.input(io);
   ImGui_ImplOpenGL3_NewFrame();
   ImGui::NewFrame();
-  ImDrawList* dl = ImGui::GetForegroundDrawList();
+  if (settings_.overlay.enabled) draw_overlay(s, info, g);
+  if (panel_.widgets) panel_.widgets();
+  ImGui::Render();
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+void Renderer::draw_overlay(const Snapshot& s, const FrameInfo& info, const ViewGeometry&) {
+  const float w = static_cast<float>(settings_.width), h = static_cast<float>(settings_.height);
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();  // under a panel's windows
   const OverlaySettings& o = settings_.overlay;
   const ImU32 white = im_color(240, 240, 240), panel = im_color(0, 0, 0, 150);
 
@@ -613,9 +651,10 @@ void Renderer::draw_overlay(const Snapshot& s, const FrameInfo& info, const View
                         ? fmt::format("omega/w_c = {:.3f} (Eq. 27)", s.omega / info.omega_c)
                         : fmt::format("omega = {:.4g}", s.omega));
   if (o.angle)
-    lines.push_back(std::isfinite(info.central_angle)
-                        ? fmt::format("theta = {:.1f} deg (theta_c = 54.7)", info.central_angle * 180 / kPi)
-                        : std::string("theta = -- (chain broken)"));
+    lines.push_back(
+        std::isfinite(info.central_angle)
+            ? fmt::format("theta = {:.1f} deg (theta_c = 54.7)", info.central_angle * 180 / kPi)
+            : std::string("theta = -- (chain broken)"));
   if (o.fragments) lines.push_back(fmt::format("fragments = {}", info.fragments));
   if (o.speed)
     lines.push_back(std::isfinite(info.steps_per_second)
@@ -625,35 +664,44 @@ void Renderer::draw_overlay(const Snapshot& s, const FrameInfo& info, const View
     const float lh = ImGui::GetTextLineHeightWithSpacing();
     float tw = 0;
     for (const auto& l : lines) tw = std::max(tw, ImGui::CalcTextSize(l.c_str()).x);
-    dl->AddRectFilled(ImVec2(4, 4), ImVec2(12 + tw, 8 + lh * static_cast<float>(lines.size())), panel, 3.0f);
+    dl->AddRectFilled(ImVec2(4, 4), ImVec2(12 + tw, 8 + lh * static_cast<float>(lines.size())),
+                      panel, 3.0f);
     for (std::size_t i = 0; i < lines.size(); ++i)
       dl->AddText(ImVec2(8, 6 + lh * static_cast<float>(i)), white, lines[i].c_str());
   }
 
   // Live plot of theta(t) against theta_c and pi/4 (Fig. 3), bottom left.
   if (o.plot) {
-    const float pw = std::clamp(0.34f * w, 110.0f, 420.0f), ph = std::clamp(0.30f * h, 64.0f, 220.0f);
+    const float pw = std::clamp(0.34f * w, 110.0f, 420.0f),
+                ph = std::clamp(0.30f * h, 64.0f, 220.0f);
     const ImVec2 p0(4, h - ph - 4), p1(4 + pw, h - 4);
     dl->AddRectFilled(p0, p1, panel, 3.0f);
     const ImVec2 a0(p0.x + 26, p0.y + 16), a1(p1.x - 8, p1.y - 8);  // axes box
-    dl->AddText(ImVec2(a0.x + 4, p0.y + 2), white, pw < 160 ? "theta [deg]" : "theta(t) [deg]");  // right of the "90"
+    dl->AddText(ImVec2(a0.x + 4, p0.y + 2), white,
+                pw < 160 ? "theta [deg]" : "theta(t) [deg]");  // right of the "90"
     dl->AddRect(a0, a1, im_color(160, 160, 160));
     const float ymax = 90.0f;
-    auto ypix = [&](float deg) { return a1.y - (a1.y - a0.y) * std::clamp(deg / ymax, 0.0f, 1.0f); };
+    auto ypix = [&](float deg) {
+      return a1.y - (a1.y - a0.y) * std::clamp(deg / ymax, 0.0f, 1.0f);
+    };
     dl->AddText(ImVec2(p0.x + 4, a0.y - 6), white, "90");
     dl->AddText(ImVec2(p0.x + 10, a1.y - 8), white, "0");
     const float yc = ypix(static_cast<float>(kThetaC * 180 / kPi)), y45 = ypix(45.0f);
     dl->AddLine(ImVec2(a0.x, yc), ImVec2(a1.x, yc), im_color(255, 120, 40), 1.5f);
     for (float x = a0.x; x < a1.x; x += 8.0f)  // pi/4, dashed
       dl->AddLine(ImVec2(x, y45), ImVec2(std::min(x + 4.0f, a1.x), y45), white, 1.0f);
-    dl->AddText(ImVec2(a1.x - ImGui::CalcTextSize("theta_c").x - 2, yc - 14), im_color(255, 120, 40), "theta_c");
+    dl->AddText(ImVec2(a1.x - ImGui::CalcTextSize("theta_c").x - 2, yc - 14),
+                im_color(255, 120, 40), "theta_c");
     dl->AddText(ImVec2(a0.x + 2, y45 + 1), white, "pi/4");
     if (!hist_t_.empty()) {
       const float t0 = hist_t_.front(), t1 = std::max(hist_t_.back(), t0 + 1e-6f);
-      const std::size_t stride = std::max<std::size_t>(1, hist_t_.size() / static_cast<std::size_t>(2 * (a1.x - a0.x)));
+      const std::size_t stride =
+          std::max<std::size_t>(1, hist_t_.size() / static_cast<std::size_t>(2 * (a1.x - a0.x)));
       std::vector<ImVec2> run;
       auto flush = [&] {
-        if (run.size() >= 2) dl->AddPolyline(run.data(), static_cast<int>(run.size()), im_color(90, 200, 255), 0, 1.5f);
+        if (run.size() >= 2)
+          dl->AddPolyline(run.data(), static_cast<int>(run.size()), im_color(90, 200, 255), 0,
+                          1.5f);
         run.clear();
       };
       for (std::size_t i = 0; i < hist_t_.size(); i += stride) {
@@ -662,7 +710,8 @@ void Renderer::draw_overlay(const Snapshot& s, const FrameInfo& info, const View
           flush();
           continue;
         }
-        run.emplace_back(a0.x + (a1.x - a0.x) * (hist_t_[i] - t0) / (t1 - t0), ypix(std::abs(th) * 57.29578f));
+        run.emplace_back(a0.x + (a1.x - a0.x) * (hist_t_[i] - t0) / (t1 - t0),
+                         ypix(std::abs(th) * 57.29578f));
       }
       flush();
     }
@@ -678,13 +727,15 @@ void Renderer::draw_overlay(const Snapshot& s, const FrameInfo& info, const View
     std::vector<Tick> ticks = linear_ticks(0, vmax_, 4);
     float label_w = ImGui::CalcTextSize(top.c_str()).x;
     for (const Tick& k : ticks) label_w = std::max(label_w, ImGui::CalcTextSize(k.label.c_str()).x);
-    const float x1 = std::min(w - 10 - label_w - 10, w - 4 - ImGui::CalcTextSize(title).x), x0 = x1 - bw;
+    const float x1 = std::min(w - 10 - label_w - 10, w - 4 - ImGui::CalcTextSize(title).x),
+                x0 = x1 - bw;
     const float y0 = 0.5f * (h - bh), y1 = y0 + bh;
     dl->AddRectFilled(ImVec2(x0 - 4, y0 - 20), ImVec2(w - 4, y1 + 6), panel, 3.0f);
     const int segments = 64;
     for (int i = 0; i < segments; ++i) {
       const auto& c = t[static_cast<std::size_t>((255 * i + (segments - 1) / 2) / (segments - 1))];
-      const float ya = y1 - bh * static_cast<float>(i + 1) / segments, yb = y1 - bh * static_cast<float>(i) / segments;
+      const float ya = y1 - bh * static_cast<float>(i + 1) / segments,
+                  yb = y1 - bh * static_cast<float>(i) / segments;
       dl->AddRectFilled(ImVec2(x0, ya), ImVec2(x1, yb), im_color(c[0], c[1], c[2]));
     }
     dl->AddRect(ImVec2(x0, y0), ImVec2(x1, y1), white);
@@ -704,8 +755,6 @@ void Renderer::draw_overlay(const Snapshot& s, const FrameInfo& info, const View
       dl->AddText(ImVec2(x1 + 7, y0 - 0.5f * line_h), white, top.c_str());
     }
   }
-  ImGui::Render();
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 
 Image Renderer::render_ramp(const std::string& colormap, int width, int height) {
@@ -721,7 +770,8 @@ Image Renderer::render_ramp(const std::string& colormap, int width, int height) 
   // One texel per column: s = round(255 i / (w - 1)) / 255 hits colour-table entries exactly.
   std::vector<float> speed(static_cast<std::size_t>(width));
   for (int i = 0; i < width; ++i)
-    speed[static_cast<std::size_t>(i)] = static_cast<float>(std::lround(255.0 * i / std::max(1, width - 1))) / 255.0f;
+    speed[static_cast<std::size_t>(i)] =
+        static_cast<float>(std::lround(255.0 * i / std::max(1, width - 1))) / 255.0f;
   ViewGeometry g;
   g.cx = 0.5 * width;
   g.cz = 0.5 * height;

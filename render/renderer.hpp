@@ -10,18 +10,30 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/snapshot.hpp"
 #include "render/image.hpp"
 #include "render/render_settings.hpp"
 
+struct ImGuiIO;
+
 namespace magchain {
+
+// A Dear ImGui panel drawn into the frame (the live session's controls): `input` feeds the
+// frame's pointer, wheel and key state into ImGui's IO before NewFrame, `widgets` builds
+// windows and widgets between NewFrame and Render, on the renderer's thread.
+struct UiPanel {
+  std::function<void(ImGuiIO&)> input;
+  std::function<void()> widgets;
+};
 
 // What a frame shows besides the snapshot (from the run and its diagnostics).
 struct FrameInfo {
-  double omega_c = std::numeric_limits<double>::quiet_NaN();      // Eq. 27
-  double breakup_gap = std::numeric_limits<double>::quiet_NaN();  // a bond is broken at this surface gap
+  double omega_c = std::numeric_limits<double>::quiet_NaN();  // Eq. 27
+  double breakup_gap =
+      std::numeric_limits<double>::quiet_NaN();  // a bond is broken at this surface gap
   double central_angle = std::numeric_limits<double>::quiet_NaN();  // theta, rad (NaN: broken)
   int fragments = 1;
   double steps_per_second = std::numeric_limits<double>::quiet_NaN();
@@ -32,10 +44,10 @@ struct FrameInfo {
 
 // Where the view looks, in world units of the x-z plane (the field's plane).
 struct ViewGeometry {
-  double cx = 0, cz = 0;  // centre
-  double half_height = 1; // world units from the centre to the top edge
-  double ppu = 1;         // pixels per world unit
-  double y0 = 0;          // the slice plane y = y0
+  double cx = 0, cz = 0;   // centre
+  double half_height = 1;  // world units from the centre to the top edge
+  double ppu = 1;          // pixels per world unit
+  double y0 = 0;           // the slice plane y = y0
 };
 
 std::string default_shader_dir();  // $MAGCHAIN_SHADER_DIR, else data_path("shaders") (data_dir.hpp)
@@ -48,6 +60,12 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   const RenderSettings& settings() const { return settings_; }
+  // Another look (view, colour map, slab, size, overlay) for the next frames, keeping the
+  // GL and ImGui contexts (and so a panel's state).
+  void set_settings(const RenderSettings& settings) { settings_ = settings; }
+  // The panel of the next frames (none: nullptr members); the frame is built with
+  // ImGui even when the overlay is off.
+  void set_panel(UiPanel panel) { panel_ = std::move(panel); }
   std::string context_description() const;
 
   // One point of the theta(t) plot (rad; NaN while the chain is broken: not drawn).
@@ -69,8 +87,10 @@ class Renderer {
   void draw_flow_marks(const Snapshot& s, const ViewGeometry& g,
                        const std::function<bool(double, double, Vec3&)>& u);
   void draw_overlay(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g);
+  void draw_imgui(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g);
 
   RenderSettings settings_;
+  UiPanel panel_;
   std::unique_ptr<Gl> gl_;
   std::vector<float> hist_t_, hist_theta_;
   double vmax_ = 1;  // colour scale of the current frame

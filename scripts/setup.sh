@@ -16,7 +16,9 @@ packages=(
   libbenchmark-dev         # benchmarks
   libosmesa6-dev libpng-dev libzstd-dev libimgui-dev  # renderer, frames, state stream
   fonts-dejavu-core        # the text of theory/sweep --plot charts
-  libcpp-httplib-dev       # magchain serve: the live view over HTTP
+  libcpp-httplib-dev       # magchain serve and live: HTTP
+  libturbojpeg0-dev        # magchain live: JPEG frames for the browser
+  chromium chromium-driver python3-selenium  # the browser test of magchain live (tests/browser)
   zlib1g-dev zstd          # state stream: CRC-32 of its index; the zstd tool reads streams
   ffmpeg                   # run --movie / render.movie: MP4 from the frames (optional at run time)
   libopenmpi-dev openmpi-bin  # sweep over MPI ranks (CMake option MAGCHAIN_MPI), mpirun for its tests

@@ -66,6 +66,20 @@ struct ServeOptions : ViewOptions {
 };
 int cmd_serve(const ServeOptions& options);
 
+// `magchain live SCENARIO|CHECKPOINT`: the engine running, its frames and a Dear ImGui
+// control panel in a web browser (app/live/).
+struct LiveOptions : ViewOptions {
+  std::string source;                  // scenario file or name, a checkpoint file or a stream
+  std::string out;                     // empty: as `run` (out/<scenario name>)
+  std::vector<std::string> overrides;  // scenario keys
+  std::string host = "127.0.0.1";      // this machine only, unless asked
+  int port = 8080;                     // 0: any free port (printed)
+  int samples_per_frame = 1;           // samples the engine advances per frame while running
+  bool paused = false;                 // start paused
+  int jpeg_quality = 85;
+};
+int cmd_live(const LiveOptions& options);
+
 struct TheoryOptions {
   std::string scenario;  // empty: defaults
   std::vector<std::string> overrides;

@@ -1,0 +1,133 @@
+// `magchain live SCENARIO|CHECKPOINT [--host 127.0.0.1] [--port 8080] [--size WxH] [--out DIR]`:
+// the engine runs and a web browser shows its frames with a Dear ImGui control panel
+// (app/live/). The run is recorded as `run` records it (app/record/: series, state stream
+// with checkpoints), plus DIR/commands.txt (`magchain step`'s language) and DIR/final.mcp.
+// Ctrl-C (SIGINT) or SIGTERM ends it normally (exit 0); a port that cannot be listened on
+// is bad input (exit 2).
+#include <fmt/core.h>
+#include <sys/socket.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include "app/commands/commands.hpp"
+#include "app/live/live_page.hpp"
+#include "app/live/live_routes.hpp"
+#include "app/live/live_session.hpp"
+#include "app/record/run_recorder.hpp"
+#include "app/resume/simulation_source.hpp"
+#include "app/run/run_plan.hpp"
+#include "app/scenario/view_overrides.hpp"
+#include "app/serve/guarded_http_server.hpp"
+#include "engine/param_schema.hpp"
+
+namespace magchain {
+
+namespace {
+
+std::atomic<bool> g_live_stop{false};
+extern "C" void on_live_signal(int) { g_live_stop = true; }
+
+// A word of a shell command line, quoted when it needs it.
+std::string shell_word(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-./=+,:") == std::string::npos)
+    return s;
+  std::string out = "'";
+  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace
+
+int cmd_live(const LiveOptions& o) {
+  g_live_stop = false;
+  RunOptions ro;
+  static_cast<ViewOptions&>(ro) = o;
+  ro.out = o.out;
+  ro.overrides = o.overrides;
+  ro.no_frames = true;  // the session records its own clip (the panel's checkbox)
+  ro.quiet = true;
+  ro.drop_frames = true;  // the stream never blocks the engine on a slow disk
+  if (is_saved_state(o.source))
+    ro.resume = o.source;
+  else
+    ro.scenario = o.source;
+  RunPlan plan;
+  try {
+    plan_run(ro, plan);
+  } catch (const ScenarioError& e) {
+    for (const auto& m : e.messages())
+      fmt::print(stderr, "error: {}\n", name_view_option(m, o, o.overrides));
+    return kExitBadInput;
+  } catch (const ParamException& e) {
+    fmt::print(stderr, "error: {}\n", param_error_message(plan.sc.source, o.overrides, e));
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return kExitBadInput;
+  }
+  // The HTTP server first: a port in use is found before anything is written.
+  GuardedHttpServer server;
+  server.set_socket_options([](socket_t sock) {  // (as serve: no SO_REUSEPORT sharing)
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
+  const int port = server.bind_and_listen(o.host, o.port);
+  if (port <= 0) {
+    fmt::print(stderr,
+               "error: --host {} --port {}: cannot listen there (in use, or not an address of "
+               "this machine)\n",
+               o.host, o.port);
+    return kExitBadInput;
+  }
+  RunRecorder recorder(plan, RecorderOptions{true, true, nullptr, nullptr});
+  if (const int code = recorder.open_stream(); code != kExitOk) return code;
+  try {
+    recorder.open_series();
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return kExitBadInput;
+  }
+  // `magchain step` reproduces the session from the same start with the same overrides.
+  std::string replay = "magchain step " + shell_word(o.source);
+  for (const auto& v : render_overrides(ro)) replay += " --set " + shell_word(v);
+  for (const auto& v : o.overrides) replay += " --set " + shell_word(v);
+
+  LiveFrames frames;
+  LiveInputQueue input;
+  LiveSeat seat;
+  Doorbell bell;
+  const RenderSettings& look = plan.sc.render;
+  LiveEndpoints endpoints{
+      frames, input, seat, bell, look.width, look.height, live_page(plan.sc.params.name)};
+  add_live_routes(server, endpoints);
+
+  auto previous_int = std::signal(SIGINT, on_live_signal);
+  auto previous_term = std::signal(SIGTERM, on_live_signal);
+  int code = kExitOk;
+  std::thread http;
+  try {
+    LiveSession session(plan, recorder, frames, input, bell,
+                        LiveConfig{o.samples_per_frame, o.paused, o.jpeg_quality, replay});
+    http = std::thread([&] { server.listen_after_bind(); });
+    fmt::print("live: http://{}:{}/ controls {} ({} x {} px); output in {}; Ctrl-C ends it\n",
+               o.host, port, plan.sc.params.name, look.width, look.height, plan.dir);
+    std::fflush(stdout);
+    code = session.run(g_live_stop);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    code = kExitFailure;
+  }
+  frames.close();
+  server.stop();
+  if (http.joinable()) http.join();
+  std::signal(SIGINT, previous_int);
+  std::signal(SIGTERM, previous_term);
+  if (code == kExitOk) fmt::print("live: ended; {}/commands.txt replays it\n", plan.dir);
+  return code;
+}
+
+}  // namespace magchain

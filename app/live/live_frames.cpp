@@ -1,0 +1,51 @@
+#include "app/live/live_frames.hpp"
+
+namespace magchain {
+
+void LiveFrames::publish(std::vector<std::uint8_t> jpeg, Image image, std::int64_t step, double t,
+                         nlohmann::json ui) {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    frame_.seq += 1;
+    frame_.jpeg = std::make_shared<const std::vector<std::uint8_t>>(std::move(jpeg));
+    frame_.image = std::make_shared<const Image>(std::move(image));
+    frame_.step = step;
+    frame_.t = t;
+    ui["frame"] = frame_.seq;
+    for (auto it = ui_.begin(); it != ui_.end(); ++it)
+      if (!ui.contains(it.key())) ui[it.key()] = it.value();
+    ui_ = std::move(ui);
+  }
+  cv_.notify_all();
+}
+
+PublishedFrame LiveFrames::wait_newer(std::int64_t after, std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(m_);
+  cv_.wait_for(lock, timeout, [&] { return closed_ || frame_.seq > after; });
+  return frame_;
+}
+
+PublishedFrame LiveFrames::newest() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return frame_;
+}
+
+nlohmann::json LiveFrames::ui() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return ui_;
+}
+
+void LiveFrames::update_ui(const nlohmann::json& extra) {
+  std::lock_guard<std::mutex> lock(m_);
+  for (auto it = extra.begin(); it != extra.end(); ++it) ui_[it.key()] = it.value();
+}
+
+void LiveFrames::close() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    closed_ = true;
+  }
+  cv_.notify_all();
+}
+
+}  // namespace magchain

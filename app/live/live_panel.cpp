@@ -1,0 +1,237 @@
+#include "app/live/live_panel.hpp"
+
+#include <fmt/core.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace magchain {
+
+namespace {
+constexpr std::array<const char*, 2> kViews = {"fig2", "fig4"};
+constexpr std::array<const char*, 3> kColormaps = {"jet", "viridis", "gray"};
+constexpr int kSpaceKey = 11;  // kLiveKeys: " "
+constexpr int kShiftKey = 12;
+}  // namespace
+
+LivePanel::LivePanel(RenderSettings look, int samples_per_frame)
+    : look_(std::move(look)), samples_per_frame_(std::max(1, samples_per_frame)) {
+  slab_ = static_cast<float>(look_.slab);
+  if (look_.color_max > 0) color_max_ = static_cast<float>(look_.color_max);
+}
+
+void LivePanel::queue(const std::vector<LiveEvent>& events) {
+  pending_.insert(pending_.end(), events.begin(), events.end());
+  // The queue feeding it is bounded (kQueueCapacity); so is what waits here.
+  while (pending_.size() > 4 * kQueueCapacity) pending_.pop_front();
+}
+
+void LivePanel::feed(ImGuiIO& io) {
+  using T = LiveEvent::Type;
+  // ImGui 1.86's keyboard map: our key indices (kLiveKeys) stand for its named keys.
+  const std::array<std::pair<ImGuiKey_, int>, 11> map = {{{ImGuiKey_Tab, 0},
+                                                          {ImGuiKey_LeftArrow, 1},
+                                                          {ImGuiKey_RightArrow, 2},
+                                                          {ImGuiKey_UpArrow, 3},
+                                                          {ImGuiKey_DownArrow, 4},
+                                                          {ImGuiKey_Home, 5},
+                                                          {ImGuiKey_End, 6},
+                                                          {ImGuiKey_Delete, 7},
+                                                          {ImGuiKey_Backspace, 8},
+                                                          {ImGuiKey_Enter, 9},
+                                                          {ImGuiKey_Escape, 10}}};
+  for (const auto& [k, i] : map) io.KeyMap[k] = i;
+  io.KeyMap[ImGuiKey_Space] = kSpaceKey;
+  io.MouseWheel = 0;
+  io.MouseWheelH = 0;
+  while (!pending_.empty()) {
+    const LiveEvent e = pending_.front();
+    if (e.type == T::Down || e.type == T::Up) {
+      const bool down = e.type == T::Down;
+      io.MousePos = ImVec2(e.x, e.y);
+      if (io.MouseDown[e.button] != down) {
+        io.MouseDown[e.button] = down;
+        pending_.pop_front();
+        break;  // the rest in the next frame
+      }
+    } else if (e.type == T::Move) {
+      io.MousePos = ImVec2(e.x, e.y);
+    } else if (e.type == T::Wheel) {
+      io.MouseWheel -= e.dy;
+      io.MouseWheelH -= e.dx;
+    } else if (e.type == T::Key) {
+      if (e.key == kShiftKey) io.KeyShift = e.down;
+      if (io.KeysDown[e.key] != e.down) {
+        io.KeysDown[e.key] = e.down;
+        pending_.pop_front();
+        break;
+      }
+    } else if (e.type == T::Char) {
+      io.AddInputCharacter(e.codepoint);
+    }
+    pending_.pop_front();
+  }
+}
+
+void LivePanel::rect(const char* id, const std::string& label, double value, double min, double max,
+                     float item_width) {
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  rects_.push_back(
+      {id, label, a.x, a.y, b.x, b.y, value, min, max, item_width > 0 ? a.x + item_width : b.x});
+  last_[id] = rects_.back();
+}
+
+// An open combo's own rectangle is no longer ImGui's last item (its popup is): the one of
+// the frame before, when it was closed.
+void LivePanel::open_combo_rect(const char* id) {
+  const auto it = last_.find(id);
+  if (it != last_.end()) rects_.push_back(it->second);
+}
+
+void LivePanel::build(const PanelState& s) {
+  rects_.clear();
+  const ImGuiIO& io = ImGui::GetIO();
+  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - kWidth - 8, 8), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(kWidth, 0), ImGuiCond_Always);
+  ImGui::SetNextWindowBgAlpha(0.85f);
+  if (!ImGui::Begin(
+          "magchain live", nullptr,
+          ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings)) {
+    ImGui::End();
+    active_ = ImGui::IsAnyItemActive();
+    return;
+  }
+  ImGui::Text("t = %.3f / %.3f   step %lld", s.t, s.t_end, static_cast<long long>(s.step));
+  ImGui::Text("omega/w_c = %.4f   breakups %d", s.omega_ratio, s.breakups);
+  ImGui::Text("%s%s", s.paused ? "paused" : "running", s.busy ? " (stepping)" : "");
+  ImGui::Separator();
+
+  const char* run_label = s.paused ? "Run###run" : "Pause###run";
+  if (ImGui::Button(run_label, ImVec2(80, 0)) ||
+      (ImGui::IsKeyPressed(kSpaceKey, false) && !io.WantTextInput))
+    actions_.toggle_run = true;
+  rect("run", s.paused ? "Run" : "Pause");
+  ImGui::SameLine();
+  if (ImGui::Button("Step sample")) actions_.step_sample = true;
+  rect("step_sample", "Step sample");
+  ImGui::SameLine();
+  if (ImGui::Button("Step frame")) actions_.step_frame = true;
+  rect("step_frame", "Step frame");
+
+  // The slider follows the engine unless it is being dragged.
+  if (!ratio_dragging_) ratio_ = static_cast<float>(s.omega_ratio);
+  const float iw = ImGui::CalcItemWidth();
+  if (ImGui::SliderFloat("omega/w_c", &ratio_, 0.0f, static_cast<float>(kMaxRatio), "%.3f"))
+    actions_.omega_ratio = static_cast<double>(ratio_);
+  ratio_dragging_ = ImGui::IsItemActive();
+  rect("omega_ratio", "omega/w_c", static_cast<double>(ratio_), 0, kMaxRatio, iw);
+
+  int spf = samples_per_frame_;
+  if (ImGui::SliderInt("samples/frame", &spf, 1, 50)) {
+    samples_per_frame_ = spf;
+    actions_.samples_per_frame = spf;
+  }
+  rect("samples_per_frame", "samples/frame", spf, 1, 50, iw);
+
+  ImGui::SetNextItemWidth(100);
+  ImGui::InputFloat("##run_to_t", &run_to_, 0, 0, "%.3f");
+  rect("run_to_t", "T", static_cast<double>(run_to_));
+  ImGui::SameLine();
+  if (ImGui::Button("Run to T")) actions_.run_to = static_cast<double>(run_to_);
+  rect("run_to", "Run to T");
+
+  ImGui::Separator();
+  build_look();
+  ImGui::Separator();
+
+  bool recording = s.recording;
+  if (ImGui::Checkbox("Record PNG frames", &recording)) actions_.record = recording;
+  rect("record", "Record PNG frames", recording ? 1 : 0);
+  ImGui::SameLine();
+  ImGui::Text("%lld", static_cast<long long>(s.recorded));
+  if (ImGui::Button("Save checkpoint")) actions_.save = true;
+  rect("save", "Save checkpoint");
+  if (!s.message.empty()) ImGui::TextWrapped("%s", s.message.c_str());
+  active_ = ImGui::IsAnyItemActive();
+  ImGui::End();
+}
+
+void LivePanel::build_look() {
+  int view = look_.view == "fig4" ? 1 : 0;
+  if (!ImGui::BeginCombo("view", kViews[static_cast<std::size_t>(view)])) {
+    rect("view", "view");
+  } else {
+    open_combo_rect("view");
+    for (std::size_t i = 0; i < kViews.size(); ++i) {
+      if (ImGui::Selectable(kViews[i], static_cast<int>(i) == view)) {
+        look_.view = kViews[i];
+        actions_.look_changed = true;
+      }
+      rect(i == 0 ? "view:fig2" : "view:fig4", kViews[i]);
+    }
+    ImGui::EndCombo();
+  }
+  if (look_.view == "fig2") {
+    if (ImGui::SliderFloat("slab [a]", &slab_, 0.25f, 8.0f, "%.2f")) {
+      look_.slab = static_cast<double>(slab_);
+      actions_.look_changed = true;
+    }
+    rect("slab", "slab [a]", look_.slab, 0.25, 8.0, ImGui::CalcItemWidth());
+    const std::string cm = look_.colormap;
+    if (!ImGui::BeginCombo("colours", cm.c_str())) {
+      rect("colours", "colours");
+    } else {
+      open_combo_rect("colours");
+      for (const char* c : kColormaps) {
+        if (ImGui::Selectable(c, cm == c)) {
+          look_.colormap = c;
+          actions_.look_changed = true;
+        }
+        rect(fmt::format("colours:{}", c).c_str(), c);
+      }
+      ImGui::EndCombo();
+    }
+    bool automatic = look_.color_max <= 0;
+    if (ImGui::Checkbox("auto scale", &automatic)) {
+      look_.color_max = automatic ? 0.0 : static_cast<double>(color_max_);
+      actions_.look_changed = true;
+    }
+    rect("auto_scale", "auto scale", automatic ? 1 : 0);
+    if (!automatic) {
+      if (ImGui::SliderFloat("|v| max", &color_max_, 0.001f, 0.2f, "%.4f",
+                             ImGuiSliderFlags_Logarithmic)) {
+        look_.color_max = static_cast<double>(color_max_);
+        actions_.look_changed = true;
+      }
+      rect("color_max", "|v| max", look_.color_max, 0.001, 0.2, ImGui::CalcItemWidth());
+    }
+  }
+  const bool open = ImGui::TreeNode("overlay");
+  rect("overlay", "overlay");
+  if (open) {
+    OverlaySettings& o = look_.overlay;
+    const std::array<std::pair<const char*, bool*>, 8> boxes = {{{"on", &o.enabled},
+                                                                 {"time", &o.time},
+                                                                 {"omega", &o.omega},
+                                                                 {"angle", &o.angle},
+                                                                 {"fragments", &o.fragments},
+                                                                 {"speed", &o.speed},
+                                                                 {"plot", &o.plot},
+                                                                 {"colour bar", &o.colorbar}}};
+    for (const auto& [name, flag] : boxes) {
+      if (ImGui::Checkbox(name, flag)) actions_.look_changed = true;
+      rect(fmt::format("overlay:{}", name).c_str(), name, *flag ? 1 : 0);
+    }
+    ImGui::TreePop();
+  }
+}
+
+PanelActions LivePanel::take_actions() {
+  PanelActions a = actions_;
+  actions_ = PanelActions{};
+  return a;
+}
+
+}  // namespace magchain

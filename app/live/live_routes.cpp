@@ -1,0 +1,111 @@
+#include "app/live/live_routes.hpp"
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "app/live/live_session.hpp"
+#include "render/image.hpp"
+
+namespace magchain {
+
+namespace {
+
+using json = nlohmann::json;
+
+std::string param(const httplib::Request& q, const char* key) {
+  return q.has_param(key) ? q.get_param_value(key) : std::string();
+}
+
+void no_store(httplib::Response& res) { res.set_header("Cache-Control", "no-store"); }
+
+json counts_json(const InputCounts& c) {
+  return {
+      {"accepted", c.accepted},       {"malformed", c.malformed}, {"out_of_frame", c.out_of_frame},
+      {"unknown_key", c.unknown_key}, {"flood", c.flood},         {"refused", c.refused},
+      {"dropped", c.dropped()}};
+}
+
+}  // namespace
+
+void add_live_routes(httplib::Server& server, LiveEndpoints& ep) {
+  server.Get("/", [&ep](const httplib::Request&, httplib::Response& res) {
+    no_store(res);
+    res.set_content(ep.page, "text/html; charset=utf-8");
+  });
+  server.Get("/hello", [&ep](const httplib::Request&, httplib::Response& res) {
+    const LiveSeat::Claim c = ep.seat.claim();
+    no_store(res);
+    res.set_content(json{{"client", c.client},
+                         {"control", c.control},
+                         {"token", c.control ? json(c.token) : json(nullptr)},
+                         {"width", ep.width},
+                         {"height", ep.height}}
+                        .dump(),
+                    "application/json");
+  });
+  server.Get("/bye", [&ep](const httplib::Request& q, httplib::Response& res) {
+    ep.seat.release(param(q, "token"));
+    no_store(res);
+    res.status = 204;
+  });
+  server.Get("/frame.jpg", [&ep](const httplib::Request& q, httplib::Response& res) {
+    const std::string token = param(q, "token");
+    if (!token.empty()) (void)ep.seat.controls(token);  // the controller is still there
+    std::int64_t after = 0;
+    try {
+      const std::string a = param(q, "after");
+      after = a.empty() ? 0 : std::stoll(a);
+    } catch (...) {
+      res.status = 400;
+      res.set_content("after: expected a frame number\n", "text/plain");
+      return;
+    }
+    const PublishedFrame f = ep.frames.wait_newer(after, std::chrono::milliseconds(1000));
+    no_store(res);
+    if (f.seq <= after || !f.jpeg) {
+      res.status = 204;
+      return;
+    }
+    res.set_header("X-Frame", std::to_string(f.seq));
+    res.set_header("X-Step", std::to_string(f.step));
+    res.set_content(std::string(f.jpeg->begin(), f.jpeg->end()), "image/jpeg");
+  });
+  server.Get("/frame.png", [&ep](const httplib::Request&, httplib::Response& res) {
+    const PublishedFrame f = ep.frames.newest();
+    no_store(res);
+    if (!f.image) {
+      res.status = 503;
+      res.set_content("no frame yet\n", "text/plain");
+      return;
+    }
+    const std::vector<std::uint8_t> png = encode_png(*f.image);
+    res.set_header("X-Frame", std::to_string(f.seq));
+    res.set_header("X-Step", std::to_string(f.step));
+    res.set_content(std::string(png.begin(), png.end()), "image/png");
+  });
+  server.Get("/ui.json", [&ep](const httplib::Request& q, httplib::Response& res) {
+    json ui = ep.frames.ui();
+    ui["input"] = counts_json(ep.input.counts());
+    ui["clients"] = ep.seat.clients();
+    ui["control"] = ep.seat.controls(param(q, "token"));
+    no_store(res);
+    res.set_content(ui.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
+  });
+  server.Get("/input", [&ep](const httplib::Request& q, httplib::Response& res) {
+    no_store(res);
+    if (!ep.seat.controls(param(q, "token"))) {
+      ep.input.count_refused();
+      res.status = 403;
+      res.set_content(
+          json{{"ok", false}, {"error", "this client does not control the session (viewing only)"}}
+              .dump(),
+          "application/json");
+      return;
+    }
+    ep.input.push_batch(param(q, "e"), ep.width, ep.height);
+    ep.bell.ring();
+    res.set_content(R"({"ok":true})", "application/json");
+  });
+}
+
+}  // namespace magchain

@@ -1,0 +1,340 @@
+#include "app/live/live_session.hpp"
+
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "app/live/jpeg_frame.hpp"
+#include "app/record/run_output.hpp"
+#include "app/record/run_recorder.hpp"
+#include "app/resume/checkpoint_file.hpp"
+#include "app/run/run_plan.hpp"
+#include "engine/chain_run.hpp"
+#include "engine/model_traits.hpp"
+
+namespace magchain {
+
+void Doorbell::ring() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    rung_ = true;
+  }
+  cv_.notify_one();
+}
+
+void Doorbell::wait(std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(m_);
+  cv_.wait_for(lock, timeout, [&] { return rung_; });
+  rung_ = false;
+}
+
+LiveSession::LiveSession(RunPlan& plan, RunRecorder& recorder, LiveFrames& frames,
+                         LiveInputQueue& input, Doorbell& bell, LiveConfig config)
+    : plan_(plan),
+      recorder_(recorder),
+      frames_(frames),
+      input_(input),
+      bell_(bell),
+      config_(std::move(config)) {
+  base_.omega_c = plan.sim->setup().omega_c_eq27;
+  base_.breakup_gap = breakup_threshold(*plan.sim);
+  const FluidLattice lattice = fluid_lattice(plan.sc.params);
+  base_.particle_spacing = lattice.spacing;
+  base_.smoothing_length = lattice.smoothing_length;
+  base_.box = lattice.box;
+  const std::string log_path = plan.dir + "/commands.txt";
+  log_.open(log_path, std::ios::trunc);
+  if (!log_) throw std::runtime_error(log_path + ": cannot write the command log");
+  log_ << "# The controls of a `magchain live` session that changed the state, in the language\n"
+       << "# of `magchain step`; replay it with:\n#   " << config_.replay_command
+       << " < commands.txt\n";
+  log_.flush();
+  engine_ = std::make_unique<EngineSession>(
+      std::move(plan.sim), std::move(plan.progress),
+      [&recorder](const Simulation& sim, const ChainSample& sample, const ChainProgress& chain) {
+        return recorder.on_sample(sim, sample, chain);
+      });
+}
+
+LiveSession::~LiveSession() {
+  clip_.close();
+  if (clip_writer_.joinable()) clip_writer_.join();
+}
+
+void LiveSession::snapshot() {
+  last_ = engine_->call(session::Snapshot{});
+  for (const auto& [t, theta] : last_.history) renderer_->add_history(t, theta);
+  last_.history.clear();
+  dirty_ = true;
+}
+
+void LiveSession::collect(SessionReply r) {
+  unlogged_steps_ += r.steps_taken;
+  busy_ = false;
+  run_to_in_flight_ = false;
+  if (!r.ok) {
+    message_ = r.error;
+    running_ = false;
+  }
+  last_.status = r.status;
+}
+
+void LiveSession::flush_steps() {
+  if (unlogged_steps_ > 0) log_ << "step " << unlogged_steps_ << "\n";
+  unlogged_steps_ = 0;
+  log_.flush();
+}
+
+void LiveSession::log_control(const std::string& line, const std::string& why) {
+  flush_steps();
+  const SessionStatus& s = last_.status;
+  log_ << fmt::format("# t = {:.17g}, step {}: {}\n", s.t, s.step, why);
+  if (!line.empty()) log_ << line << "\n";
+  log_.flush();
+}
+
+void LiveSession::save_checkpoint(const std::string& path) {
+  const SessionReply r = engine_->call(session::Checkpoint{});
+  if (!r.ok) throw std::runtime_error(r.error);
+  write_checkpoint_file(path, {plan_.sc.effective, r.checkpoint});
+}
+
+PanelState LiveSession::panel_state() const {
+  PanelState p;
+  const SessionStatus& s = last_.status;
+  p.t = s.t;
+  p.t_end = s.t_end;
+  p.step = s.step;
+  p.omega_ratio = s.omega / s.omega_c_eq27;
+  p.paused = !running_;
+  p.busy = busy_;
+  p.breakups = s.breakups;
+  p.reattachments = s.reattachments;
+  p.fragments = last_.geometry.fragments;
+  p.recording = recording_;
+  p.recorded = clip_frames_;
+  p.message = message_;
+  return p;
+}
+
+nlohmann::json LiveSession::ui_json() const {
+  using json = nlohmann::json;
+  json widgets = json::array();
+  for (const WidgetRect& w : panel_->widgets())
+    widgets.push_back({{"id", w.id},
+                       {"label", w.label},
+                       {"x0", w.x0},
+                       {"y0", w.y0},
+                       {"x1", w.x1},
+                       {"y1", w.y1},
+                       {"value", w.value},
+                       {"min", w.min},
+                       {"max", w.max},
+                       {"frame_x1", w.frame_x1}});
+  const SessionStatus& s = last_.status;
+  const ChainGeometry& g = last_.geometry;
+  const RenderSettings& look = renderer_->settings();
+  auto finite = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  return {{"width", look.width},
+          {"height", look.height},
+          {"view", look.view},
+          {"widgets", widgets},
+          {"engine",
+           {{"step", s.step},
+            {"t", s.t},
+            {"omega", s.omega},
+            {"omega_c", finite(s.omega_c_eq27)},
+            {"omega_ratio", finite(s.omega / s.omega_c_eq27)},
+            {"dt", s.dt},
+            {"sample_every", engine_->setup().sample_every},
+            {"paused", !running_},
+            {"busy", busy_},
+            {"failed", s.failed},
+            {"breakups", s.breakups},
+            {"reattachments", s.reattachments},
+            {"frame_step", last_.snapshot.step},
+            {"fragments", g.fragments},
+            {"central_angle", finite(g.central_angle)},
+            {"max_gap", finite(g.max_gap)},
+            {"min_gap", finite(g.min_gap)}}},
+          {"samples_per_frame", panel_->samples_per_frame()},
+          {"frames_rendered", frames_rendered_},
+          {"recording", recording_},
+          {"clip_frames", clip_frames_},
+          {"clip_dropped", clip_dropped_},
+          {"message", message_}};
+}
+
+void LiveSession::render_frame() {
+  FrameInfo info = base_;
+  info.central_angle = last_.geometry.central_angle;
+  info.fragments = last_.geometry.fragments;
+  info.steps_per_second = steps_per_second_;
+  Image img = renderer_->render(last_.snapshot, info);
+  ++frames_rendered_;
+  std::vector<std::uint8_t> jpeg = encode_jpeg(img, config_.jpeg_quality);
+  if (recording_ && last_.snapshot.step != last_clip_step_) {
+    last_clip_step_ = last_.snapshot.step;
+    ClipFrame f{clip_frames_, img};
+    if (clip_.try_push(f))
+      ++clip_frames_;
+    else
+      ++clip_dropped_;
+  }
+  frames_.publish(std::move(jpeg), std::move(img), last_.snapshot.step, last_.snapshot.t,
+                  ui_json());
+}
+
+void LiveSession::take_actions(const PanelActions& a) {
+  if (!a.any()) return;
+  dirty_ = true;
+  if (a.toggle_run) {
+    running_ = !running_;
+    if (!running_ && run_to_in_flight_) engine_->stop();
+  }
+  if (a.step_sample) pending_.samples += 1;
+  if (a.step_frame) pending_.samples += panel_->samples_per_frame();
+  if (a.omega_ratio) pending_.omega_ratio = a.omega_ratio;
+  if (a.run_to) pending_.run_to = a.run_to;
+  if (a.save) pending_.save = true;
+  if (a.record) {
+    recording_ = *a.record;
+    message_ = recording_ ? fmt::format("recording PNG frames into {}/clip", plan_.dir)
+                          : fmt::format("{} PNG frames in {}/clip", clip_frames_, plan_.dir);
+  }
+  if (a.look_changed) renderer_->set_settings(panel_->look());
+}
+
+void LiveSession::apply_pending() {
+  if (pending_.omega_ratio) {
+    const double v = *pending_.omega_ratio;
+    pending_.omega_ratio.reset();
+    const SessionReply r = engine_->call(session::SetOmega{v, true});
+    last_.status = r.status;
+    if (r.ok)
+      log_control(fmt::format("set omega_ratio {:.17g}", v), "the omega/w_c slider");
+    else
+      message_ = r.error;
+    dirty_ = true;
+  }
+  if (pending_.save) {
+    pending_.save = false;
+    const std::string name = fmt::format("checkpoint_{:09d}.mcp", last_.status.step);
+    try {
+      save_checkpoint(plan_.dir + "/" + name);
+      message_ = "saved " + name;
+      log_control("", "saved " + name + " (run --resume or step continue it)");
+    } catch (const std::exception& e) {
+      message_ = std::string("save: ") + e.what();
+    }
+    dirty_ = true;
+  }
+  const std::int64_t every = engine_->setup().sample_every;
+  if (pending_.run_to) {
+    in_flight_ = engine_->submit(session::RunTo{*pending_.run_to});
+    pending_.run_to.reset();
+    busy_ = run_to_in_flight_ = true;
+  } else if (pending_.samples > 0) {
+    in_flight_ = engine_->submit(session::Step{pending_.samples * every});
+    pending_.samples = 0;
+    busy_ = true;
+  }
+}
+
+int LiveSession::run(const std::atomic<bool>& stop) {
+  using Clock = std::chrono::steady_clock;
+  renderer_ = std::make_unique<Renderer>(plan_.sc.render);
+  panel_ = std::make_unique<LivePanel>(plan_.sc.render, config_.samples_per_frame);
+  renderer_->set_panel(
+      {[this](ImGuiIO& io) { panel_->feed(io); }, [this] { panel_->build(panel_state()); }});
+  running_ = !config_.start_paused;
+  const std::string clip_dir = plan_.dir + "/clip";
+  clip_writer_ = std::thread([this, clip_dir] {
+    while (auto f = clip_.pop()) {
+      try {
+        std::filesystem::create_directories(clip_dir);
+        write_png(fmt::format("{}/frame_{:06d}.png", clip_dir, f->index), f->image);
+      } catch (const std::exception& e) {
+        fmt::print(stderr, "warning: clip: {}\n", e.what());
+      }
+    }
+  });
+  snapshot();
+  const std::int64_t every = engine_->setup().sample_every;
+  auto rate_t0 = Clock::now();
+  std::int64_t rate_step0 = last_.status.step;
+  while (!stop.load()) {
+    bool progressed = false;
+    if (busy_ && in_flight_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+      collect(in_flight_.get());
+      snapshot();
+      progressed = true;
+      const double dt = std::chrono::duration<double>(Clock::now() - rate_t0).count();
+      if (dt > 0.5) {
+        steps_per_second_ = static_cast<double>(last_.status.step - rate_step0) / dt;
+        rate_t0 = Clock::now();
+        rate_step0 = last_.status.step;
+      }
+    }
+    if (!busy_) {
+      apply_pending();
+      if (!busy_ && running_ && !last_.status.failed) {
+        in_flight_ = engine_->submit(session::Step{panel_->samples_per_frame() * every});
+        busy_ = true;
+      }
+    }
+    const std::vector<LiveEvent> events = input_.take();
+    if (!events.empty()) panel_->queue(events);
+    if (dirty_ || progressed || panel_->input_pending() || !events.empty()) {
+      dirty_ = false;
+      render_frame();
+      take_actions(panel_->take_actions());
+    } else {
+      bell_.wait(std::chrono::milliseconds(busy_ ? 2 : 20));
+    }
+  }
+  // The end: the step in flight finished, the command log completed, the last state saved.
+  if (busy_) collect(in_flight_.get());
+  flush_steps();
+  int code = 0;
+  try {
+    save_checkpoint(plan_.dir + "/final.mcp");
+    log_control("", "the end; final.mcp holds this state");
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: final.mcp: {}\n", e.what());
+    code = 1;
+  }
+  clip_.close();
+  if (clip_writer_.joinable()) clip_writer_.join();
+  const SessionStatus status = last_.status;
+  EngineSession::End end = engine_->finish();
+  engine_.reset();
+  renderer_.reset();
+  plan_.sim = std::move(end.sim);
+  plan_.progress = std::move(end.progress);
+  const ChainRunResult r = chain_run_result(*plan_.sim, ChainRunOptions{}, plan_.progress,
+                                            plan_.sim->state().step >= plan_.sim->setup().steps,
+                                            status.failed ? message_ : std::string());
+  recorder_.finish_series();
+  auto summary = run_summary(*plan_.sim, r, recorder_.wall_seconds(), false);
+  const InputCounts c = input_.counts();
+  summary["live"] = {{"frames_rendered", frames_rendered_},
+                     {"clip_frames", clip_frames_},
+                     {"clip_dropped", clip_dropped_},
+                     {"events_accepted", c.accepted},
+                     {"events_dropped",
+                      {{"malformed", c.malformed},
+                       {"out_of_frame", c.out_of_frame},
+                       {"unknown_key", c.unknown_key},
+                       {"flood", c.flood},
+                       {"refused", c.refused}}}};
+  recorder_.close(summary);
+  write_file_atomically(
+      plan_.dir + "/summary.json",
+      summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  return code;
+}
+
+}  // namespace magchain

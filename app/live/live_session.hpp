@@ -1,0 +1,110 @@
+// The session of `magchain live`: the engine thread (app/pipeline/engine_session, with the
+// run's recorder as its sample hook, as in `run`) and, on the calling thread, the render
+// loop that owns the GL context: it feeds the browser's events to the Dear ImGui panel
+// (app/live/live_panel), renders the newest state with the panel, publishes the frame
+// (app/live/live_frames) and applies the panel's controls to the engine between steps.
+// Every control that changes the state is written to DIR/commands.txt in `magchain step`'s
+// language ("step N" for the steps between controls), so `step` fed that file reproduces
+// the session bit for bit.
+#pragma once
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <fstream>
+#include <future>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/live/live_frames.hpp"
+#include "app/live/live_input.hpp"
+#include "app/live/live_panel.hpp"
+#include "app/pipeline/engine_session.hpp"
+#include "app/pipeline/frame_pipeline.hpp"
+#include "render/renderer.hpp"
+
+namespace magchain {
+
+struct RunPlan;
+class RunRecorder;
+
+struct LiveConfig {
+  int samples_per_frame = 1;  // samples the engine advances per frame while running
+  bool start_paused = false;
+  int jpeg_quality = 85;
+  std::string replay_command;  // the `magchain step ...` line that replays commands.txt
+};
+
+// Wakes the render loop (an input batch came).
+class Doorbell {
+ public:
+  void ring();
+  void wait(std::chrono::milliseconds timeout);
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool rung_ = false;
+};
+
+class LiveSession {
+ public:
+  LiveSession(RunPlan& plan, RunRecorder& recorder, LiveFrames& frames, LiveInputQueue& input,
+              Doorbell& bell, LiveConfig config);
+  ~LiveSession();
+  // The render loop until `stop`; then the engine finished, the recording closed
+  // (series, stream, summary.json, DIR/final.mcp). The exit code.
+  int run(const std::atomic<bool>& stop);
+
+ private:
+  struct Pending {  // controls asked for while the engine was stepping
+    std::int64_t samples = 0;
+    std::optional<double> omega_ratio, run_to;
+    bool save = false;
+  };
+  void render_frame();
+  void take_actions(const PanelActions& a);
+  void apply_pending();
+  void collect(SessionReply r);
+  void snapshot();
+  void log_control(const std::string& line, const std::string& why);
+  void flush_steps();
+  void save_checkpoint(const std::string& path);
+  nlohmann::json ui_json() const;
+  PanelState panel_state() const;
+
+  RunPlan& plan_;
+  RunRecorder& recorder_;
+  LiveFrames& frames_;
+  LiveInputQueue& input_;
+  Doorbell& bell_;
+  LiveConfig config_;
+  std::unique_ptr<EngineSession> engine_;
+  std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<LivePanel> panel_;
+  FrameInfo base_;
+  SessionReply last_;  // the newest snapshot and its status
+  std::future<SessionReply> in_flight_;
+  bool busy_ = false, running_ = false, run_to_in_flight_ = false, dirty_ = true;
+  Pending pending_;
+  std::int64_t unlogged_steps_ = 0;
+  std::ofstream log_;
+  std::string message_;
+  std::int64_t frames_rendered_ = 0;
+  double steps_per_second_ = 0;
+  // The clip: PNG frames of what the page shows, written by a thread of their own.
+  struct ClipFrame {
+    std::int64_t index;
+    Image image;
+  };
+  bool recording_ = false;
+  std::int64_t clip_frames_ = 0, clip_dropped_ = 0, last_clip_step_ = -1;
+  BoundedQueue<ClipFrame> clip_{8};
+  std::thread clip_writer_;
+};
+
+}  // namespace magchain
