@@ -46,10 +46,17 @@ void LivePanel::feed(ImGuiIO& io) {
   io.KeyMap[ImGuiKey_Space] = kSpaceKey;
   io.MouseWheel = 0;
   io.MouseWheelH = 0;
+  // Where the last frame had the pointer (NewFrame floors io.MousePos to whole pixels).
+  const ImVec2 seen = io.MousePos;
   while (!pending_.empty()) {
     const LiveEvent e = pending_.front();
     if (e.type == T::Down || e.type == T::Up) {
       const bool down = e.type == T::Down;
+      if (io.MouseDown[e.button] != down &&
+          (seen.x != std::floor(e.x) || seen.y != std::floor(e.y))) {
+        io.MousePos = ImVec2(e.x, e.y);
+        break;  // ImGui finds what is under the pointer first; the button in the next frame
+      }
       io.MousePos = ImVec2(e.x, e.y);
       if (io.MouseDown[e.button] != down) {
         io.MouseDown[e.button] = down;

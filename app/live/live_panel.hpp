@@ -58,8 +58,9 @@ class LivePanel {
   static constexpr double kMaxRatio = 3.0;
   explicit LivePanel(RenderSettings look, int samples_per_frame);
 
-  // Events waiting for the next frames. A button press or release ends a frame's input:
-  // the next ones wait for the next frame (ImGui 1.86 sees a click only over two frames).
+  // Events waiting for the next frames. A button press or release ends a frame's input, and
+  // one at a new position first moves the pointer there in a frame of its own: ImGui 1.86
+  // sees a click only over two frames, on an item it found hovered the frame before.
   void queue(const std::vector<LiveEvent>& events);
   bool input_pending() const { return !pending_.empty(); }
   // Before NewFrame: the queued events up to the first button change, into io.
