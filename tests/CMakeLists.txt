@@ -37,6 +37,20 @@ target_link_libraries(magchain_stream_tests PRIVATE magchain_app zstd::libzstd_s
 add_dependencies(magchain_stream_tests magchain)
 gtest_discover_tests(magchain_stream_tests DISCOVERY_TIMEOUT 60)
 
+# `magchain live` in headless Chromium (chromium, chromium-driver, python3-selenium from
+# scripts/setup.sh; Debian's /usr/bin/python3 has the selenium module). One browser at a time.
+foreach(check_name
+    "pause_step;PauseStopsTheStepCountStepSampleAdvancesOneSampleASecondPageViewsOnly"
+    "slider_breaks;DraggingOmegaPastWcSetsTheSlidersValueAndTheChainBreaks"
+    "view;ChoosingFig4InTheComboTurnsTheFrameToTheFig4Look"
+    "save_resume;SaveCheckpointThenRunResumeContinuesTheSessionBitForBit")
+  list(GET check_name 0 check)
+  list(GET check_name 1 name)
+  add_test(NAME LiveBrowser.${name}
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_live_browser.py $<TARGET_FILE:magchain> ${check})
+  set_tests_properties(LiveBrowser.${name} PROPERTIES TIMEOUT 120 RESOURCE_LOCK chromium)
+endforeach()
+
 # The fuzz harnesses' corpora replayed (tests/fuzz/CMakeLists.txt; scripts/fuzz.sh fuzzes).
 if(NOT MAGCHAIN_FUZZ)
   add_subdirectory(fuzz)

@@ -171,12 +171,14 @@ void LivePanel::build_look() {
     rect("view", "view");
   } else {
     open_combo_rect("view");
+    // A popup is placed in its second frame: its items are listed from then on.
+    const bool appearing = ImGui::IsWindowAppearing();
     for (std::size_t i = 0; i < kViews.size(); ++i) {
       if (ImGui::Selectable(kViews[i], static_cast<int>(i) == view)) {
         look_.view = kViews[i];
         actions_.look_changed = true;
       }
-      rect(i == 0 ? "view:fig2" : "view:fig4", kViews[i]);
+      if (!appearing) rect(i == 0 ? "view:fig2" : "view:fig4", kViews[i]);
     }
     ImGui::EndCombo();
   }
@@ -191,12 +193,13 @@ void LivePanel::build_look() {
       rect("colours", "colours");
     } else {
       open_combo_rect("colours");
+      const bool appearing = ImGui::IsWindowAppearing();
       for (const char* c : kColormaps) {
         if (ImGui::Selectable(c, cm == c)) {
           look_.colormap = c;
           actions_.look_changed = true;
         }
-        rect(fmt::format("colours:{}", c).c_str(), c);
+        if (!appearing) rect(fmt::format("colours:{}", c).c_str(), c);
       }
       ImGui::EndCombo();
     }

@@ -287,7 +287,12 @@ int LiveSession::run(const std::atomic<bool>& stop) {
     }
     const std::vector<LiveEvent> events = input_.take();
     if (!events.empty()) panel_->queue(events);
-    if (dirty_ || progressed || panel_->input_pending() || !events.empty()) {
+    // Two frames more after input: a popup (a combo's list) is placed in its second frame,
+    // and /ui.json lists where its items are then.
+    const bool input = panel_->input_pending() || !events.empty();
+    if (input) settle_frames_ = 2;
+    if (dirty_ || progressed || input || settle_frames_ > 0) {
+      if (!input && settle_frames_ > 0) --settle_frames_;
       dirty_ = false;
       render_frame();
       take_actions(panel_->take_actions());

@@ -95,6 +95,7 @@ class LiveSession {
   std::ofstream log_;
   std::string message_;
   std::int64_t frames_rendered_ = 0;
+  int settle_frames_ = 0;
   double steps_per_second_ = 0;
   // The clip: PNG frames of what the page shows, written by a thread of their own.
   struct ClipFrame {
