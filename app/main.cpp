@@ -276,6 +276,10 @@ CLI::App* add_live_command(CLI::App& app, magchain::LiveOptions& live) {
                   "samples the engine advances per frame while running (the panel changes it)")
       ->capture_default_str()
       ->check(CLI::Range(1, 50));
+  cmd->add_option("--frame-steps", live.frame_steps,
+                  "base steps per frame instead of whole samples (a slow engine, e.g. SPH, still "
+                  "moves on screen); the samples/frame slider takes over when moved")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
   cmd->add_flag("--paused", live.paused, "start paused");
   cmd->add_option("--jpeg-quality", live.jpeg_quality, "JPEG quality of the frames sent (1-100)")
       ->capture_default_str()

@@ -75,6 +75,7 @@ struct LiveOptions : ViewOptions {
   std::string host = "127.0.0.1";      // this machine only, unless asked
   int port = 8080;                     // 0: any free port (printed)
   int samples_per_frame = 1;           // samples the engine advances per frame while running
+  std::int64_t frame_steps = 0;        // base steps per frame instead (0: samples_per_frame)
   bool paused = false;                 // start paused
   int jpeg_quality = 85;
 };

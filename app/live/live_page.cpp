@@ -48,6 +48,7 @@ const img = document.getElementById("frame"), role = document.getElementById("ro
 const keys = ["Tab", "ArrowLeft", "ArrowRight", "ArrowUp", "ArrowDown", "Home", "End",
               "Delete", "Backspace", "Enter", "Escape", " ", "Shift"];
 let token = null, seq = 0, shownUrl = null, captured = false, sending = false;
+let frameW = 0, frameH = 0;
 const queue = [];
 window.live = { frames: 0, seq: 0, control: false, refused: 0 };
 
@@ -57,6 +58,8 @@ async function hello() {
   const r = await fetch("/hello", { cache: "no-store" });
   const j = await r.json();
   token = j.control ? j.token : null;
+  frameW = j.width;
+  frameH = j.height;
   window.live.control = !!token;
   role.textContent = token ? "You control this session (client " + j.client + ")."
                            : "Viewing only: another client controls this session.";
@@ -86,7 +89,8 @@ async function frames() {
 // Frame pixels of a pointer event; null outside the frame (unless the pointer is captured:
 // then clamped to it, so a drag reaches a slider's ends).
 function framePos(e) {
-  const r = img.getBoundingClientRect(), w = img.naturalWidth, h = img.naturalHeight;
+  // (The frame's size from the server: img.naturalWidth is 0 while the next frame loads.)
+  const r = img.getBoundingClientRect(), w = frameW, h = frameH;
   if (!w || !h || !r.width || !r.height) return null;
   let x = (e.clientX - r.left) * w / r.width, y = (e.clientY - r.top) * h / r.height;
   if (captured) {

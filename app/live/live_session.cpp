@@ -63,22 +63,26 @@ LiveSession::~LiveSession() {
   if (clip_writer_.joinable()) clip_writer_.join();
 }
 
-void LiveSession::snapshot() {
-  last_ = engine_->call(session::Snapshot{});
-  for (const auto& [t, theta] : last_.history) renderer_->add_history(t, theta);
-  last_.history.clear();
+void LiveSession::take_snapshot(SessionReply snap) {
+  for (const auto& [t, theta] : snap.history) renderer_->add_history(t, theta);
+  snap.history.clear();
+  last_ = std::move(snap);
   dirty_ = true;
+}
+
+void LiveSession::submit(session::Step step) {
+  InFlight f;
+  f.step = engine_->submit(step);
+  f.snapshot = engine_->submit(session::Snapshot{});
+  in_flight_.push_back(std::move(f));
 }
 
 void LiveSession::collect(SessionReply r) {
   unlogged_steps_ += r.steps_taken;
-  busy_ = false;
-  run_to_in_flight_ = false;
   if (!r.ok) {
     message_ = r.error;
     running_ = false;
   }
-  last_.status = r.status;
 }
 
 void LiveSession::flush_steps() {
@@ -109,7 +113,7 @@ PanelState LiveSession::panel_state() const {
   p.step = s.step;
   p.omega_ratio = s.omega / s.omega_c_eq27;
   p.paused = !running_;
-  p.busy = busy_;
+  p.busy = !in_flight_.empty();
   p.breakups = s.breakups;
   p.reattachments = s.reattachments;
   p.fragments = last_.geometry.fragments;
@@ -150,7 +154,7 @@ nlohmann::json LiveSession::ui_json() const {
             {"dt", s.dt},
             {"sample_every", engine_->setup().sample_every},
             {"paused", !running_},
-            {"busy", busy_},
+            {"busy", !in_flight_.empty()},
             {"failed", s.failed},
             {"breakups", s.breakups},
             {"reattachments", s.reattachments},
@@ -160,6 +164,7 @@ nlohmann::json LiveSession::ui_json() const {
             {"max_gap", finite(g.max_gap)},
             {"min_gap", finite(g.min_gap)}}},
           {"samples_per_frame", panel_->samples_per_frame()},
+          {"frame_steps", frame_steps_},
           {"frames_rendered", frames_rendered_},
           {"recording", recording_},
           {"clip_frames", clip_frames_},
@@ -192,7 +197,9 @@ void LiveSession::take_actions(const PanelActions& a) {
   dirty_ = true;
   if (a.toggle_run) {
     running_ = !running_;
-    if (!running_ && run_to_in_flight_) engine_->stop();
+    if (!running_)
+      for (const InFlight& f : in_flight_)
+        if (f.run_to) engine_->stop();
   }
   if (a.step_sample) pending_.samples += 1;
   if (a.step_frame) pending_.samples += panel_->samples_per_frame();
@@ -204,6 +211,7 @@ void LiveSession::take_actions(const PanelActions& a) {
     message_ = recording_ ? fmt::format("recording PNG frames into {}/clip", plan_.dir)
                           : fmt::format("{} PNG frames in {}/clip", clip_frames_, plan_.dir);
   }
+  if (a.samples_per_frame) frame_steps_ = 0;  // the slider takes over from --frame-steps
   if (a.look_changed) renderer_->set_settings(panel_->look());
 }
 
@@ -233,13 +241,15 @@ void LiveSession::apply_pending() {
   }
   const std::int64_t every = engine_->setup().sample_every;
   if (pending_.run_to) {
-    in_flight_ = engine_->submit(session::RunTo{*pending_.run_to});
+    InFlight f;
+    f.step = engine_->submit(session::RunTo{*pending_.run_to});
+    f.snapshot = engine_->submit(session::Snapshot{});
+    f.run_to = true;
+    in_flight_.push_back(std::move(f));
     pending_.run_to.reset();
-    busy_ = run_to_in_flight_ = true;
   } else if (pending_.samples > 0) {
-    in_flight_ = engine_->submit(session::Step{pending_.samples * every});
+    submit(session::Step{pending_.samples * every});
     pending_.samples = 0;
-    busy_ = true;
   }
 }
 
@@ -261,16 +271,22 @@ int LiveSession::run(const std::atomic<bool>& stop) {
       }
     }
   });
-  snapshot();
+  take_snapshot(engine_->call(session::Snapshot{}));
   const std::int64_t every = engine_->setup().sample_every;
+  frame_steps_ = config_.frame_steps;
   auto rate_t0 = Clock::now();
   std::int64_t rate_step0 = last_.status.step;
   while (!stop.load()) {
     bool progressed = false;
-    if (busy_ && in_flight_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-      collect(in_flight_.get());
-      snapshot();
+    while (!in_flight_.empty() && in_flight_.front().snapshot.wait_for(std::chrono::seconds(0)) ==
+                                      std::future_status::ready) {
+      InFlight f = std::move(in_flight_.front());
+      in_flight_.pop_front();
+      collect(f.step.get());
+      take_snapshot(f.snapshot.get());
       progressed = true;
+    }
+    if (progressed) {
       const double dt = std::chrono::duration<double>(Clock::now() - rate_t0).count();
       if (dt > 0.5) {
         steps_per_second_ = static_cast<double>(last_.status.step - rate_step0) / dt;
@@ -278,13 +294,10 @@ int LiveSession::run(const std::atomic<bool>& stop) {
         rate_step0 = last_.status.step;
       }
     }
-    if (!busy_) {
-      apply_pending();
-      if (!busy_ && running_ && !last_.status.failed) {
-        in_flight_ = engine_->submit(session::Step{panel_->samples_per_frame() * every});
-        busy_ = true;
-      }
-    }
+    // Controls wait for the queued steps to finish: they apply between steps, in order.
+    if (in_flight_.empty()) apply_pending();
+    while (running_ && !pending_.any() && in_flight_.size() < kDepth && !last_.status.failed)
+      submit(session::Step{frame_steps_ > 0 ? frame_steps_ : panel_->samples_per_frame() * every});
     const std::vector<LiveEvent> events = input_.take();
     if (!events.empty()) panel_->queue(events);
     // Two frames more after input: a popup (a combo's list) is placed in its second frame,
@@ -297,11 +310,16 @@ int LiveSession::run(const std::atomic<bool>& stop) {
       render_frame();
       take_actions(panel_->take_actions());
     } else {
-      bell_.wait(std::chrono::milliseconds(busy_ ? 2 : 20));
+      bell_.wait(std::chrono::milliseconds(in_flight_.empty() ? 20 : 2));
     }
   }
   // The end: the step in flight finished, the command log completed, the last state saved.
-  if (busy_) collect(in_flight_.get());
+  running_ = false;
+  for (InFlight& f : in_flight_) {
+    collect(f.step.get());
+    take_snapshot(f.snapshot.get());
+  }
+  in_flight_.clear();
   flush_steps();
   int code = 0;
   try {

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <fstream>
 #include <future>
 #include <memory>
@@ -33,7 +34,8 @@ struct RunPlan;
 class RunRecorder;
 
 struct LiveConfig {
-  int samples_per_frame = 1;  // samples the engine advances per frame while running
+  int samples_per_frame = 1;     // samples the engine advances per frame while running
+  std::int64_t frame_steps = 0;  // base steps per frame instead (0: samples_per_frame samples)
   bool start_paused = false;
   int jpeg_quality = 85;
   std::string replay_command;  // the `magchain step ...` line that replays commands.txt
@@ -65,12 +67,21 @@ class LiveSession {
     std::int64_t samples = 0;
     std::optional<double> omega_ratio, run_to;
     bool save = false;
+    bool any() const { return samples > 0 || omega_ratio || run_to || save; }
   };
+  // A chunk of steps queued on the engine and the snapshot right after it. While running,
+  // up to kDepth are queued, so the engine steps on while a frame is rendered.
+  struct InFlight {
+    std::future<SessionReply> step, snapshot;
+    bool run_to = false;
+  };
+  static constexpr std::size_t kDepth = 2;
   void render_frame();
   void take_actions(const PanelActions& a);
   void apply_pending();
   void collect(SessionReply r);
-  void snapshot();
+  void submit(session::Step step);
+  void take_snapshot(SessionReply snap);
   void log_control(const std::string& line, const std::string& why);
   void flush_steps();
   void save_checkpoint(const std::string& path);
@@ -88,8 +99,9 @@ class LiveSession {
   std::unique_ptr<LivePanel> panel_;
   FrameInfo base_;
   SessionReply last_;  // the newest snapshot and its status
-  std::future<SessionReply> in_flight_;
-  bool busy_ = false, running_ = false, run_to_in_flight_ = false, dirty_ = true;
+  std::deque<InFlight> in_flight_;
+  bool running_ = false, dirty_ = true;
+  std::int64_t frame_steps_ = 0;
   Pending pending_;
   std::int64_t unlogged_steps_ = 0;
   std::ofstream log_;

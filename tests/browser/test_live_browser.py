@@ -271,10 +271,10 @@ def series_rows(path):
 
 
 def save_resume(magchain, workdir):
-    live = Live(magchain, workdir, ["quick", "--samples-per-frame", "3"])
+    live = Live(magchain, workdir, ["quick", "--samples-per-frame", "3", "--set", "time.rotations=6"])
     page = Page(live.url)
     try:
-        ui = live.ui_when(lambda u: u["engine"]["step"] > 2000, what="step 2000")
+        ui = live.ui_when(lambda u: u["engine"]["step"] > 500, what="step 500")
         page.click(ui, widget(ui, "save"))
         ui = live.ui_when(lambda u: u["message"].startswith("saved "), what="the checkpoint saved")
         name = ui["message"].split()[1]
