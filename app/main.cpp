@@ -280,6 +280,11 @@ CLI::App* add_live_command(CLI::App& app, magchain::LiveOptions& live) {
                   "base steps per frame instead of whole samples (a slow engine, e.g. SPH, still "
                   "moves on screen); the samples/frame slider takes over when moved")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
+  cmd->add_option("--max-fps", live.max_fps,
+                  "frames of the engine's progress per second at most (fewer leave the engine more "
+                  "of the machine; input is answered at once)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 240.0));
   cmd->add_flag("--paused", live.paused, "start paused");
   cmd->add_option("--jpeg-quality", live.jpeg_quality, "JPEG quality of the frames sent (1-100)")
       ->capture_default_str()

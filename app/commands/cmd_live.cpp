@@ -110,9 +110,9 @@ int cmd_live(const LiveOptions& o) {
   int code = kExitOk;
   std::thread http;
   try {
-    LiveSession session(
-        plan, recorder, frames, input, bell,
-        LiveConfig{o.samples_per_frame, o.frame_steps, o.paused, o.jpeg_quality, replay});
+    LiveSession session(plan, recorder, frames, input, bell,
+                        LiveConfig{o.samples_per_frame, o.frame_steps, o.max_fps, o.paused,
+                                   o.jpeg_quality, replay});
     http = std::thread([&] { server.listen_after_bind(); });
     fmt::print("live: http://{}:{}/ controls {} ({} x {} px); output in {}; Ctrl-C ends it\n",
                o.host, port, plan.sc.params.name, look.width, look.height, plan.dir);

@@ -78,6 +78,7 @@ struct LiveOptions : ViewOptions {
   std::int64_t frame_steps = 0;        // base steps per frame instead (0: samples_per_frame)
   bool paused = false;                 // start paused
   int jpeg_quality = 85;
+  double max_fps = 30;  // frames of the engine's progress per second at most
 };
 int cmd_live(const LiveOptions& options);
 

@@ -11,6 +11,8 @@ void LiveFrames::publish(std::vector<std::uint8_t> jpeg, Image image, std::int64
     frame_.image = std::make_shared<const Image>(std::move(image));
     frame_.step = step;
     frame_.t = t;
+    frame_.paused = ui.contains("engine") && ui["engine"].value("paused", false);
+    frame_.view = ui.value("view", "");
     ui["frame"] = frame_.seq;
     for (auto it = ui_.begin(); it != ui_.end(); ++it)
       if (!ui.contains(it.key())) ui[it.key()] = it.value();
@@ -20,6 +22,9 @@ void LiveFrames::publish(std::vector<std::uint8_t> jpeg, Image image, std::int64
 }
 
 PublishedFrame LiveFrames::wait_newer(std::int64_t after, std::chrono::milliseconds timeout) {
+  last_request_ns_.store(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::steady_clock::now().time_since_epoch())
+                             .count());
   std::unique_lock<std::mutex> lock(m_);
   cv_.wait_for(lock, timeout, [&] { return closed_ || frame_.seq > after; });
   return frame_;
@@ -38,6 +43,13 @@ nlohmann::json LiveFrames::ui() const {
 void LiveFrames::update_ui(const nlohmann::json& extra) {
   std::lock_guard<std::mutex> lock(m_);
   for (auto it = extra.begin(); it != extra.end(); ++it) ui_[it.key()] = it.value();
+}
+
+bool LiveFrames::watched(double seconds) const {
+  const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                       std::chrono::steady_clock::now().time_since_epoch())
+                       .count();
+  return static_cast<double>(now - last_request_ns_.load()) < seconds * 1e9;
 }
 
 void LiveFrames::close() {

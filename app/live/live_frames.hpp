@@ -3,6 +3,7 @@
 // the panel's widget list with the session's state (/ui.json). A reader waits for a frame
 // newer than the one it has (long poll); the newest frame wins: a slow client skips frames.
 #pragma once
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -22,6 +23,8 @@ struct PublishedFrame {
   std::shared_ptr<const Image> image;
   std::int64_t step = 0;
   double t = 0;
+  bool paused = false;
+  std::string view;
 };
 
 class LiveFrames {
@@ -34,6 +37,8 @@ class LiveFrames {
   nlohmann::json ui() const;
   void update_ui(const nlohmann::json& extra);  // merged into the listing (counters)
   void close();                                 // wakes every waiter (the session ends)
+  // Whether a client asked for a frame within `seconds` (nobody watching: no frames needed).
+  bool watched(double seconds) const;
 
  private:
   mutable std::mutex m_;
@@ -41,6 +46,7 @@ class LiveFrames {
   PublishedFrame frame_;
   nlohmann::json ui_ = nlohmann::json::object();
   bool closed_ = false;
+  std::atomic<std::int64_t> last_request_ns_{0};  // steady_clock
 };
 
 }  // namespace magchain

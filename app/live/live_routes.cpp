@@ -68,6 +68,8 @@ void add_live_routes(httplib::Server& server, LiveEndpoints& ep) {
     }
     res.set_header("X-Frame", std::to_string(f.seq));
     res.set_header("X-Step", std::to_string(f.step));
+    res.set_header("X-Paused", f.paused ? "1" : "0");
+    res.set_header("X-View", f.view);
     res.set_content(std::string(f.jpeg->begin(), f.jpeg->end()), "image/jpeg");
   });
   server.Get("/frame.png", [&ep](const httplib::Request&, httplib::Response& res) {

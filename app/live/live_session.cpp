@@ -166,6 +166,8 @@ nlohmann::json LiveSession::ui_json() const {
           {"samples_per_frame", panel_->samples_per_frame()},
           {"frame_steps", frame_steps_},
           {"frames_rendered", frames_rendered_},
+          {"render_ms", render_ms_},
+          {"jpeg_ms", encode_ms_},
           {"recording", recording_},
           {"clip_frames", clip_frames_},
           {"clip_dropped", clip_dropped_},
@@ -177,9 +179,14 @@ void LiveSession::render_frame() {
   info.central_angle = last_.geometry.central_angle;
   info.fragments = last_.geometry.fragments;
   info.steps_per_second = steps_per_second_;
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
   Image img = renderer_->render(last_.snapshot, info);
+  const auto t1 = Clock::now();
   ++frames_rendered_;
   std::vector<std::uint8_t> jpeg = encode_jpeg(img, config_.jpeg_quality);
+  render_ms_ = 1e3 * std::chrono::duration<double>(t1 - t0).count();
+  encode_ms_ = 1e3 * std::chrono::duration<double>(Clock::now() - t1).count();
   if (recording_ && last_.snapshot.step != last_clip_step_) {
     last_clip_step_ = last_.snapshot.step;
     ClipFrame f{clip_frames_, img};
@@ -276,6 +283,8 @@ int LiveSession::run(const std::atomic<bool>& stop) {
   frame_steps_ = config_.frame_steps;
   auto rate_t0 = Clock::now();
   std::int64_t rate_step0 = last_.status.step;
+  const double min_interval = config_.max_fps > 0 ? 1.0 / config_.max_fps : 0.0;
+  auto last_frame = Clock::now() - std::chrono::seconds(1);
   while (!stop.load()) {
     bool progressed = false;
     while (!in_flight_.empty() && in_flight_.front().snapshot.wait_for(std::chrono::seconds(0)) ==
@@ -304,13 +313,31 @@ int LiveSession::run(const std::atomic<bool>& stop) {
     // and /ui.json lists where its items are then.
     const bool input = panel_->input_pending() || !events.empty();
     if (input) settle_frames_ = 2;
-    if (dirty_ || progressed || input || settle_frames_ > 0) {
+    // The engine's progress is shown at most max_fps times a second (the engine steps on
+    // meanwhile; the frame shows its newest state); input is answered at once.
+    // Nobody asking for frames: after the first (which lists the widgets) none are made
+    // for the engine's progress (the listing is kept current five times a second).
+    const double since = std::chrono::duration<double>(Clock::now() - last_frame).count();
+    const bool watched = frames_.watched(2.0);
+    if (!watched && frames_rendered_ > 0 && (dirty_ || progressed) && !input &&
+        settle_frames_ == 0) {
+      if (since >= 0.2) {
+        frames_.update_ui(ui_json());
+        last_frame = Clock::now();
+      }
+      dirty_ = true;  // drawn once someone asks
+      bell_.wait(std::chrono::milliseconds(in_flight_.empty() ? 20 : 2));
+      continue;
+    }
+    const bool due = since >= min_interval;
+    if (input || settle_frames_ > 0 || ((dirty_ || progressed) && due)) {
       if (!input && settle_frames_ > 0) --settle_frames_;
       dirty_ = false;
+      last_frame = Clock::now();
       render_frame();
       take_actions(panel_->take_actions());
     } else {
-      bell_.wait(std::chrono::milliseconds(in_flight_.empty() ? 20 : 2));
+      bell_.wait(std::chrono::milliseconds(in_flight_.empty() && !dirty_ ? 20 : 2));
     }
   }
   // The end: the step in flight finished, the command log completed, the last state saved.

@@ -36,6 +36,7 @@ class RunRecorder;
 struct LiveConfig {
   int samples_per_frame = 1;     // samples the engine advances per frame while running
   std::int64_t frame_steps = 0;  // base steps per frame instead (0: samples_per_frame samples)
+  double max_fps = 30;  // frames for the engine's progress at most this often (input: at once)
   bool start_paused = false;
   int jpeg_quality = 85;
   std::string replay_command;  // the `magchain step ...` line that replays commands.txt
@@ -109,6 +110,7 @@ class LiveSession {
   std::int64_t frames_rendered_ = 0;
   int settle_frames_ = 0;
   double steps_per_second_ = 0;
+  double render_ms_ = 0, encode_ms_ = 0;  // of the last frame
   // The clip: PNG frames of what the page shows, written by a thread of their own.
   struct ClipFrame {
     std::int64_t index;

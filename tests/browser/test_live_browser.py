@@ -42,6 +42,7 @@ def check(cond, message):
 
 class Live:
     """A `magchain live` child process and its HTTP answers."""
+    started = []
 
     def __init__(self, magchain, workdir, args):
         self.workdir = workdir
@@ -51,6 +52,7 @@ class Live:
         self.proc = subprocess.Popen([magchain, "live", *args, "--port", "0", "--size", size, "--out",
                                       os.path.join(workdir, "out")],
                                      cwd=workdir, stdout=self.out, stderr=self.err)
+        Live.started.append(self)
         self.url = None
         for _ in range(200):
             self.out.seek(0)
@@ -271,9 +273,11 @@ def series_rows(path):
 
 
 def save_resume(magchain, workdir):
-    live = Live(magchain, workdir, ["quick", "--samples-per-frame", "3", "--set", "time.rotations=6"])
+    live = Live(magchain, workdir, ["quick", "--paused", "--samples-per-frame", "3", "--set", "time.rotations=6"])
     page = Page(live.url)
     try:
+        ui = live.ui()
+        page.click(ui, widget(ui, "run"))
         ui = live.ui_when(lambda u: u["engine"]["step"] > 500, what="step 500")
         page.click(ui, widget(ui, "save"))
         ui = live.ui_when(lambda u: u["message"].startswith("saved "), what="the checkpoint saved")
@@ -309,6 +313,8 @@ def main():
         print("FAILED: %s" % e, file=sys.stderr)
         return 1
     finally:
+        for live in Live.started:  # a failed check leaves no session running
+            live.stop()
         shutil.rmtree(workdir, ignore_errors=True)
     print("passed: " + sys.argv[2])
     return 0

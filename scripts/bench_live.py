@@ -1,0 +1,185 @@
+#!/usr/bin/python3
+"""Benchmark of `magchain live` (docs/performance.md): frames per second delivered to one
+headless Chromium page at 1280 x 720 (the stokes quick chain, and a 30 k-particle SPH
+chain), input-to-picture latency (a click on Run/Pause sent as the page sends it, to the
+first frame received that shows the button's new state), and the SPH engine's step rate
+in a `magchain live` session with the page attached against the same session with no
+client (no frames made; the engine and its recording only).
+
+  /usr/bin/python3 scripts/bench_live.py [MAGCHAIN] [--seconds S]
+
+Prints a Markdown table. Wall-clock figures: on a shared machine, say so.
+Goals: >= 15 frames/s, <= 150 ms latency, <= 10 % SPH slowdown.
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.parse
+import urllib.request
+
+from selenium import webdriver
+from selenium.webdriver.chrome.service import Service
+
+SPH = ["sph_fig3_1.6w", "--set", "box.ly=9.5"]  # 40 x 19 x 40 = 30 400 lattice sites
+
+
+STARTED = []
+
+
+def start_live(magchain, workdir, args):
+    out = open(os.path.join(workdir, "live.out"), "w+")
+    proc = subprocess.Popen([magchain, "live", *args, "--port", "0", "--size", "1280x720", "--out",
+                             os.path.join(workdir, "out")], cwd=workdir, stdout=out, stderr=subprocess.DEVNULL)
+    STARTED.append(proc)
+    for _ in range(600):
+        out.seek(0)
+        m = re.search(r"http://127\.0\.0\.1:(\d+)/", out.read())
+        if m:
+            return proc, m.group(0)
+        time.sleep(0.1)
+    proc.kill()
+    raise SystemExit("live did not start")
+
+
+def stop(proc):
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        proc.wait(60)
+
+
+def get(url, timeout=10):
+    with urllib.request.urlopen(url, timeout=timeout) as r:
+        return r.status, dict(r.headers), r.read()
+
+
+def ui(url):
+    return json.loads(get(url + "ui.json")[2])
+
+
+def browser(url):
+    o = webdriver.ChromeOptions()
+    o.binary_location = "/usr/bin/chromium"
+    profile = tempfile.mkdtemp(prefix="magchain_bench_chromium_")
+    for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-sync",
+              "--disable-background-networking", "--disable-component-update", "--disable-dev-shm-usage",
+              "--window-size=1300,800", "--user-data-dir=" + profile):
+        o.add_argument(a)
+    d = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
+    d.get(url)
+    end = time.time() + 60
+    while time.time() < end and not d.execute_script("return window.live && window.live.frames > 0"):
+        time.sleep(0.1)
+    return d, profile
+
+
+def page_rate(url, seconds):
+    """Frames the page shows per second, and the engine's steps per second meanwhile."""
+    d, profile = browser(url)
+    try:
+        time.sleep(1.0)
+        f0, u0, t0 = d.execute_script("return window.live.frames"), ui(url), time.time()
+        time.sleep(seconds)
+        f1, u1, t1 = d.execute_script("return window.live.frames"), ui(url), time.time()
+    finally:
+        d.quit()
+        shutil.rmtree(profile, ignore_errors=True)
+    return (f1 - f0) / (t1 - t0), (u1["engine"]["step"] - u0["engine"]["step"]) / (t1 - t0)
+
+
+def latency(url, clicks):
+    """Milliseconds from a click on Run/Pause to the first frame that shows its effect."""
+    end = time.time() + 10  # the page just closed holds the seat until it is not seen for 5 s
+    token = None
+    while token is None and time.time() < end:
+        token = json.loads(get(url + "hello")[2])["token"]
+        if token is None:
+            time.sleep(0.5)
+    if token is None:
+        raise SystemExit("the benchmark's client did not get control")
+    seq = json.loads(get(url + "ui.json?token=" + token)[2])["frame"]
+    out = []
+    for _ in range(clicks):
+        u = json.loads(get(url + "ui.json?token=" + token)[2])
+        w = next(w for w in u["widgets"] if w["id"] == "run")
+        paused = u["engine"]["paused"]
+        x, y = 0.5 * (w["x0"] + w["x1"]), 0.5 * (w["y0"] + w["y1"])
+        ev = lambda t: {"t": t, "b": 0, "x": x, "y": y}
+        batch = [{"t": "move", "x": x, "y": y}, ev("down"), ev("up")]
+        t0 = time.perf_counter()
+        get(url + "input?token=" + token + "&e=" + urllib.parse.quote(json.dumps(batch)))
+        while True:
+            status, headers, _ = get("%sframe.jpg?after=%d&token=%s" % (url, seq, token))
+            if status == 200:
+                seq = int(headers["X-Frame"])
+                if (headers["X-Paused"] == "1") != paused:
+                    out.append(1e3 * (time.perf_counter() - t0))
+                    break
+            if time.perf_counter() - t0 > 10:
+                raise SystemExit("no frame showed the click within 10 s")
+        time.sleep(0.3)
+    get(url + "bye?token=" + token)
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("magchain", nargs="?", default="build/app/magchain")
+    ap.add_argument("--seconds", type=float, default=10, help="measuring time of each frame rate")
+    ap.add_argument("--sph", nargs="+", default=["2:30", "10:4"],
+                    help="SPH rows, each STEPS:FPS: the session's --frame-steps and --max-fps")
+    a = ap.parse_args()
+    magchain = os.path.abspath(a.magchain)
+    work = tempfile.mkdtemp(prefix="magchain_bench_live_")
+    rows = []
+    med = statistics.median
+    try:
+        # The stokes quick chain, one sample per frame.
+        proc, url = start_live(magchain, work, ["quick", "--set", "time.rotations=1000"])
+        fps, _ = page_rate(url, a.seconds)
+        render = ui(url)["render_ms"]
+        lat = latency(url, 10)
+        stop(proc)
+        rows.append("| stokes quick chain (N = 7), 1 sample/frame, --max-fps 30 | %.1f | %.0f / %.0f | %.0f | | |"
+                    % (fps, med(lat), max(lat), render))
+        # The SPH chain, a frame every few base steps: its engine's rate in the same session
+        # first with no client (no frames are made then; the recording goes on), then with
+        # the page attached.
+        for spec in a.sph:
+            frame_steps, max_fps = int(spec.split(":")[0]), float(spec.split(":")[1])
+            shutil.rmtree(os.path.join(work, "out"), ignore_errors=True)
+            proc, url = start_live(magchain, work, SPH + ["--frame-steps", str(frame_steps),
+                                                        "--max-fps", "%g" % max_fps])
+            time.sleep(3.0)
+            u0, t0 = ui(url), time.time()
+            time.sleep(a.seconds)
+            u1, t1 = ui(url), time.time()
+            alone = (u1["engine"]["step"] - u0["engine"]["step"]) / (t1 - t0)
+            fps, live_rate = page_rate(url, a.seconds)
+            render = ui(url)["render_ms"]
+            lat = latency(url, 5)
+            stop(proc)
+            n = json.load(open(os.path.join(work, "out", "summary.json")))["fluid"]["particles"]
+            rows.append("| SPH chain (N = 7, %d particles), %d steps/frame, --max-fps %g | %.1f | %.0f / %.0f | %.0f "
+                        "| %.1f / %.1f | %.0f %% |" % (n, frame_steps, max_fps, fps, med(lat), max(lat), render,
+                                                    live_rate, alone, 100 * (1 - live_rate / alone)))
+    finally:
+        for p in STARTED:  # none left running, whatever happened
+            stop(p)
+        shutil.rmtree(work, ignore_errors=True)
+    print("| case (1280 x 720, one headless Chromium page) | frames/s delivered | latency median / max [ms] "
+          "| render [ms/frame] | engine steps/s, page attached / no client | slowdown |")
+    print("|---|---|---|---|---|---|")
+    for r in rows:
+        print(r)
+
+
+if __name__ == "__main__":
+    main()
