@@ -446,7 +446,7 @@ TEST_F(CliBadInput, UnknownOptionOrMissingScenario) {
   EXPECT_EQ(unknown.code, 2) << describe(unknown);
   const Result unknown_cmd = run("frobnicate quick");
   EXPECT_EQ(unknown_cmd.code, 2) << describe(unknown_cmd);
-  EXPECT_TRUE(contains(unknown_cmd.err, "unknown subcommand \"frobnicate\" (one of run, theory, sweep, serve, step, play, chart, keys)"))
+  EXPECT_TRUE(contains(unknown_cmd.err, "unknown subcommand \"frobnicate\" (one of run, theory, sweep, serve, live, step, play, chart, keys)"))
       << unknown_cmd.err;
   const Result both = run("run quick --resume elsewhere/run.mcs");
   EXPECT_EQ(both.code, 2) << describe(both);
