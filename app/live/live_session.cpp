@@ -179,7 +179,6 @@ void LiveSession::render_frame() {
   info.central_angle = last_.geometry.central_angle;
   info.fragments = last_.geometry.fragments;
   info.steps_per_second = steps_per_second_;
-  using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   Image img = renderer_->render(last_.snapshot, info);
   const auto t1 = Clock::now();
@@ -260,8 +259,7 @@ void LiveSession::apply_pending() {
   }
 }
 
-int LiveSession::run(const std::atomic<bool>& stop) {
-  using Clock = std::chrono::steady_clock;
+void LiveSession::start() {
   renderer_ = std::make_unique<Renderer>(plan_.sc.render);
   panel_ = std::make_unique<LivePanel>(plan_.sc.render, config_.samples_per_frame);
   renderer_->set_panel(
@@ -279,67 +277,80 @@ int LiveSession::run(const std::atomic<bool>& stop) {
     }
   });
   take_snapshot(engine_->call(session::Snapshot{}));
-  const std::int64_t every = engine_->setup().sample_every;
   frame_steps_ = config_.frame_steps;
-  auto rate_t0 = Clock::now();
-  std::int64_t rate_step0 = last_.status.step;
-  const double min_interval = config_.max_fps > 0 ? 1.0 / config_.max_fps : 0.0;
-  auto last_frame = Clock::now() - std::chrono::seconds(1);
-  while (!stop.load()) {
-    bool progressed = false;
-    while (!in_flight_.empty() && in_flight_.front().snapshot.wait_for(std::chrono::seconds(0)) ==
-                                      std::future_status::ready) {
-      InFlight f = std::move(in_flight_.front());
-      in_flight_.pop_front();
-      collect(f.step.get());
-      take_snapshot(f.snapshot.get());
-      progressed = true;
-    }
-    if (progressed) {
-      const double dt = std::chrono::duration<double>(Clock::now() - rate_t0).count();
-      if (dt > 0.5) {
-        steps_per_second_ = static_cast<double>(last_.status.step - rate_step0) / dt;
-        rate_t0 = Clock::now();
-        rate_step0 = last_.status.step;
-      }
-    }
-    // Controls wait for the queued steps to finish: they apply between steps, in order.
-    if (in_flight_.empty()) apply_pending();
-    while (running_ && !pending_.any() && in_flight_.size() < kDepth && !last_.status.failed)
-      submit(session::Step{frame_steps_ > 0 ? frame_steps_ : panel_->samples_per_frame() * every});
-    const std::vector<LiveEvent> events = input_.take();
-    if (!events.empty()) panel_->queue(events);
-    // Two frames more after input: a popup (a combo's list) is placed in its second frame,
-    // and /ui.json lists where its items are then.
-    const bool input = panel_->input_pending() || !events.empty();
-    if (input) settle_frames_ = 2;
-    // The engine's progress is shown at most max_fps times a second (the engine steps on
-    // meanwhile; the frame shows its newest state); input is answered at once.
-    // Nobody asking for frames: after the first (which lists the widgets) none are made
-    // for the engine's progress (the listing is kept current five times a second).
-    const double since = std::chrono::duration<double>(Clock::now() - last_frame).count();
-    const bool watched = frames_.watched(2.0);
-    if (!watched && frames_rendered_ > 0 && (dirty_ || progressed) && !input &&
-        settle_frames_ == 0) {
-      if (since >= 0.2) {
-        frames_.update_ui(ui_json());
-        last_frame = Clock::now();
-      }
-      dirty_ = true;  // drawn once someone asks
-      bell_.wait(std::chrono::milliseconds(in_flight_.empty() ? 20 : 2));
-      continue;
-    }
-    const bool due = since >= min_interval;
-    if (input || settle_frames_ > 0 || ((dirty_ || progressed) && due)) {
-      if (!input && settle_frames_ > 0) --settle_frames_;
-      dirty_ = false;
-      last_frame = Clock::now();
-      render_frame();
-      take_actions(panel_->take_actions());
-    } else {
-      bell_.wait(std::chrono::milliseconds(in_flight_.empty() && !dirty_ ? 20 : 2));
+  rate_t0_ = Clock::now();
+  rate_step0_ = last_.status.step;
+  last_frame_ = Clock::now() - std::chrono::seconds(1);
+}
+
+bool LiveSession::collect_ready() {
+  bool progressed = false;
+  while (!in_flight_.empty() && in_flight_.front().snapshot.wait_for(std::chrono::seconds(0)) ==
+                                    std::future_status::ready) {
+    InFlight f = std::move(in_flight_.front());
+    in_flight_.pop_front();
+    collect(f.step.get());
+    take_snapshot(f.snapshot.get());
+    progressed = true;
+  }
+  if (progressed) {
+    const double dt = std::chrono::duration<double>(Clock::now() - rate_t0_).count();
+    if (dt > 0.5) {
+      steps_per_second_ = static_cast<double>(last_.status.step - rate_step0_) / dt;
+      rate_t0_ = Clock::now();
+      rate_step0_ = last_.status.step;
     }
   }
+  return progressed;
+}
+
+void LiveSession::turn() {
+  const bool progressed = collect_ready();
+  // Controls wait for the queued steps to finish: they apply between steps, in order.
+  if (in_flight_.empty()) apply_pending();
+  const std::int64_t every = engine_->setup().sample_every;
+  while (running_ && !pending_.any() && in_flight_.size() < kDepth && !last_.status.failed)
+    submit(session::Step{frame_steps_ > 0 ? frame_steps_ : panel_->samples_per_frame() * every});
+  const std::vector<LiveEvent> events = input_.take();
+  if (!events.empty()) panel_->queue(events);
+  // Two frames more after input: a popup (a combo's list) is placed in its second frame,
+  // and /ui.json lists where its items are then.
+  const bool input = panel_->input_pending() || !events.empty();
+  if (input) settle_frames_ = 2;
+  // Nobody asking for frames: after the first (which lists the widgets) none are made
+  // for the engine's progress (the listing is kept current five times a second).
+  const double since = std::chrono::duration<double>(Clock::now() - last_frame_).count();
+  if (!frames_.watched(2.0) && frames_rendered_ > 0 && (dirty_ || progressed) && !input &&
+      settle_frames_ == 0) {
+    if (since >= 0.2) {
+      frames_.update_ui(ui_json());
+      last_frame_ = Clock::now();
+    }
+    dirty_ = true;  // drawn once someone asks
+    bell_.wait(std::chrono::milliseconds(in_flight_.empty() ? 20 : 2));
+    return;
+  }
+  // The engine's progress is shown at most max_fps times a second (the engine steps on
+  // meanwhile; the frame shows its newest state); input is answered at once.
+  const bool due = config_.max_fps <= 0 || since >= 1.0 / config_.max_fps;
+  if (input || settle_frames_ > 0 || ((dirty_ || progressed) && due)) {
+    if (!input && settle_frames_ > 0) --settle_frames_;
+    dirty_ = false;
+    last_frame_ = Clock::now();
+    render_frame();
+    take_actions(panel_->take_actions());
+  } else {
+    bell_.wait(std::chrono::milliseconds(in_flight_.empty() && !dirty_ ? 20 : 2));
+  }
+}
+
+int LiveSession::run(const std::atomic<bool>& stop) {
+  start();
+  while (!stop.load()) turn();
+  return finish();
+}
+
+int LiveSession::finish() {
   // The end: the step in flight finished, the command log completed, the last state saved.
   running_ = false;
   for (InFlight& f : in_flight_) {

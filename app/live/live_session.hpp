@@ -8,6 +8,7 @@
 // the session bit for bit.
 #pragma once
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -81,6 +82,11 @@ class LiveSession {
   void take_actions(const PanelActions& a);
   void apply_pending();
   void collect(SessionReply r);
+  using Clock = std::chrono::steady_clock;
+  void start();          // the renderer, the panel, the clip writer, the first snapshot
+  void turn();           // one turn of the render loop
+  bool collect_ready();  // the queued steps done so far; whether there were any
+  int finish();          // the end (run's last part)
   void submit(session::Step step);
   void take_snapshot(SessionReply snap);
   void log_control(const std::string& line, const std::string& why);
@@ -109,6 +115,8 @@ class LiveSession {
   std::string message_;
   std::int64_t frames_rendered_ = 0;
   int settle_frames_ = 0;
+  Clock::time_point rate_t0_, last_frame_;
+  std::int64_t rate_step0_ = 0;
   double steps_per_second_ = 0;
   double render_ms_ = 0, encode_ms_ = 0;  // of the last frame
   // The clip: PNG frames of what the page shows, written by a thread of their own.
