@@ -252,6 +252,48 @@ CLI::App* add_serve_command(CLI::App& app, magchain::ServeOptions& serve) {
   return serve_cmd;
 }
 
+// The subcommand `live` and its options, parsed into live.
+CLI::App* add_live_command(CLI::App& app, magchain::LiveOptions& live) {
+  auto* cmd = app.add_subcommand(
+      "live",
+      "an interactive session in a web browser: the engine runs, a Dear ImGui panel controls it");
+  cmd->add_option(
+         "source", live.source,
+         "scenario file or name, a checkpoint file (save PATH) or a state stream (its last "
+         "checkpoint)")
+      ->required();
+  cmd->add_option(
+         "--out", live.out,
+         "output folder: series, stream, commands.txt, checkpoints (default out/<scenario name>)")
+      ->check(kNotEmpty);
+  add_set_option(cmd, live.overrides);
+  cmd->add_option("--host", live.host, "address to listen on (0.0.0.0: every network)")
+      ->capture_default_str()
+      ->check(kNotEmpty);
+  cmd->add_option("--port", live.port, "TCP port (0: any free one)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65535));
+  cmd->add_option("--samples-per-frame", live.samples_per_frame,
+                  "samples the engine advances per frame while running (the panel changes it)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 50));
+  cmd->add_option("--frame-steps", live.frame_steps,
+                  "base steps per frame instead of whole samples (a slow engine, e.g. SPH, still "
+                  "moves on screen); the samples/frame slider takes over when moved")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
+  cmd->add_option("--max-fps", live.max_fps,
+                  "frames of the engine's progress per second at most (fewer leave the engine more "
+                  "of the machine; input is answered at once)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 240.0));
+  cmd->add_flag("--paused", live.paused, "start paused");
+  cmd->add_option("--jpeg-quality", live.jpeg_quality, "JPEG quality of the frames sent (1-100)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  add_view_options(cmd, live);
+  return cmd;
+}
+
 // The subcommand `step` and its options, parsed into step.
 CLI::App* add_step_command(CLI::App& app, magchain::StepOptions& step) {
   auto* step_cmd = app.add_subcommand(
@@ -325,6 +367,7 @@ int main(int argc, char** argv) {
   TheoryOptions theory;
   SweepOptions sweep;
   ServeOptions serve;
+  LiveOptions live;
   StepOptions step;
   PlayOptions play;
   ChartOptions chart;
@@ -333,6 +376,7 @@ int main(int argc, char** argv) {
       {add_theory_command(app, theory), [&] { return cmd_theory(theory); }},
       {add_sweep_command(app, sweep), [&] { return cmd_sweep(sweep); }},
       {add_serve_command(app, serve), [&] { return cmd_serve(serve); }},
+      {add_live_command(app, live), [&] { return cmd_live(live); }},
       {add_step_command(app, step), [&] { return cmd_step(step); }},
       {add_play_command(app, play), [&] { return cmd_play(play); }},
       {add_chart_command(app, chart), [&] { return cmd_chart(chart); }},

@@ -66,6 +66,22 @@ struct ServeOptions : ViewOptions {
 };
 int cmd_serve(const ServeOptions& options);
 
+// `magchain live SCENARIO|CHECKPOINT`: the engine running, its frames and a Dear ImGui
+// control panel in a web browser (app/live/).
+struct LiveOptions : ViewOptions {
+  std::string source;                  // scenario file or name, a checkpoint file or a stream
+  std::string out;                     // empty: as `run` (out/<scenario name>)
+  std::vector<std::string> overrides;  // scenario keys
+  std::string host = "127.0.0.1";      // this machine only, unless asked
+  int port = 8080;                     // 0: any free port (printed)
+  int samples_per_frame = 1;           // samples the engine advances per frame while running
+  std::int64_t frame_steps = 0;        // base steps per frame instead (0: samples_per_frame)
+  bool paused = false;                 // start paused
+  int jpeg_quality = 85;
+  double max_fps = 30;  // frames of the engine's progress per second at most
+};
+int cmd_live(const LiveOptions& options);
+
 struct TheoryOptions {
   std::string scenario;  // empty: defaults
   std::vector<std::string> overrides;

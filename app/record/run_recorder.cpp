@@ -15,16 +15,21 @@
 
 namespace magchain {
 
-RunRecorder::RunRecorder(const RunPlan& plan, RecorderOptions options)
-    : plan_(plan), opt_(std::move(options)), steps_(plan.sim->setup().steps) {
-  base_info_.omega_c = plan.sim->setup().omega_c_eq27;
-  base_info_.breakup_gap = breakup_threshold(*plan.sim);
+FrameInfo run_frame_info(const RunPlan& plan) {
+  FrameInfo info;
+  info.omega_c = plan.sim->setup().omega_c_eq27;
+  info.breakup_gap = breakup_threshold(*plan.sim);
   const FluidLattice lattice = fluid_lattice(plan.sc.params);
-  base_info_.particle_spacing = lattice.spacing;
-  base_info_.smoothing_length = lattice.smoothing_length;
-  base_info_.box = lattice.box;
-  base_info_.model = plan.sc.params.fluid.model;
+  info.particle_spacing = lattice.spacing;
+  info.smoothing_length = lattice.smoothing_length;
+  info.box = lattice.box;
+  info.model = plan.sc.params.fluid.model;
+  return info;
 }
+
+RunRecorder::RunRecorder(const RunPlan& plan, RecorderOptions options)
+    : plan_(plan), opt_(std::move(options)), steps_(plan.sim->setup().steps),
+      base_info_(run_frame_info(plan)) {}
 
 RunRecorder::~RunRecorder() = default;
 

@@ -47,6 +47,10 @@ struct RecordEnd {
   bool render_ok() const { return render_error.empty() && !render_failed; }
 };
 
+// What every frame of the run of `plan` shows besides its snapshot: Eq. 27's w_c, the
+// breakup gap, the fluid lattice and the model (shared by run and live).
+FrameInfo run_frame_info(const RunPlan& plan);
+
 class RunRecorder {
  public:
   RunRecorder(const RunPlan& plan, RecorderOptions options);
