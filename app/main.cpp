@@ -82,6 +82,16 @@ void add_plot_options(CLI::App* cmd, std::string& plot, std::string& plot_size,
       ->needs(plot_option);
 }
 
+// --host and --port of a command that serves HTTP.
+void add_listen_options(CLI::App* cmd, std::string& host, int& port) {
+  cmd->add_option("--host", host, "address to listen on (0.0.0.0: every network)")
+      ->capture_default_str()
+      ->check(kNotEmpty);
+  cmd->add_option("--port", port, "TCP port (0: any free one)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65535));
+}
+
 // --view --size --colormap --slab --color-max --whole-box --no-overlay (run and play).
 void add_view_options(CLI::App* cmd, magchain::ViewOptions& v) {
   cmd->add_option("--view", v.view,
@@ -237,12 +247,7 @@ CLI::App* add_serve_command(CLI::App& app, magchain::ServeOptions& serve) {
       ->add_option("stream", serve.stream,
                    "the stream file, e.g. out/quick/run.mcs (it may still be written)")
       ->required();
-  serve_cmd->add_option("--host", serve.host, "address to listen on (0.0.0.0: every network)")
-      ->capture_default_str()
-      ->check(kNotEmpty);
-  serve_cmd->add_option("--port", serve.port, "TCP port (0: any free one)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 65535));
+  add_listen_options(serve_cmd, serve.host, serve.port);
   serve_cmd
       ->add_option("--timeout", serve.timeout, "wait this many seconds for the stream to appear")
       ->capture_default_str()
@@ -267,12 +272,7 @@ CLI::App* add_live_command(CLI::App& app, magchain::LiveOptions& live) {
          "output folder: series, stream, commands.txt, checkpoints (default out/<scenario name>)")
       ->check(kNotEmpty);
   add_set_option(cmd, live.overrides);
-  cmd->add_option("--host", live.host, "address to listen on (0.0.0.0: every network)")
-      ->capture_default_str()
-      ->check(kNotEmpty);
-  cmd->add_option("--port", live.port, "TCP port (0: any free one)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 65535));
+  add_listen_options(cmd, live.host, live.port);
   cmd->add_option("--samples-per-frame", live.samples_per_frame,
                   "samples the engine advances per frame while running (the panel changes it)")
       ->capture_default_str()

@@ -71,16 +71,9 @@ int cmd_live(const LiveOptions& o) {
   }
   // The HTTP server first: a port in use is found before anything is written.
   GuardedHttpServer server;
-  server.set_socket_options([](socket_t sock) {  // (as serve: no SO_REUSEPORT sharing)
-    int yes = 1;
-    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  });
   const int port = server.bind_and_listen(o.host, o.port);
   if (port <= 0) {
-    fmt::print(stderr,
-               "error: --host {} --port {}: cannot listen there (in use, or not an address of "
-               "this machine)\n",
-               o.host, o.port);
+    fmt::print(stderr, "error: {}\n", GuardedHttpServer::listen_error(o.host, o.port));
     return kExitBadInput;
   }
   RunRecorder recorder(plan, RecorderOptions{true, true, nullptr, nullptr});

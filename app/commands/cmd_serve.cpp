@@ -130,19 +130,10 @@ int cmd_serve(const ServeOptions& o) {
       {"stream", o.stream}, {"frame", -1}, {"frames", r.frames()}, {"indexed", r.indexed()}};
   // (slow, idle and malformed clients: app/serve/guarded_http_server.hpp)
   GuardedHttpServer server;
-  // cpp-httplib's default also sets SO_REUSEPORT, with which a second server on a taken
-  // port would share it silently; SO_REUSEADDR alone lets a restart reuse the port.
-  server.set_socket_options([](socket_t sock) {
-    int yes = 1;
-    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  });
   add_live_view_routes(server, newest, live_view_page(o.stream));
   const int port = server.bind_and_listen(o.host, o.port);
   if (port <= 0) {
-    fmt::print(stderr,
-               "error: --host {} --port {}: cannot listen there (in use, or not an address of this "
-               "machine)\n",
-               o.host, o.port);
+    fmt::print(stderr, "error: {}\n", GuardedHttpServer::listen_error(o.host, o.port));
     return kExitBadInput;
   }
   fmt::print("serve: http://{}:{}/ shows the newest frame of {} (Ctrl-C stops)\n", o.host, port,

@@ -1,31 +1,10 @@
 #include "app/live/live_page.hpp"
 
+#include "app/serve/html_escape.hpp"
+
 namespace magchain {
 
 namespace {
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 const char* const kHead = R"HTML(<!doctype html>
 <html><head><meta charset="utf-8"><title>magchain live: )HTML";

@@ -289,6 +289,12 @@ const char* body_problem(const httplib::Request& req) {
 }  // namespace
 
 GuardedHttpServer::GuardedHttpServer() {
+  // cpp-httplib's default also sets SO_REUSEPORT, with which a second server on a taken
+  // port would share it silently; SO_REUSEADDR alone lets a restart reuse the port.
+  set_socket_options([](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   new_task_queue = [] { return new httplib::ThreadPool(kThreads); };
   set_keep_alive_max_count(kRequestsPerConnection);
   set_keep_alive_timeout(static_cast<time_t>(kIdleSeconds));
@@ -305,6 +311,11 @@ GuardedHttpServer::GuardedHttpServer() {
     }
     return HandlerResponse::Unhandled;
   });
+}
+
+std::string GuardedHttpServer::listen_error(const std::string& host, int port) {
+  return "--host " + host + " --port " + std::to_string(port) +
+         ": cannot listen there (in use, or not an address of this machine)";
 }
 
 int GuardedHttpServer::bind_and_listen(const std::string& host, int port) {

@@ -46,6 +46,8 @@ class GuardedHttpServer : public httplib::Server {
   // listens with 5: a burst of connections beyond it waits for SYN retries of a second or
   // more before the limits above can even see it). The port, or -1.
   int bind_and_listen(const std::string& host, int port);
+  // The refusal when bind_and_listen fails, naming --host and --port.
+  static std::string listen_error(const std::string& host, int port);
 
   // The bytes the server answers to `request` (one connection's worth of bytes: one or
   // more requests), as it would over a socket, without one.

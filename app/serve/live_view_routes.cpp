@@ -1,33 +1,8 @@
 #include "app/serve/live_view_routes.hpp"
 
+#include "app/serve/html_escape.hpp"
+
 namespace magchain {
-
-namespace {
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 std::string live_view_page(const std::string& stream) {
   return "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>magchain: " +

@@ -23,60 +23,23 @@
 #include <thread>
 
 #include "tests/support/files.hpp"
+#include "tests/support/program.hpp"
+#include "tests/support/served_program.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
-extern "C" char** environ;
+
+// `magchain live` in a folder of its own.
+class Live : public magchain::test::ServedProgram {
+ protected:
+  Live() : ServedProgram("live") {}
+};
 
 namespace {
 
 using magchain::test::slurp;
 
-int run_shell(const std::string& cmd) {
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-class Live : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("magchain_live_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    stop();
-    fs::remove_all(dir_);
-  }
-  // Starts `magchain live ARGS --port 0`; the port it printed (0: none in 20 s).
-  int start(const std::string& args) {
-    const std::string cmd = "cd '" + dir_.string() + "' && exec '" MAGCHAIN_BIN "' live " + args +
-                            " --port 0 >live.out 2>live.err";
-    const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
-    if (posix_spawn(&pid_, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
-      return 0;
-    const std::regex url(R"(http://127\.0\.0\.1:([0-9]+)/)");
-    for (int i = 0; i < 200; ++i) {
-      std::smatch m;
-      const std::string out = slurp(dir_ / "live.out");
-      if (std::regex_search(out, m, url)) return std::stoi(m[1].str());
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    return 0;
-  }
-  int stop() {
-    if (pid_ <= 0) return -1;
-    ::kill(pid_, SIGINT);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  fs::path dir_;
-  pid_t pid_ = -1;
-};
+const auto run_shell = magchain::test::shell_exit_code;
 
 json get_json(httplib::Client& c, const std::string& path) {
   auto r = c.Get(path.c_str());
@@ -238,14 +201,7 @@ TEST_F(Live, StepSampleIsOneSampleAndTheCommandLogReplaysTheSessionBitForBit) {
 TEST_F(Live, ATakenPortIsExit2AndVanishingOrReconnectingClientsLeaveItRunning) {
   const int port = start("quick --size 320x180 --out out --set time.rotations=100");
   ASSERT_GT(port, 0) << slurp(dir_ / "live.err");
-  EXPECT_EQ(run_shell("cd '" + dir_.string() +
-                      "' && timeout 20 '" MAGCHAIN_BIN "' live quick --out other --port " +
-                      std::to_string(port) + " >/dev/null 2>err.txt"),
-            2);
-  EXPECT_NE(
-      slurp(dir_ / "err.txt").find("--port " + std::to_string(port) + ": cannot listen there"),
-      std::string::npos)
-      << slurp(dir_ / "err.txt");
+  expect_the_taken_port_refused(port, "quick --out other");
   EXPECT_FALSE(fs::exists(dir_ / "other/commands.txt"));
   httplib::Client c("127.0.0.1", port);
   const std::int64_t s0 = step_of(ui_when(c, [](const json&) { return true; }));

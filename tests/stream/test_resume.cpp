@@ -29,6 +29,7 @@
 #include "app/resume/checkpoint_file.hpp"
 #include "engine/io/state_stream_reader.hpp"
 #include "tests/support/files.hpp"
+#include "tests/support/program.hpp"
 
 extern char** environ;
 
@@ -39,10 +40,7 @@ namespace {
 
 using magchain::test::slurp;
 
-int run_shell(const std::string& cmd) {
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+const auto run_shell = magchain::test::shell_exit_code;
 
 class Resume : public testing::Test {
  protected:

@@ -28,36 +28,20 @@
 #include "app/serve/live_view_routes.hpp"
 #include "render/image.hpp"
 #include "tests/support/files.hpp"
+#include "tests/support/program.hpp"
+#include "tests/support/served_program.hpp"
 
 namespace fs = std::filesystem;
-extern "C" char** environ;
 
 namespace {
 
 using magchain::test::slurp;
 
-int run_shell(const std::string& cmd) {
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+const auto run_shell = magchain::test::shell_exit_code;
 
-class Serve : public ::testing::Test {
+class Serve : public magchain::test::ServedProgram {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("magchain_serve_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    stop();
-    fs::remove_all(dir_);
-  }
-  int magchain(const std::string& args) {
-    return run_shell("cd '" + dir_.string() + "' && '" MAGCHAIN_BIN "' " + args +
-                     " >/dev/null 2>'" + (dir_ / "err.txt").string() + "'");
-  }
+  Serve() : ServedProgram("serve") {}
   // The standard output of `magchain ARGS`.
   std::string output_of(const std::string& args) {
     run_shell("cd '" + dir_.string() + "' && '" MAGCHAIN_BIN "' " + args + " >out.txt 2>/dev/null");
@@ -67,31 +51,6 @@ class Serve : public ::testing::Test {
   std::int64_t frames_of(const std::string& stream) {
     return static_cast<std::int64_t>(
         nlohmann::json::parse(output_of("play " + stream + " --info --json"))["frames"].size());
-  }
-  // Starts `magchain serve ARGS --port 0` and returns the port it printed (0: none in 20 s).
-  int start(const std::string& args) {
-    const std::string cmd = "cd '" + dir_.string() + "' && exec '" MAGCHAIN_BIN "' serve " + args +
-                            " --port 0 >serve.out 2>serve.err";
-    const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
-    if (posix_spawn(&pid_, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
-      return 0;
-    const std::regex url(R"(http://127\.0\.0\.1:([0-9]+)/)");
-    for (int i = 0; i < 200; ++i) {
-      std::smatch m;
-      const std::string out = slurp(dir_ / "serve.out");
-      if (std::regex_search(out, m, url)) return std::stoi(m[1].str());
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    return 0;
-  }
-  // SIGINT, as Ctrl-C; the exit code (-1: it did not end).
-  int stop() {
-    if (pid_ <= 0) return -1;
-    ::kill(pid_, SIGINT);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
   // status.json once its frame is `frame` (or the last answer after 20 s).
   nlohmann::json status_at(httplib::Client& c, std::int64_t frame) {
@@ -105,8 +64,6 @@ class Serve : public ::testing::Test {
     }
     return s;
   }
-  fs::path dir_;
-  pid_t pid_ = -1;
 };
 
 }  // namespace
@@ -175,15 +132,7 @@ TEST_F(Serve, ATakenPortOrAMissingStreamIsRefused) {
   ASSERT_EQ(magchain("run quick --out run -q --no-frames --set time.rotations=0.05"), 0);
   const int port = start("run/run.mcs --size 160x120");
   ASSERT_GT(port, 0);
-  // (timeout: a second server that shared the port would serve until killed)
-  EXPECT_EQ(run_shell("cd '" + dir_.string() +
-                      "' && timeout 20 '" MAGCHAIN_BIN "' serve run/run.mcs --port " +
-                      std::to_string(port) + " >/dev/null 2>err.txt"),
-            2);
-  EXPECT_NE(
-      slurp(dir_ / "err.txt").find("--port " + std::to_string(port) + ": cannot listen there"),
-      std::string::npos)
-      << slurp(dir_ / "err.txt");
+  expect_the_taken_port_refused(port, "run/run.mcs");
   EXPECT_EQ(magchain("serve nothere/run.mcs --timeout 0.3"), 2);
   EXPECT_NE(slurp(dir_ / "err.txt").find("nothere/run.mcs: cannot open"), std::string::npos)
       << slurp(dir_ / "err.txt");

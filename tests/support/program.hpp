@@ -26,6 +26,12 @@ inline std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
+// The exit code of the shell command `cmd` (-1: it did not exit normally).
+inline int shell_exit_code(const std::string& cmd) {
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 // Runs the shell command `cmd` with its standard error sent to `err_file`.
 inline ProgramResult run_shell(const std::string& cmd, const std::filesystem::path& err_file) {
   const std::string full = cmd + " 2>" + shell_quote(err_file.string());
