@@ -434,6 +434,54 @@ void fill_from_neighbours(std::vector<float>& speed, std::vector<unsigned char> 
 
 }  // namespace
 
+// The slice |y - y0| <= slab/2 of the fluid particles as discs coloured by speed
+// (render.fluid = "points").
+void Renderer::draw_slab_points(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g) {
+  Gl& gl = *gl_;
+  const int w = settings_.width, h = settings_.height;
+  const double half = 0.5 * settings_.slab;
+  std::vector<float> pts;
+  pts.reserve(3 * 1024);
+  float vmax = 0;
+  const auto& fx = s.fluid->x;
+  const auto& fv = s.fluid->v;
+  for (std::size_t i = 0; i < fx.size(); ++i) {
+    if (std::abs(static_cast<double>(fx[i].y()) - g.y0) > half) continue;
+    const float sp = i < fv.size() ? fv[i].norm() : 0.0f;
+    pts.push_back(fx[i].x());
+    pts.push_back(fx[i].z());
+    pts.push_back(sp);
+    vmax = std::max(vmax, sp);
+  }
+  vmax_ = settings_.color_max > 0 ? settings_.color_max : (vmax > 0 ? vmax : 1.0);
+  if (!pts.empty()) {
+    const double diameter = settings_.point_size > 0    ? settings_.point_size
+                            : info.particle_spacing > 0 ? info.particle_spacing
+                                                        : 1.0 / 3.0;
+    const double px = std::clamp(diameter * g.ppu, 1.0, 64.0);
+    gl.set_view(gl.points, g, w, h);
+    glUniform1f(glGetUniformLocation(gl.points, "u_point_px"), static_cast<float>(px));
+    glUniform1f(glGetUniformLocation(gl.points, "u_vmax"), static_cast<float>(vmax_));
+    glUniform1i(glGetUniformLocation(gl.points, "u_lut"), 0);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, gl.lut);
+    glEnable(GL_PROGRAM_POINT_SIZE);
+    glBindVertexArray(gl.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, gl.points_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(float)), pts.data(),
+                 GL_STREAM_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 3 * sizeof(float),
+                          reinterpret_cast<void*>(0));
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 3 * sizeof(float),
+                          reinterpret_cast<void*>(2 * sizeof(float)));
+    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(pts.size() / 3));
+    glDisableVertexAttribArray(0);
+    glDisableVertexAttribArray(1);
+  }
+}
+
 void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g) {
   Gl& gl = *gl_;
   const int w = settings_.width, h = settings_.height;
@@ -466,48 +514,7 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
     gl.draw_field(speed, grid.nx, grid.nz, false, grid.x0, grid.z0, grid.x0 + grid.nx * spacing,
                   grid.z0 + grid.nz * spacing, vmax_, g, w, h);
   } else if (particles) {
-    // The slice |y - y0| <= slab/2 of the fluid particles, coloured by speed.
-    const double half = 0.5 * settings_.slab;
-    std::vector<float> pts;
-    pts.reserve(3 * 1024);
-    float vmax = 0;
-    const auto& fx = s.fluid->x;
-    const auto& fv = s.fluid->v;
-    for (std::size_t i = 0; i < fx.size(); ++i) {
-      if (std::abs(static_cast<double>(fx[i].y()) - g.y0) > half) continue;
-      const float sp = i < fv.size() ? fv[i].norm() : 0.0f;
-      pts.push_back(fx[i].x());
-      pts.push_back(fx[i].z());
-      pts.push_back(sp);
-      vmax = std::max(vmax, sp);
-    }
-    vmax_ = settings_.color_max > 0 ? settings_.color_max : (vmax > 0 ? vmax : 1.0);
-    if (!pts.empty()) {
-      const double diameter = settings_.point_size > 0    ? settings_.point_size
-                              : info.particle_spacing > 0 ? info.particle_spacing
-                                                          : 1.0 / 3.0;
-      const double px = std::clamp(diameter * g.ppu, 1.0, 64.0);
-      gl.set_view(gl.points, g, w, h);
-      glUniform1f(glGetUniformLocation(gl.points, "u_point_px"), static_cast<float>(px));
-      glUniform1f(glGetUniformLocation(gl.points, "u_vmax"), static_cast<float>(vmax_));
-      glUniform1i(glGetUniformLocation(gl.points, "u_lut"), 0);
-      glActiveTexture(GL_TEXTURE0);
-      glBindTexture(GL_TEXTURE_2D, gl.lut);
-      glEnable(GL_PROGRAM_POINT_SIZE);
-      glBindVertexArray(gl.vao);
-      glBindBuffer(GL_ARRAY_BUFFER, gl.points_vbo);
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(float)), pts.data(),
-                   GL_STREAM_DRAW);
-      glEnableVertexAttribArray(0);
-      glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 3 * sizeof(float),
-                            reinterpret_cast<void*>(0));
-      glEnableVertexAttribArray(1);
-      glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 3 * sizeof(float),
-                            reinterpret_cast<void*>(2 * sizeof(float)));
-      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(pts.size() / 3));
-      glDisableVertexAttribArray(0);
-      glDisableVertexAttribArray(1);
-    }
+    draw_slab_points(s, info, g);
   } else if (s.beads.size()) {
     // Bead-level model: the flow it implies, sampled every `grid` pixels.
     const int step = settings_.grid;
@@ -641,6 +648,96 @@ void Renderer::draw_imgui(const Snapshot& s, const FrameInfo& info, const ViewGe
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 
+// Live plot of theta(t) against theta_c and pi/4 (Fig. 3), bottom left of a w x h frame.
+void Renderer::draw_theta_plot(ImDrawList* dl, float w, float h) const {
+  const ImU32 white = im_color(240, 240, 240), panel = im_color(0, 0, 0, 150);
+  const float pw = std::clamp(0.34f * w, 110.0f, 420.0f),
+              ph = std::clamp(0.30f * h, 64.0f, 220.0f);
+  const ImVec2 p0(4, h - ph - 4), p1(4 + pw, h - 4);
+  dl->AddRectFilled(p0, p1, panel, 3.0f);
+  const ImVec2 a0(p0.x + 26, p0.y + 16), a1(p1.x - 8, p1.y - 8);  // axes box
+  dl->AddText(ImVec2(a0.x + 4, p0.y + 2), white,
+              pw < 160 ? "theta [deg]" : "theta(t) [deg]");  // right of the "90"
+  dl->AddRect(a0, a1, im_color(160, 160, 160));
+  const float ymax = 90.0f;
+  auto ypix = [&](float deg) {
+    return a1.y - (a1.y - a0.y) * std::clamp(deg / ymax, 0.0f, 1.0f);
+  };
+  dl->AddText(ImVec2(p0.x + 4, a0.y - 6), white, "90");
+  dl->AddText(ImVec2(p0.x + 10, a1.y - 8), white, "0");
+  const float yc = ypix(static_cast<float>(kThetaC * 180 / kPi)), y45 = ypix(45.0f);
+  dl->AddLine(ImVec2(a0.x, yc), ImVec2(a1.x, yc), im_color(255, 120, 40), 1.5f);
+  for (float x = a0.x; x < a1.x; x += 8.0f)  // pi/4, dashed
+    dl->AddLine(ImVec2(x, y45), ImVec2(std::min(x + 4.0f, a1.x), y45), white, 1.0f);
+  dl->AddText(ImVec2(a1.x - ImGui::CalcTextSize("theta_c").x - 2, yc - 14),
+              im_color(255, 120, 40), "theta_c");
+  dl->AddText(ImVec2(a0.x + 2, y45 + 1), white, "pi/4");
+  if (!hist_t_.empty()) {
+    const float t0 = hist_t_.front(), t1 = std::max(hist_t_.back(), t0 + 1e-6f);
+    const std::size_t stride =
+        std::max<std::size_t>(1, hist_t_.size() / static_cast<std::size_t>(2 * (a1.x - a0.x)));
+    std::vector<ImVec2> run;
+    auto flush = [&] {
+      if (run.size() >= 2)
+        dl->AddPolyline(run.data(), static_cast<int>(run.size()), im_color(90, 200, 255), 0,
+                        1.5f);
+      run.clear();
+    };
+    for (std::size_t i = 0; i < hist_t_.size(); i += stride) {
+      const float th = hist_theta_[i];
+      if (!std::isfinite(th)) {
+        flush();
+        continue;
+      }
+      run.emplace_back(a0.x + (a1.x - a0.x) * (hist_t_[i] - t0) / (t1 - t0),
+                       ypix(std::abs(th) * 57.29578f));
+    }
+    flush();
+  }
+
+}
+
+// Colour bar and scale of the Fig. 2 view, right.
+void Renderer::draw_colour_bar(ImDrawList* dl, float w, float h) const {
+  const ImU32 white = im_color(240, 240, 240), panel = im_color(0, 0, 0, 150);
+  const ColorTable& t = color_table(settings_.colormap);
+  const float bh = std::clamp(0.5f * h, 40.0f, 400.0f), bw = 12.0f;
+  // Ticks at 1, 2 or 5 times a power of ten, and the top of the scale itself.
+  const std::string top = fmt::format("{:.3g}", vmax_);
+  const char* const title = "|v| [a/t]";
+  std::vector<Tick> ticks = linear_ticks(0, vmax_, 4);
+  float label_w = ImGui::CalcTextSize(top.c_str()).x;
+  for (const Tick& k : ticks) label_w = std::max(label_w, ImGui::CalcTextSize(k.label.c_str()).x);
+  const float x1 = std::min(w - 10 - label_w - 10, w - 4 - ImGui::CalcTextSize(title).x),
+              x0 = x1 - bw;
+  const float y0 = 0.5f * (h - bh), y1 = y0 + bh;
+  dl->AddRectFilled(ImVec2(x0 - 4, y0 - 20), ImVec2(w - 4, y1 + 6), panel, 3.0f);
+  const int segments = 64;
+  for (int i = 0; i < segments; ++i) {
+    const auto& c = t[static_cast<std::size_t>((255 * i + (segments - 1) / 2) / (segments - 1))];
+    const float ya = y1 - bh * static_cast<float>(i + 1) / segments,
+                yb = y1 - bh * static_cast<float>(i) / segments;
+    dl->AddRectFilled(ImVec2(x0, ya), ImVec2(x1, yb), im_color(c[0], c[1], c[2]));
+  }
+  dl->AddRect(ImVec2(x0, y0), ImVec2(x1, y1), white);
+  dl->AddText(ImVec2(x0, y0 - 17), white, title);
+  const float line_h = ImGui::GetTextLineHeight();
+  float last_y = 1e9f;  // the highest label so far: labels one line apart at least
+  for (const Tick& k : ticks) {
+    const float y = y1 - bh * static_cast<float>(k.value / vmax_);
+    dl->AddLine(ImVec2(x1, y), ImVec2(x1 + 4, y), white);
+    if (last_y - y < line_h) continue;
+    dl->AddText(ImVec2(x1 + 7, y - 0.5f * line_h), white, k.label.c_str());
+    last_y = y;
+  }
+  // The top of the scale (the frame's largest speed, or color_max), where it has room.
+  if (last_y - y0 >= line_h) {
+    dl->AddLine(ImVec2(x1, y0), ImVec2(x1 + 4, y0), white);
+    dl->AddText(ImVec2(x1 + 7, y0 - 0.5f * line_h), white, top.c_str());
+  }
+
+}
+
 void Renderer::draw_overlay(const Snapshot& s, const FrameInfo& info, const ViewGeometry&) {
   const float w = static_cast<float>(settings_.width), h = static_cast<float>(settings_.height);
   ImDrawList* dl = ImGui::GetBackgroundDrawList();  // under a panel's windows
@@ -674,91 +771,8 @@ void Renderer::draw_overlay(const Snapshot& s, const FrameInfo& info, const View
       dl->AddText(ImVec2(8, 6 + lh * static_cast<float>(i)), white, lines[i].c_str());
   }
 
-  // Live plot of theta(t) against theta_c and pi/4 (Fig. 3), bottom left.
-  if (o.plot) {
-    const float pw = std::clamp(0.34f * w, 110.0f, 420.0f),
-                ph = std::clamp(0.30f * h, 64.0f, 220.0f);
-    const ImVec2 p0(4, h - ph - 4), p1(4 + pw, h - 4);
-    dl->AddRectFilled(p0, p1, panel, 3.0f);
-    const ImVec2 a0(p0.x + 26, p0.y + 16), a1(p1.x - 8, p1.y - 8);  // axes box
-    dl->AddText(ImVec2(a0.x + 4, p0.y + 2), white,
-                pw < 160 ? "theta [deg]" : "theta(t) [deg]");  // right of the "90"
-    dl->AddRect(a0, a1, im_color(160, 160, 160));
-    const float ymax = 90.0f;
-    auto ypix = [&](float deg) {
-      return a1.y - (a1.y - a0.y) * std::clamp(deg / ymax, 0.0f, 1.0f);
-    };
-    dl->AddText(ImVec2(p0.x + 4, a0.y - 6), white, "90");
-    dl->AddText(ImVec2(p0.x + 10, a1.y - 8), white, "0");
-    const float yc = ypix(static_cast<float>(kThetaC * 180 / kPi)), y45 = ypix(45.0f);
-    dl->AddLine(ImVec2(a0.x, yc), ImVec2(a1.x, yc), im_color(255, 120, 40), 1.5f);
-    for (float x = a0.x; x < a1.x; x += 8.0f)  // pi/4, dashed
-      dl->AddLine(ImVec2(x, y45), ImVec2(std::min(x + 4.0f, a1.x), y45), white, 1.0f);
-    dl->AddText(ImVec2(a1.x - ImGui::CalcTextSize("theta_c").x - 2, yc - 14),
-                im_color(255, 120, 40), "theta_c");
-    dl->AddText(ImVec2(a0.x + 2, y45 + 1), white, "pi/4");
-    if (!hist_t_.empty()) {
-      const float t0 = hist_t_.front(), t1 = std::max(hist_t_.back(), t0 + 1e-6f);
-      const std::size_t stride =
-          std::max<std::size_t>(1, hist_t_.size() / static_cast<std::size_t>(2 * (a1.x - a0.x)));
-      std::vector<ImVec2> run;
-      auto flush = [&] {
-        if (run.size() >= 2)
-          dl->AddPolyline(run.data(), static_cast<int>(run.size()), im_color(90, 200, 255), 0,
-                          1.5f);
-        run.clear();
-      };
-      for (std::size_t i = 0; i < hist_t_.size(); i += stride) {
-        const float th = hist_theta_[i];
-        if (!std::isfinite(th)) {
-          flush();
-          continue;
-        }
-        run.emplace_back(a0.x + (a1.x - a0.x) * (hist_t_[i] - t0) / (t1 - t0),
-                         ypix(std::abs(th) * 57.29578f));
-      }
-      flush();
-    }
-  }
-
-  // Colour bar and scale of the Fig. 2 view, right.
-  if (o.colorbar && settings_.view == "fig2") {
-    const ColorTable& t = color_table(settings_.colormap);
-    const float bh = std::clamp(0.5f * h, 40.0f, 400.0f), bw = 12.0f;
-    // Ticks at 1, 2 or 5 times a power of ten, and the top of the scale itself.
-    const std::string top = fmt::format("{:.3g}", vmax_);
-    const char* const title = "|v| [a/t]";
-    std::vector<Tick> ticks = linear_ticks(0, vmax_, 4);
-    float label_w = ImGui::CalcTextSize(top.c_str()).x;
-    for (const Tick& k : ticks) label_w = std::max(label_w, ImGui::CalcTextSize(k.label.c_str()).x);
-    const float x1 = std::min(w - 10 - label_w - 10, w - 4 - ImGui::CalcTextSize(title).x),
-                x0 = x1 - bw;
-    const float y0 = 0.5f * (h - bh), y1 = y0 + bh;
-    dl->AddRectFilled(ImVec2(x0 - 4, y0 - 20), ImVec2(w - 4, y1 + 6), panel, 3.0f);
-    const int segments = 64;
-    for (int i = 0; i < segments; ++i) {
-      const auto& c = t[static_cast<std::size_t>((255 * i + (segments - 1) / 2) / (segments - 1))];
-      const float ya = y1 - bh * static_cast<float>(i + 1) / segments,
-                  yb = y1 - bh * static_cast<float>(i) / segments;
-      dl->AddRectFilled(ImVec2(x0, ya), ImVec2(x1, yb), im_color(c[0], c[1], c[2]));
-    }
-    dl->AddRect(ImVec2(x0, y0), ImVec2(x1, y1), white);
-    dl->AddText(ImVec2(x0, y0 - 17), white, title);
-    const float line_h = ImGui::GetTextLineHeight();
-    float last_y = 1e9f;  // the highest label so far: labels one line apart at least
-    for (const Tick& k : ticks) {
-      const float y = y1 - bh * static_cast<float>(k.value / vmax_);
-      dl->AddLine(ImVec2(x1, y), ImVec2(x1 + 4, y), white);
-      if (last_y - y < line_h) continue;
-      dl->AddText(ImVec2(x1 + 7, y - 0.5f * line_h), white, k.label.c_str());
-      last_y = y;
-    }
-    // The top of the scale (the frame's largest speed, or color_max), where it has room.
-    if (last_y - y0 >= line_h) {
-      dl->AddLine(ImVec2(x1, y0), ImVec2(x1 + 4, y0), white);
-      dl->AddText(ImVec2(x1 + 7, y0 - 0.5f * line_h), white, top.c_str());
-    }
-  }
+  if (o.plot) draw_theta_plot(dl, w, h);
+  if (o.colorbar && settings_.view == "fig2") draw_colour_bar(dl, w, h);
 }
 
 Image Renderer::render_ramp(const std::string& colormap, int width, int height) {

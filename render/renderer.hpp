@@ -19,6 +19,8 @@
 
 struct ImGuiIO;
 
+struct ImDrawList;
+
 namespace magchain {
 
 // A Dear ImGui panel drawn into the frame (the live session's controls): `input` feeds the
@@ -83,6 +85,9 @@ class Renderer {
 
  private:
   struct Gl;
+  void draw_slab_points(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g);
+  void draw_theta_plot(ImDrawList* dl, float w, float h) const;
+  void draw_colour_bar(ImDrawList* dl, float w, float h) const;
   void draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g);
   void draw_fig4(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g);
   void draw_flow_marks(const Snapshot& s, const ViewGeometry& g,
