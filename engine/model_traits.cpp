@@ -25,11 +25,16 @@ const std::vector<ModelTraits>& model_table() {
       {"stokes", false, nullptr, validate_stokes_keys, validate_stokes_lubrication, nullptr,
        make_model<StokesModel>, dense_bead_memory},
       {"rpy", false, "overdamped", validate_rpy_keys, validate_rpy_lubrication, nullptr,
-       make_model<RpyModel>, dense_mobility_memory},
+       make_model<RpyModel>, dense_mobility_memory, ImpliedFlow::rotne_prager},
       {"sph", true, "inertial", validate_sph_keys, validate_sph_lubrication, check_mach_of_beads,
        make_model<SphModel>, lattice_particle_memory},
   };
   return table;
+}
+
+ImpliedFlow implied_flow_of(std::string_view name) {
+  const ModelTraits* m = find_model(name);
+  return m ? m->implied_flow : ImpliedFlow::stokeslets;
 }
 
 const ModelTraits* find_model(std::string_view name) {

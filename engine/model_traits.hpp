@@ -18,6 +18,11 @@ struct ParamError;
 struct RunSetup;
 struct MemoryEstimate;
 
+// The flow a bead-level model implies, drawn by the fig2 view (render/implied_flow.hpp):
+// each bead's drag as a Stokeslet and a rotlet (stokes), or the beads' loads from the
+// Rotne-Prager-Yamakawa mobility and each sphere's Rotne-Prager field (rpy).
+enum class ImpliedFlow { stokeslets, rotne_prager };
+
 struct ModelTraits {
   const char* name;  // the value of fluid.model, and the model name in streams and checkpoints
   // The model moves fluid particles on a lattice in a periodic box (paper Sec. III): its
@@ -36,6 +41,7 @@ struct ModelTraits {
   // The peak memory of a run, estimated before anything is allocated (nullptr: none, no
   // check); engine/memory_estimate.hpp.
   MemoryEstimate (*memory)(const Params& p) = nullptr;
+  ImpliedFlow implied_flow = ImpliedFlow::stokeslets;  // (bead-level models)
 };
 
 // Every model, in the order `magchain keys` lists them.
@@ -45,6 +51,8 @@ const ModelTraits* find_model(std::string_view name);
 // The row of p.fluid.model; throws ParamException("fluid.model") for an unknown name.
 const ModelTraits& model_of(const Params& p);
 std::vector<std::string> model_names();
+// The implied flow of the model named `name` (stokeslets for a name no model has).
+ImpliedFlow implied_flow_of(std::string_view name);
 
 // The dynamics of a run ("overdamped", "inertial"): summary.json's "dynamics".
 std::string run_dynamics(const Params& p);

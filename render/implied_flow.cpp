@@ -62,8 +62,8 @@ Vec3 rpy_implied_velocity(const BeadState& b, const BeadLoads& loads, const Vec3
   return u;
 }
 
-std::function<Vec3(const Vec3&)> implied_velocity(const BeadState& beads, const std::string& model) {
-  if (model == "rpy" && beads.size() > 0)
+std::function<Vec3(const Vec3&)> implied_velocity(const BeadState& beads, ImpliedFlow law) {
+  if (law == ImpliedFlow::rotne_prager && beads.size() > 0)
     return [&beads, loads = rpy_bead_loads(beads)](const Vec3& x) {
       return rpy_implied_velocity(beads, loads, x);
     };

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/model_traits.hpp"
 #include "engine/snapshot.hpp"
 
 namespace magchain {
@@ -33,8 +34,8 @@ struct BeadLoads {
 BeadLoads rpy_bead_loads(const BeadState& beads);
 Vec3 rpy_implied_velocity(const BeadState& beads, const BeadLoads& loads, const Vec3& x);
 
-// The velocity the bead model `model` implies at x ("rpy", else stokes's).
-std::function<Vec3(const Vec3&)> implied_velocity(const BeadState& beads, const std::string& model);
+// The velocity a bead-level model implies at x, by its law.
+std::function<Vec3(const Vec3&)> implied_velocity(const BeadState& beads, ImpliedFlow law);
 
 // |u| on an nx x nz grid of the plane y = y0: sample (i, k) at
 // (x0 + (i + 0.5) h, y0, z0 + (k + 0.5) h), row k = 0 first. `inside` (optional) is set

@@ -489,7 +489,7 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
   const bool marks = settings_.arrows || settings_.flow_lines;
   // A bead-level model's implied flow (implied_flow.hpp).
   const std::function<Vec3(const Vec3&)> implied =
-      particles ? nullptr : implied_velocity(s.beads, info.model);
+      particles ? nullptr : implied_velocity(s.beads, info.implied_flow);
   // The SPH interpolant of the velocity on the plane y = y0 (sph_slice_field.hpp): the
   // picture of render.fluid = "field", and the velocity the flow marks follow.
   SliceGrid grid;

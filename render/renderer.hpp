@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/model_traits.hpp"
 #include "engine/snapshot.hpp"
 #include "render/image.hpp"
 #include "render/render_settings.hpp"
@@ -42,7 +43,7 @@ struct FrameInfo {
   double particle_spacing = 0;  // dx of the fluid lattice (sph)
   double smoothing_length = 0;  // h of the SPH kernel; 0: the lattice spacing (h = dx)
   Vec3 box = Vec3::Zero();      // periodic box lengths (sph); zero for bead-level models
-  std::string model;            // the bead model whose implied flow fig2 draws ("rpy"; else stokes's)
+  ImpliedFlow implied_flow = ImpliedFlow::stokeslets;  // what fig2 draws of a bead-level model
 };
 
 // Where the view looks, in world units of the x-z plane (the field's plane).

@@ -202,7 +202,7 @@ class StepSession {
     q.info.particle_spacing = lattice.spacing;
     q.info.smoothing_length = lattice.smoothing_length;
     q.info.box = lattice.box;
-    q.info.model = p.fluid.model;
+    q.info.implied_flow = implied_flow_of(p.fluid.model);
     q.history.swap(pending_history_);
     q.path = path;
     if (!renderer_) renderer_ = std::make_unique<RenderWorker>();

@@ -46,7 +46,7 @@ FrameInfo stream_frame_info(const stream::StreamHeader& h) {
   FrameInfo base;
   base.omega_c = h.setup_value("omega_c_eq27", std::numeric_limits<double>::quiet_NaN());
   base.breakup_gap = h.setup_value("breakup_gap", std::numeric_limits<double>::quiet_NaN());
-  base.model = h.model;
+  base.implied_flow = implied_flow_of(h.model);
   const ModelTraits* model = find_model(h.model);  // (the reader refuses unknown models)
   if (model && model->fluid_particles) {
     base.particle_spacing = h.setup_value("dx", 0);

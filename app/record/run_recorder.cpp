@@ -23,7 +23,7 @@ FrameInfo run_frame_info(const RunPlan& plan) {
   info.particle_spacing = lattice.spacing;
   info.smoothing_length = lattice.smoothing_length;
   info.box = lattice.box;
-  info.model = plan.sc.params.fluid.model;
+  info.implied_flow = implied_flow_of(plan.sc.params.fluid.model);
   return info;
 }
 

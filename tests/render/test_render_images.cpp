@@ -215,7 +215,7 @@ TEST(ImpliedFlow, RpyDrawsEachSpheresRotnePragerFieldExactForALoneSphere) {
   snap.beads.q = {Quat::Identity(), Quat::Identity()};
   Renderer r(s);
   FrameInfo rpy;
-  rpy.model = "rpy";
+  rpy.implied_flow = ImpliedFlow::rotne_prager;
   const Image a = r.render(snap, FrameInfo{}), c = r.render(snap, rpy);
   EXPECT_GT(compare_images(a, c, 2).differing_fraction, 0.1);
 }
