@@ -7,6 +7,7 @@
 // frame pipeline's) also run under ThreadSanitizer (scripts/test.sh).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -126,10 +127,15 @@ TEST(EngineSession, ACheckpointThroughTheSessionRestoresExactly) {
 
 TEST(EngineSession, StopInterruptsALongCommandFromAnotherThread) {
   Params p = scenes::paper_chain(7, 1.6, 1000.0);  // millions of steps
-  EngineSession s(make_simulation(p));
+  std::atomic<int> samples{0};                     // counted on the engine thread
+  EngineSession s(make_simulation(p), {},
+                  [&](const Simulation&, const ChainSample&, const ChainProgress&) {
+                    ++samples;
+                    return true;
+                  });
   auto future = s.submit(session::RunTo{1e9});  // billions of steps (1e11 is the most)
-  auto queued = s.submit(session::Step{3});  // waits behind the run-to
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  auto queued = s.submit(session::Step{3});     // waits behind the run-to
+  while (samples.load() < 3) std::this_thread::sleep_for(std::chrono::milliseconds(1));  // it runs
   s.stop();
   const SessionReply r = future.get();
   EXPECT_TRUE(r.ok);
@@ -169,13 +175,15 @@ TEST(EngineSession, TheSampleHookRunsOnTheEngineThreadAtEverySample) {
   const Params p = scenes::paper_chain(5, 1.6, 0.2);
   std::vector<std::int64_t> steps;
   std::thread::id hook_thread;
-  EngineSession s(make_simulation(p), {}, [&](const Simulation& sim, const ChainSample& cs, const ChainProgress& progress) {
-    EXPECT_TRUE(progress.started);
-    hook_thread = std::this_thread::get_id();
-    EXPECT_EQ(cs.step, sim.state().step);
-    steps.push_back(cs.step);
-    return cs.step < 3 * sim.setup().sample_every;  // stops the command at the 3rd sample
-  });
+  EngineSession s(make_simulation(p), {},
+                  [&](const Simulation& sim, const ChainSample& cs, const ChainProgress& progress) {
+                    EXPECT_TRUE(progress.started);
+                    hook_thread = std::this_thread::get_id();
+                    EXPECT_EQ(cs.step, sim.state().step);
+                    steps.push_back(cs.step);
+                    return cs.step <
+                           3 * sim.setup().sample_every;  // stops the command at the 3rd sample
+                  });
   const SessionReply r = s.call(session::RunTo{1e9});
   EXPECT_TRUE(r.interrupted);
   const std::int64_t every = s.setup().sample_every;
@@ -214,7 +222,8 @@ TEST(EngineSession, CommandsAfterQuitAreRefused) {
 }
 
 TEST(RenderWorker, RendersSnapshotsOfAnotherThreadWithChangingSettings) {
-  const fs::path dir = fs::temp_directory_path() / ("magchain_render_worker_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("magchain_render_worker_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   EngineSession s(make_simulation(scenes::paper_chain(7, 1.6, 0.5)));
   s.call(session::Step{300});
