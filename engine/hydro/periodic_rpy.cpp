@@ -23,7 +23,7 @@ namespace magchain::hydro {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kReach = 7;      // real space: erfc(7) ~ 4e-23
+constexpr double kReach = 7;       // real space: erfc(7) ~ 4e-23
 constexpr double kWaveReach = 60;  // wave space: exp(-60) ~ 9e-27
 
 // -(g'' + g'/r) I + (g'' - g'/r) e e for a radial g with g' = d1, g'' = d2.
@@ -31,18 +31,6 @@ Mat3 radial_tensor(double d1, double d2, const Vec3& r) {
   const double n = r.norm();
   const Vec3 e = r / n;
   return -(d2 + d1 / n) * Mat3::Identity() + (d2 - d1 / n) * (e * e.transpose());
-}
-
-// The free blocks' far forms (r >= 2a), also below 2a: what the Ewald sum holds for the
-// nearest image, to be traded for the overlap forms.
-PeriodicRpy::Blocks far_forms(const Vec3& r, double a, double eta) {
-  const double R = r.norm();
-  const Vec3 e = r / R;
-  const Mat3 ee = e * e.transpose();
-  const double q = a * a / (R * R);
-  return {((1 + 2 * q / 3) * Mat3::Identity() + (1 - 2 * q) * ee) / (8 * kPi * eta * R),
-          -cross_matrix(e) / (8 * kPi * eta * R * R),
-          (3 * ee - Mat3::Identity()) / (16 * kPi * eta * R * R * R)};
 }
 
 void add(PeriodicRpy::Blocks& s, const PeriodicRpy::Blocks& b, double c = 1) {
@@ -71,7 +59,9 @@ PeriodicRpy::PeriodicRpy(double a, double eta, const Vec3& box, double xi)
         const double k2 = kv.squaredNorm(), x = k2 / (4 * xi_ * xi_);
         if (x > kWaveReach) continue;
         const double g = std::exp(-x);
-        waves_.push_back({kv, 2 / V * (1 + x) * g / k2 * (1 - a * a * k2 / 3), 2 / V * g});
+        waves_.push_back({kv, 2 / V * (1 + x) * g / k2 * (1 - a * a * k2 / 3), 2 / V * g,
+                          Mat3::Identity() - kv * kv.transpose() / k2,
+                          (-0.5 / k2) * cross_matrix(kv)});
       }
   // Lattice vectors within reach of any nearest image (|r| <= half the diagonal).
   const double reach = kReach / xi_ + 0.5 * L_.norm();
@@ -92,8 +82,8 @@ PeriodicRpy::PeriodicRpy(double a, double eta, const Vec3& box, double xi)
   self_.tt += (1 / (6 * kPi * eta_ * a_) -
                (xi_ / (2 * sp) - 5 * a_ * a_ * xi_ * xi_ * xi_ / (9 * sp)) / eta_) *
               Mat3::Identity();
-  self_.rr += (1 / (8 * kPi * eta_ * a_ * a_ * a_) - xi_ * xi_ * xi_ / (6 * sp * eta_)) *
-              Mat3::Identity();
+  self_.rr +=
+      (1 / (8 * kPi * eta_ * a_ * a_ * a_) - xi_ * xi_ * xi_ / (6 * sp * eta_)) * Mat3::Identity();
   self_.rt.setZero();  // (odd: the images cancel)
 }
 
@@ -129,12 +119,11 @@ PeriodicRpy::Blocks PeriodicRpy::real_space(const Vec3& d) const {
 PeriodicRpy::Blocks PeriodicRpy::wave_space(const Vec3& r) const {
   Blocks s{Mat3::Zero(), Mat3::Zero(), Mat3::Zero()};
   for (const Wave& w : waves_) {
-    const double k2 = w.k.squaredNorm(), phase = w.k.dot(r);
+    const double phase = w.k.dot(r);
     const double c = std::cos(phase), sn = std::sin(phase);
-    const Mat3 transverse = Mat3::Identity() - w.k * w.k.transpose() / k2;
-    s.tt += w.tt * c * transverse;
-    s.rt += (-0.5 * w.rot * sn / k2) * cross_matrix(w.k);
-    s.rr += (0.25 * w.rot * c) * transverse;
+    s.tt += (w.tt * c) * w.transverse;
+    s.rt += (w.rot * sn) * w.curl;
+    s.rr += (0.25 * w.rot * c) * w.transverse;
   }
   s.tt /= eta_;
   s.rt /= eta_;
@@ -156,7 +145,7 @@ PeriodicRpy::Blocks PeriodicRpy::pair(const Vec3& r) const {
     if (xi_ * x.norm() <= kReach) add(s, real_space(x));
   }
   if (d.norm() < 2 * a_) {  // overlapping: the overlap forms for the far ones
-    add(s, far_forms(d, a_, eta_), -1);
+    add(s, rpy_far_blocks(d, a_, eta_), -1);
     add(s, {rpy_tt(d, a_, eta_), rpy_rt(d, a_, eta_), rpy_rr(d, a_, eta_)});
   }
   return s;

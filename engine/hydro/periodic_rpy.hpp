@@ -31,7 +31,7 @@ class PeriodicRpy {
  public:
   // Spheres of radius a in fluid of viscosity eta in the box (sides >= 4a); xi = 0 takes
   // 1.5 sqrt(pi) / V^(1/3) (the fastest of 1 to 4 times sqrt(pi) / V^(1/3), measured on a
-  // 32 x 16 x 32 box: 24 us a pair). Throws std::invalid_argument otherwise.
+  // 32 x 16 x 32 box: 17 us a pair). Throws std::invalid_argument otherwise.
   PeriodicRpy(double a, double eta, const Vec3& box, double xi = 0);
 
   // The blocks of sphere i per force or torque on sphere j and all its images;
@@ -48,7 +48,9 @@ class PeriodicRpy {
  private:
   struct Wave {
     Vec3 k;
-    double tt, rot;  // 2/V times the weights of the half space's k
+    double tt, rot;   // 2/V times the weights of the half space's k
+    Mat3 transverse;  // I - k k / k^2
+    Mat3 curl;        // -(1/2) [k]x / k^2
   };
   Blocks real_space(const Vec3& d) const;  // one image at d (|d| > 0), far forms
   Blocks wave_space(const Vec3& r) const;

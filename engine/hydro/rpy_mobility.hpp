@@ -42,7 +42,8 @@ struct PairBlocks {
 // the blocks of j per i are tt, -rt and rr, as tt and rr are even in r and rt odd) and of
 // each sphere itself. M is resized.
 template <class Pair>
-void assemble_grand_mobility(std::size_t n, Pair&& pair, const PairBlocks& self, Eigen::MatrixXd& M) {
+void assemble_grand_mobility(std::size_t n, Pair&& pair, const PairBlocks& self,
+                             Eigen::MatrixXd& M) {
   const auto N = static_cast<Eigen::Index>(n);
   M.setZero(6 * N, 6 * N);
   for (Eigen::Index i = 0; i < N; ++i) {
@@ -63,6 +64,13 @@ void assemble_grand_mobility(std::size_t n, Pair&& pair, const PairBlocks& self,
     }
   }
 }
+
+// The far forms (r >= 2a) of the three blocks, evaluated at any r != 0: what an Ewald sum
+// holds for a pair whose overlap forms replace them (engine/hydro/periodic_rpy.hpp).
+Mat3 rpy_tt_far(const Vec3& r, double a, double eta);
+Mat3 rpy_rt_far(const Vec3& r, double a, double eta);
+Mat3 rpy_rr_far(const Vec3& r, double a, double eta);
+PairBlocks rpy_far_blocks(const Vec3& r, double a, double eta);
 
 // The grand mobility of spheres of radius a at x in unbounded fluid.
 void rpy_grand_mobility(const Vec3s& x, double a, double eta, Eigen::MatrixXd& M);
