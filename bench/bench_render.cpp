@@ -107,7 +107,9 @@ void field_cost(const RenderSettings& s, const Snapshot& snap, const FrameInfo& 
 int main(int argc, char** argv) {
   int reps = 10;
   CLI::App app{"Render benchmark: frame times of the Fig. 2 and Fig. 4 views"};
+  bool sph_only = false;
   app.add_option("--reps", reps, "frames timed per case")->check(bench::kCount);
+  app.add_flag("--sph-only", sph_only, "only the SPH field frames (no bead-level frames, no engine runs)");
   if (const int code = bench::parse_or_exit(app, argc, argv); code >= 0) return code;
 
   RenderSettings hd;  // 1280 x 720, fig2, overlay on
@@ -141,6 +143,24 @@ int main(int argc, char** argv) {
     frame_case(fmt::format("fig2, {}k particles, all drawn", n / 1000).c_str(), all, snap, info, reps);
   }
   {
+    // The live benchmark's SPH chain (scripts/bench_live.py): sph_fig3_1.6w in a
+    // 40 x 19 x 40 box at dx = a/2 (30 148 particles), 20 steps from rest, in the
+    // default chain-centred view.
+    const Scenario sc = load_scenario(std::string(MAGCHAIN_SOURCE_DIR) + "/assets/scenarios/sph_fig3_1.6w.toml",
+                                      {"box.ly=9.5", "fluid.threads=2"});
+    auto sim = make_simulation(sc.params);
+    for (int i = 0; i < 20; ++i) sim->step();
+    const Snapshot snap = sim->snapshot();
+    FrameInfo info;
+    info.particle_spacing = sc.params.fluid.dx;
+    info.smoothing_length = sc.params.fluid.h_over_dx * sc.params.fluid.dx;
+    info.box = Vec3(sc.params.box.lx, sc.params.box.ly, sc.params.box.lz);
+    info.omega_c = sim->setup().omega_c_eq27;
+    frame_case(fmt::format("fig2 field, SPH chain, {} particles", snap.fluid->x.size()).c_str(), hd, snap, info,
+               reps);
+    field_cost(hd, snap, info, reps);
+  }
+  if (!sph_only) {
     const Snapshot snap = rs::s_chain();
     const FrameInfo info = rs::info_for(snap);
     frame_case("fig2, bead-level (stokes flow on a 4 px grid)", hd, snap, info, reps);
@@ -152,6 +172,7 @@ int main(int argc, char** argv) {
     frame_case("fig2, bead-level, no overlay", bare, snap, info, reps);
   }
 
+  if (sph_only) return 0;
   fmt::print("\nengine steps/s with frames off and on (1280 x 720, fig2, render + PNG threads)\n");
   const std::string tmp = (std::filesystem::temp_directory_path() / "magchain_bench_frames").string();
   {

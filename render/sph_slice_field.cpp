@@ -1,10 +1,10 @@
 #include "render/sph_slice_field.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include "engine/sph/kernel_quintic.hpp"
+#include "render/sph_slice_rows.hpp"
 
 namespace magchain {
 
@@ -26,28 +26,49 @@ int image_offsets(double p, double r, double L, double lo, double hi, double (&o
   return n;
 }
 
-// W(r) as a function of r^2 / rc^2, tabulated and interpolated linearly: the field is a
-// ratio of kernel sums, so the table's relative error (below 1e-6 with these entries)
-// stays far below what a pixel's colour can show, and no square root is taken.
-class KernelTable {
- public:
-  KernelTable(const sph::QuinticKernel& w, double volume) : scale_(kEntries / (w.rcut * w.rcut)) {
-    for (int e = 0; e <= kEntries; ++e)
-      table_[static_cast<std::size_t>(e)] =
-          volume * w.w(w.rcut * std::sqrt(static_cast<double>(e) / kEntries));
-  }
-  double operator()(double r2) const {  // r2 < rc^2
-    const double u = r2 * scale_;
-    const auto e = static_cast<std::size_t>(u);
-    const double f = u - static_cast<double>(e);
-    return table_[e] + f * (table_[e + 1] - table_[e]);
-  }
+// The samples of grid row k whose centres lie within `reach` of x = px: [i0, i1] (empty
+// when i0 > i1).
+void row_span(const SliceGrid& g, double px, double reach, int& i0, int& i1) {
+  i0 = std::max(0, static_cast<int>(std::ceil((px - reach - g.x0) / g.spacing - 0.5)));
+  i1 = std::min(g.nx - 1, static_cast<int>(std::floor((px + reach - g.x0) / g.spacing - 0.5)));
+}
 
- private:
-  static constexpr int kEntries = 4096;
-  double scale_;
-  std::array<double, kEntries + 2> table_{};
-};
+// Flags the samples inside a bead of radius a at b (and its periodic images).
+void flag_bead_interior(const Vec3& b, double a, const Vec3& box, const SliceGrid& g,
+                        SliceField& f) {
+  double dy = g.y0 - b.y();
+  if (box.y() > 0) dy -= box.y() * std::nearbyint(dy / box.y());
+  const double r2_plane = a * a - dy * dy;
+  if (r2_plane <= 0) return;
+  const double reach = std::sqrt(r2_plane), s = g.spacing;
+  const double xlo = g.x0, xhi = g.x0 + g.nx * s, zlo = g.z0, zhi = g.z0 + g.nz * s;
+  double ox[kMaxImages], oz[kMaxImages];
+  const int nox = image_offsets(b.x(), reach, box.x(), xlo, xhi, ox);
+  const int noz = image_offsets(b.z(), reach, box.z(), zlo, zhi, oz);
+  for (int m = 0; m < noz; ++m) {
+    const double pz = b.z() + oz[m];
+    const int k0 = std::max(0, static_cast<int>(std::ceil((pz - reach - g.z0) / s - 0.5)));
+    const int k1 = std::min(g.nz - 1, static_cast<int>(std::floor((pz + reach - g.z0) / s - 0.5)));
+    for (int l = 0; l < nox; ++l) {
+      const double px = b.x() + ox[l];
+      for (int k = k0; k <= k1; ++k) {
+        const double ez = g.z0 + (k + 0.5) * s - pz;
+        const double rem = r2_plane - ez * ez;
+        if (rem <= 0) continue;
+        int i0 = 0, i1 = -1;
+        row_span(g, px, std::sqrt(rem), i0, i1);
+        for (int i = i0; i <= i1; ++i) {
+          const double ex = g.x0 + (i + 0.5) * s - px;
+          if (ex * ex + ez * ez + dy * dy >= a * a) continue;
+          const std::size_t c = static_cast<std::size_t>(k) * static_cast<std::size_t>(g.nx) +
+                                static_cast<std::size_t>(i);
+          f.no_fluid[c] = 1;
+          f.u[c] = Vec3::Zero();
+        }
+      }
+    }
+  }
+}
 
 }  // namespace
 
@@ -72,10 +93,10 @@ SliceField sph_slice_field(const FluidState& fluid, const BeadState& beads, cons
   f.no_fluid.assign(cells, 0);
   if (cells == 0 || !(h > 0) || !(g.spacing > 0)) return f;
   const sph::QuinticKernel w(h);
-  const KernelTable weight(w, dx * dx * dx);
   const double rc = w.rcut, rc2 = rc * rc, s = g.spacing;
   const double xlo = g.x0, xhi = g.x0 + g.nx * s, zlo = g.z0, zhi = g.z0 + g.nz * s;
-  // Scatter: each particle within 3h of the plane adds to the samples within its reach.
+  // Every particle image in reach of the plane (sph_slice_rows.hpp adds them up).
+  std::vector<SliceStamp> stamps;
   for (std::size_t j = 0; j < fluid.x.size(); ++j) {
     const Vec3 xj = fluid.x[j].cast<double>();
     double dy = xj.y() - g.y0;
@@ -87,54 +108,29 @@ SliceField sph_slice_field(const FluidState& fluid, const BeadState& beads, cons
     double ox[kMaxImages], oz[kMaxImages];
     const int nox = image_offsets(xj.x(), reach, box.x(), xlo, xhi, ox);
     const int noz = image_offsets(xj.z(), reach, box.z(), zlo, zhi, oz);
-    for (int a = 0; a < nox; ++a)
-      for (int b = 0; b < noz; ++b) {
-        const double px = xj.x() + ox[a], pz = xj.z() + oz[b];
-        const int i0 = std::max(0, static_cast<int>(std::ceil((px - reach - g.x0) / s - 0.5)));
-        const int i1 =
-            std::min(g.nx - 1, static_cast<int>(std::floor((px + reach - g.x0) / s - 0.5)));
-        const int k0 = std::max(0, static_cast<int>(std::ceil((pz - reach - g.z0) / s - 0.5)));
-        const int k1 =
-            std::min(g.nz - 1, static_cast<int>(std::floor((pz + reach - g.z0) / s - 0.5)));
-        for (int k = k0; k <= k1; ++k) {
-          const double ez = g.z0 + (k + 0.5) * s - pz;
-          const double rz2 = ez * ez + dy * dy;
-          const std::size_t row = static_cast<std::size_t>(k) * static_cast<std::size_t>(g.nx);
-          for (int i = i0; i <= i1; ++i) {
-            const double ex = g.x0 + (i + 0.5) * s - px;
-            const double r2 = ex * ex + rz2;
-            if (r2 >= rc2) continue;
-            const double wv = weight(r2);
-            const std::size_t c = row + static_cast<std::size_t>(i);
-            f.shepard[c] += wv;
-            f.u[c] += wv * vj;
-          }
-        }
-      }
+    for (int b = 0; b < noz; ++b)
+      for (int a = 0; a < nox; ++a)
+        stamps.push_back({xj.x() + ox[a], xj.z() + oz[b], dy * dy, vj.x(), vj.y(), vj.z()});
   }
-  for (std::size_t c = 0; c < cells; ++c) {
-    if (f.shepard[c] < kMinShepard) {
-      f.no_fluid[c] = 1;
-      f.u[c] = Vec3::Zero();
-    } else {
-      f.u[c] /= f.shepard[c];
+  // The sums, one array per component, each row padded by kSliceLanes samples.
+  const std::size_t stride = static_cast<std::size_t>(g.nx) + kSliceLanes;
+  const std::size_t padded = stride * static_cast<std::size_t>(g.nz);
+  std::vector<double> sw(padded, 0.0), sux(padded, 0.0), suy(padded, 0.0), suz(padded, 0.0);
+  scatter_slice_stamps(stamps, SliceRowGrid{g.x0, g.z0, s, g.nx, g.nz}, h, dx * dx * dx,
+                       SliceSums{sw.data(), sux.data(), suy.data(), suz.data(), stride});
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) {
+      const std::size_t c = static_cast<std::size_t>(k) * static_cast<std::size_t>(g.nx) +
+                            static_cast<std::size_t>(i);
+      const std::size_t p = static_cast<std::size_t>(k) * stride + static_cast<std::size_t>(i);
+      f.shepard[c] = sw[p];
+      if (sw[p] < kMinShepard)
+        f.no_fluid[c] = 1;
+      else
+        f.u[c] = Vec3(sux[p], suy[p], suz[p]) / sw[p];
     }
-  }
   // Bead interiors: the liquid is not there (the beads are drawn over them).
-  const double a2 = beads.radius * beads.radius;
-  for (const Vec3& b : beads.x)
-    for (int k = 0; k < g.nz; ++k)
-      for (int i = 0; i < g.nx; ++i) {
-        Vec3 d(g.x0 + (i + 0.5) * s - b.x(), g.y0 - b.y(), g.z0 + (k + 0.5) * s - b.z());
-        for (int a = 0; a < 3; ++a)
-          if (box[a] > 0) d[a] -= box[a] * std::nearbyint(d[a] / box[a]);
-        if (d.squaredNorm() < a2) {
-          const std::size_t c = static_cast<std::size_t>(k) * static_cast<std::size_t>(g.nx) +
-                                static_cast<std::size_t>(i);
-          f.no_fluid[c] = 1;
-          f.u[c] = Vec3::Zero();
-        }
-      }
+  for (const Vec3& b : beads.x) flag_bead_interior(b, beads.radius, box, g, f);
   return f;
 }
 

@@ -1,12 +1,14 @@
 // The Fig. 2 view's smooth field (render.fluid = "field", render/sph_slice_field.hpp): the
 // SPH interpolant on the slice plane against velocity fields given to the particles (a
 // uniform flow, a linear shear, a rotlet outside a bead), and a fluid at rest rendered as
-// the colour of zero speed everywhere.
+// the colour of zero speed everywhere; and every sample against the brute-force sum over
+// all particles and their periodic images.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
+#include "engine/sph/kernel_quintic.hpp"
 #include "render/colormap.hpp"
 #include "render/renderer.hpp"
 #include "render/sph_slice_field.hpp"
@@ -167,4 +169,67 @@ TEST(SphSliceField, AFluidAtRestRendersTheColourOfZeroEverywhere) {
       off += std::abs(static_cast<int>(img.rgba[p + static_cast<std::size_t>(ch)]) -
                       zero[static_cast<std::size_t>(ch)]) > 1;
   EXPECT_EQ(off, 0) << "pixel channels away from the colour of zero speed";
+}
+
+TEST(SphSliceField, EverySampleIsTheBruteForceSumOverAllParticlesAndImages) {
+  // The fast scatter (row spans in SIMD blocks, sph_slice_rows.hpp) against the formula
+  // summed the obvious way: for every sample, every particle and every periodic image
+  // within 3h, V W(r) and V W(r) v with the kernel of the engine. Random particles and
+  // velocities in a 5 x 4 x 6 periodic box seen through a grid larger than the box (so
+  // images on both sides count), plus a bead whose interior (and its images) is flagged.
+  const Vec3 L(5, 4, 6);
+  FluidState f;
+  unsigned seed = 12345;
+  auto uniform = [&] {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<double>(seed >> 8) / static_cast<double>(1u << 24);
+  };
+  for (int j = 0; j < 900; ++j) {
+    f.x.push_back(Vec3(L.x() * uniform(), L.y() * uniform(), L.z() * uniform()).cast<float>());
+    f.v.push_back(Vec3(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5).cast<float>());
+  }
+  BeadState bead;
+  bead.radius = 0.8;
+  bead.x.push_back(Vec3(4.6, 1.9, 0.3));  // near the box's corner: its images show
+  const SliceGrid g = grid_over(-2.3, 7.9, -1.7, 8.2, 1.85, 0.0913);
+  const SliceField s = sph_slice_field(f, bead, L, kH, kDx, g);
+  const sph::QuinticKernel w(kH);
+  const double volume = kDx * kDx * kDx;
+  double worst_u = 0, worst_w = 0;
+  int flagged = 0, mismatched_flags = 0;
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) {
+      const Vec3 x = sample_point(g, i, k);
+      double sw = 0;
+      Vec3 su = Vec3::Zero();
+      for (std::size_t j = 0; j < f.x.size(); ++j)
+        for (int nx = -3; nx <= 3; ++nx)
+          for (int ny = -1; ny <= 1; ++ny)
+            for (int nz = -3; nz <= 3; ++nz) {
+              const Vec3 xj = f.x[j].cast<double>() + Vec3(nx * L.x(), ny * L.y(), nz * L.z());
+              const double r = (x - xj).norm();
+              if (r >= w.rcut) continue;
+              sw += volume * w.w(r);
+              su += volume * w.w(r) * f.v[j].cast<double>();
+            }
+      bool inside = false;
+      for (int nx = -3; nx <= 3; ++nx)
+        for (int ny = -1; ny <= 1; ++ny)
+          for (int nz = -3; nz <= 3; ++nz)
+            inside |= (x - bead.x[0] - Vec3(nx * L.x(), ny * L.y(), nz * L.z())).norm() < 0.8;
+      const std::size_t c = static_cast<std::size_t>(k * g.nx + i);
+      worst_w = std::max(worst_w, std::abs(s.shepard[c] - sw));
+      const bool flag = inside || sw < kMinShepard;
+      mismatched_flags += flag != static_cast<bool>(s.no_fluid[c]);
+      flagged += flag;
+      if (!flag) worst_u = std::max(worst_u, (s.u[c] - su / sw).norm());
+    }
+  std::printf(
+      "brute force: %d x %d samples, max |Shepard - sum| = %.2e, max |u - u_sum| = %.2e; %d "
+      "flagged\n",
+      g.nx, g.nz, worst_w, worst_u, flagged);
+  EXPECT_EQ(mismatched_flags, 0);
+  EXPECT_GT(flagged, 100);
+  EXPECT_LT(worst_w, 1e-12);
+  EXPECT_LT(worst_u, 1e-12);
 }

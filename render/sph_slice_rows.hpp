@@ -1,0 +1,36 @@
+// The inner loop of the SPH slice field (sph_slice_field.hpp): every particle image within
+// 3h of the plane adds V W(r) and V W(r) v to the samples of each grid row within its
+// reach, a row's span run in whole blocks of kSliceLanes samples in the vector lanes of
+// the best SIMD target this CPU has (Google Highway, chosen at run time as the SPH pair
+// passes choose theirs: engine/sph/simd_dispatch.hpp). Past a span the weight is exactly
+// zero, so the blocks' extra samples (the rows' padding) change nothing.
+#pragma once
+#include <cstddef>
+#include <vector>
+
+namespace magchain {
+
+inline constexpr int kSliceLanes = 8;  // a multiple of every target's lane count
+
+// A particle, or one of its periodic images, in reach of the plane.
+struct SliceStamp {
+  double px, pz;      // its place on the plane
+  double dy2;         // its distance from the plane, squared
+  double vx, vy, vz;  // its velocity
+};
+
+struct SliceSums {
+  double *w, *ux, *uy, *uz;  // nz rows of `stride` >= nx + kSliceLanes samples each
+  std::size_t stride;
+};
+
+struct SliceRowGrid {
+  double x0, z0, spacing;
+  int nx, nz;
+};
+
+// sums += the stamps' weights (h the smoothing length, volume V = dx^3).
+void scatter_slice_stamps(const std::vector<SliceStamp>& stamps, const SliceRowGrid& grid, double h,
+                          double volume, const SliceSums& sums);
+
+}  // namespace magchain
