@@ -74,6 +74,11 @@ class Renderer {
 
   // One point of the theta(t) plot (rad; NaN while the chain is broken: not drawn).
   void add_history(double t, double theta);
+  // The plot emptied (a playback seeking back rebuilds it from the frames before).
+  void clear_history() {
+    hist_t_.clear();
+    hist_theta_.clear();
+  }
   // view: where to look (default: view_geometry(), which follows the chain's mean).
   Image render(const Snapshot& snapshot, const FrameInfo& info, const ViewGeometry* view = nullptr);
   // The view render() uses for this snapshot (for tests: a pixel in world units).
