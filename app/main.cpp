@@ -262,11 +262,21 @@ CLI::App* add_live_command(CLI::App& app, magchain::LiveOptions& live) {
   auto* cmd = app.add_subcommand(
       "live",
       "an interactive session in a web browser: the engine runs, a Dear ImGui panel controls it");
-  cmd->add_option(
-         "source", live.source,
-         "scenario file or name, a checkpoint file (save PATH) or a state stream (its last "
-         "checkpoint)")
+  cmd->add_option("source", live.source,
+                  "scenario file or name, a checkpoint file (save PATH), or a state stream (played "
+                  "back; with --continue its run continues from its last checkpoint)")
       ->required();
+  cmd->add_flag("--continue", live.continue_run,
+                "STREAM: continue its run from its last checkpoint instead of playing it back");
+  cmd->add_option("--fps", live.playback_fps,
+                  "STREAM playback: frames per second while playing (default 10)")
+      ->check(CLI::Range(0.5, 60.0));
+  cmd->add_option("--frame", live.start_frame, "STREAM playback: the frame shown first (from 0)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--lossless", live.lossless,
+                "the page takes PNG frames (the pixels as rendered) instead of JPEG");
+  cmd->add_flag("--no-panel", live.no_panel,
+                "frames without the control panel (view only: what play --out draws)");
   cmd->add_option(
          "--out", live.out,
          "output folder: series, stream, commands.txt, checkpoints (default out/<scenario name>)")

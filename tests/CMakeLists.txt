@@ -43,7 +43,9 @@ foreach(check_name
     "pause_step;PauseStopsTheStepCountStepSampleAdvancesOneSampleASecondPageViewsOnly"
     "slider_breaks;DraggingOmegaPastWcSetsTheSlidersValueAndTheChainBreaks"
     "view;ChoosingFig4InTheComboTurnsTheFrameToTheFig4Look"
-    "save_resume;SaveCheckpointThenRunResumeContinuesTheSessionBitForBit")
+    "save_resume;SaveCheckpointThenRunResumeContinuesTheSessionBitForBit"
+    "playback;PlaybackPauseHoldsStepsMoveOneFrameTheSeekSliderShowsPlayOutsFramePlayAdvances"
+    "lossless;TheLosslessFrameThePageShowsIsTheFramePlayOutRendersInBothViews")
   list(GET check_name 0 check)
   list(GET check_name 1 name)
   add_test(NAME LiveBrowser.${name}

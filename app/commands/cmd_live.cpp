@@ -1,7 +1,8 @@
-// `magchain live SCENARIO|CHECKPOINT [--host 127.0.0.1] [--port 8080] [--size WxH] [--out DIR]`:
-// the engine runs and a web browser shows its frames with a Dear ImGui control panel
-// (app/live/). The run is recorded as `run` records it (app/record/: series, state stream
-// with checkpoints), plus DIR/commands.txt (`magchain step`'s language) and DIR/final.mcp.
+// `magchain live SCENARIO|CHECKPOINT|STREAM --continue [--host 127.0.0.1] [--port 8080]
+// [--size WxH] [--out DIR]`: the engine runs and a web browser shows its frames with a Dear
+// ImGui control panel (app/live/). (A STREAM without --continue is played back:
+// cmd_live_playback.cpp.) The run is recorded as `run` records it (app/record/: series, state
+// stream with checkpoints), plus DIR/commands.txt (`magchain step`'s language) and DIR/final.mcp.
 // Ctrl-C (SIGINT) or SIGTERM ends it normally (exit 0); a port that cannot be listened on
 // is bad input (exit 2).
 #include <fmt/core.h>
@@ -43,6 +44,20 @@ std::string shell_word(const std::string& s) {
 }  // namespace
 
 int cmd_live(const LiveOptions& o) {
+  // A stream is played back unless --continue asks for its run to go on.
+  if (!o.continue_run && is_stream_source(o.source)) return cmd_live_playback(o);
+  if (o.continue_run && !is_stream_source(o.source)) {
+    fmt::print(stderr,
+               "error: --continue: {} is not a state stream (a checkpoint or scenario "
+               "continues or starts without it)\n",
+               o.source);
+    return kExitBadInput;
+  }
+  if (o.start_frame > 0 || o.playback_fps > 0) {
+    fmt::print(stderr, "error: {}: only a STREAM's playback has frames to show\n",
+               o.start_frame > 0 ? "--frame" : "--fps");
+    return kExitBadInput;
+  }
   g_live_stop = false;
   RunOptions ro;
   static_cast<ViewOptions&>(ro) = o;
@@ -96,6 +111,7 @@ int cmd_live(const LiveOptions& o) {
   const RenderSettings& look = plan.sc.render;
   LiveEndpoints endpoints{
       frames, input, seat, bell, look.width, look.height, live_page(plan.sc.params.name)};
+  endpoints.lossless = o.lossless;
   add_live_routes(server, endpoints);
 
   auto previous_int = std::signal(SIGINT, on_live_signal);
@@ -105,7 +121,7 @@ int cmd_live(const LiveOptions& o) {
   try {
     LiveSession session(plan, recorder, frames, input, bell,
                         LiveConfig{o.samples_per_frame, o.frame_steps, o.max_fps, o.paused,
-                                   o.jpeg_quality, replay});
+                                   o.jpeg_quality, replay, !o.no_panel, o.lossless});
     http = std::thread([&] { server.listen_after_bind(); });
     fmt::print("live: http://{}:{}/ controls {} ({} x {} px); output in {}; Ctrl-C ends it\n",
                o.host, port, plan.sc.params.name, look.width, look.height, plan.dir);

@@ -78,9 +78,19 @@ struct LiveOptions : ViewOptions {
   std::int64_t frame_steps = 0;        // base steps per frame instead (0: samples_per_frame)
   bool paused = false;                 // start paused
   int jpeg_quality = 85;
-  double max_fps = 30;  // frames of the engine's progress per second at most
+  double max_fps = 30;           // frames of the engine's progress per second at most
+  bool continue_run = false;     // STREAM: continue the run from its last checkpoint (no playback)
+  double playback_fps = 0;       // STREAM playback: frames per second while playing (0: 10)
+  std::int64_t start_frame = 0;  // STREAM playback: the frame shown first
+  bool lossless = false;         // the page fetches PNG frames instead of JPEG
+  bool no_panel = false;  // the frame without the panel (view only, as `play --out` draws it)
 };
 int cmd_live(const LiveOptions& options);
+// `magchain live STREAM`: the stream's frames played back (app/live/playback_session).
+int cmd_live_playback(const LiveOptions& options);
+// Whether `live`'s source is a state stream: its first bytes, or a `.mcs` name (a damaged
+// stream then gets the reader's message, as `play` gives it).
+bool is_stream_source(const std::string& path);
 
 struct TheoryOptions {
   std::string scenario;  // empty: defaults

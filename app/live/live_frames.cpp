@@ -13,7 +13,8 @@ void LiveFrames::publish(std::vector<std::uint8_t> jpeg, Image image, std::int64
     frame_.t = t;
     frame_.paused = ui.contains("engine") && ui["engine"].value("paused", false);
     frame_.view = ui.value("view", "");
-    ui["frame"] = frame_.seq;
+    ui["seq"] = frame_.seq;
+    if (!ui.contains("frame")) ui["frame"] = frame_.seq;  // a playback names its stream frame
     for (auto it = ui_.begin(); it != ui_.end(); ++it)
       if (!ui.contains(it.key())) ui[it.key()] = it.value();
     ui_ = std::move(ui);

@@ -27,9 +27,9 @@ const img = document.getElementById("frame"), role = document.getElementById("ro
 const keys = ["Tab", "ArrowLeft", "ArrowRight", "ArrowUp", "ArrowDown", "Home", "End",
               "Delete", "Backspace", "Enter", "Escape", " ", "Shift"];
 let token = null, seq = 0, shownUrl = null, captured = false, sending = false;
-let frameW = 0, frameH = 0;
+let frameW = 0, frameH = 0, lossless = false;
 const queue = [];
-window.live = { frames: 0, seq: 0, control: false, refused: 0 };
+window.live = { frames: 0, seq: 0, step: -1, control: false, refused: 0, lossless: false };
 
 function sleep(ms) { return new Promise(r => setTimeout(r, ms)); }
 
@@ -39,6 +39,8 @@ async function hello() {
   token = j.control ? j.token : null;
   frameW = j.width;
   frameH = j.height;
+  lossless = !!j.lossless;  // --lossless: PNG frames, the pixels as rendered
+  window.live.lossless = lossless;
   window.live.control = !!token;
   role.textContent = token ? "You control this session (client " + j.client + ")."
                            : "Viewing only: another client controls this session.";
@@ -48,16 +50,18 @@ async function hello() {
 async function frames() {
   for (;;) {
     try {
-      const r = await fetch("/frame.jpg?after=" + seq + (token ? "&token=" + token : ""),
+      const r = await fetch((lossless ? "/frame.png?after=" : "/frame.jpg?after=") + seq +
+                            (token ? "&token=" + token : ""),
                             { cache: "no-store" });
       if (r.status !== 200) { if (r.status !== 204) await sleep(200); continue; }
-      const n = Number(r.headers.get("X-Frame"));
+      const n = Number(r.headers.get("X-Frame")), step = Number(r.headers.get("X-Step"));
       const url = URL.createObjectURL(await r.blob());
       await new Promise(done => { img.onload = done; img.onerror = done; img.src = url; });
       if (shownUrl) URL.revokeObjectURL(shownUrl);
       shownUrl = url;
       seq = n;
       window.live.seq = n;
+      window.live.step = step;
       window.live.frames += 1;
     } catch (e) {
       await sleep(500);
@@ -156,6 +160,12 @@ async function status() {
       const j = await (await fetch("/ui.json", { cache: "no-store" })).json();
       const now = performance.now(), fps = (window.live.frames - last) * 1000 / (now - t0);
       last = window.live.frames; t0 = now;
+      if (j.mode === "playback") {
+        stat.textContent = "frame " + j.frame + " of " + j.frames + ", t = " + j.t.toFixed(3) +
+          ", step " + j.step + (j.playing ? ", playing" : ", paused") +
+          (j.growing ? " (being written)" : "") + "; " + fps.toFixed(1) + " frames/s here";
+        continue;
+      }
       const e = j.engine;
       stat.textContent = "t = " + e.t.toFixed(3) + ", step " + e.step + ", omega/w_c = " +
         (e.omega_ratio === null ? "--" : e.omega_ratio.toFixed(3)) + ", breakups " + e.breakups +

@@ -75,7 +75,7 @@ class LivePanel {
   // Whether the last frame's ImGui wants the pointer (a drag is in progress, etc.).
   bool active() const { return active_; }
 
- private:
+ protected:  // (the playback panel, app/live/playback_panel, builds on these)
   void rect(const char* id, const std::string& label, double value = 0, double min = 0,
             double max = 0, float item_width = 0);
   void build_look();

@@ -39,7 +39,8 @@ void add_live_routes(httplib::Server& server, LiveEndpoints& ep) {
                          {"control", c.control},
                          {"token", c.control ? json(c.token) : json(nullptr)},
                          {"width", ep.width},
-                         {"height", ep.height}}
+                         {"height", ep.height},
+                         {"lossless", ep.lossless}}
                         .dump(),
                     "application/json");
   });
@@ -62,7 +63,7 @@ void add_live_routes(httplib::Server& server, LiveEndpoints& ep) {
     }
     const PublishedFrame f = ep.frames.wait_newer(after, std::chrono::milliseconds(1000));
     no_store(res);
-    if (f.seq <= after || !f.jpeg) {
+    if (f.seq <= after || !f.jpeg || f.jpeg->empty()) {
       res.status = 204;
       return;
     }
@@ -72,9 +73,26 @@ void add_live_routes(httplib::Server& server, LiveEndpoints& ep) {
     res.set_header("X-View", f.view);
     res.set_content(std::string(f.jpeg->begin(), f.jpeg->end()), "image/jpeg");
   });
-  server.Get("/frame.png", [&ep](const httplib::Request&, httplib::Response& res) {
-    const PublishedFrame f = ep.frames.newest();
+  server.Get("/frame.png", [&ep](const httplib::Request& q, httplib::Response& res) {
+    const std::string token = param(q, "token");
+    if (!token.empty()) (void)ep.seat.controls(token);  // the controller is still there
+    const std::string a = param(q, "after");
+    std::int64_t after = 0;
+    try {
+      after = a.empty() ? 0 : std::stoll(a);
+    } catch (...) {
+      res.status = 400;
+      res.set_content("after: expected a frame number\n", "text/plain");
+      return;
+    }
+    const PublishedFrame f = a.empty()
+                                 ? ep.frames.newest()
+                                 : ep.frames.wait_newer(after, std::chrono::milliseconds(1000));
     no_store(res);
+    if (!a.empty() && f.image && f.seq <= after) {
+      res.status = 204;
+      return;
+    }
     if (!f.image) {
       res.status = 503;
       res.set_content("no frame yet\n", "text/plain");

@@ -178,7 +178,8 @@ void LiveSession::render_frame() {
   Image img = renderer_->render(last_.snapshot, info);
   const auto t1 = Clock::now();
   ++frames_rendered_;
-  std::vector<std::uint8_t> jpeg = encode_jpeg(img, config_.jpeg_quality);
+  std::vector<std::uint8_t> jpeg;
+  if (!config_.lossless) jpeg = encode_jpeg(img, config_.jpeg_quality);
   render_ms_ = 1e3 * std::chrono::duration<double>(t1 - t0).count();
   encode_ms_ = 1e3 * std::chrono::duration<double>(Clock::now() - t1).count();
   if (recording_ && last_.snapshot.step != last_clip_step_) {
@@ -257,8 +258,9 @@ void LiveSession::apply_pending() {
 void LiveSession::start() {
   renderer_ = std::make_unique<Renderer>(plan_.sc.render);
   panel_ = std::make_unique<LivePanel>(plan_.sc.render, config_.samples_per_frame);
-  renderer_->set_panel(
-      {[this](ImGuiIO& io) { panel_->feed(io); }, [this] { panel_->build(panel_state()); }});
+  if (config_.panel)
+    renderer_->set_panel(
+        {[this](ImGuiIO& io) { panel_->feed(io); }, [this] { panel_->build(panel_state()); }});
   running_ = !config_.start_paused;
   const std::string clip_dir = plan_.dir + "/clip";
   clip_writer_ = std::thread([this, clip_dir] {

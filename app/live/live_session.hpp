@@ -41,6 +41,8 @@ struct LiveConfig {
   bool start_paused = false;
   int jpeg_quality = 85;
   std::string replay_command;  // the `magchain step ...` line that replays commands.txt
+  bool panel = true;           // false (--no-panel): the frame without the panel, view only
+  bool lossless = false;       // (--lossless) the page takes PNG frames: no JPEG is encoded
 };
 
 // Wakes the render loop (an input batch came).

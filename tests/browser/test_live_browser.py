@@ -5,7 +5,13 @@ panel is worked through real pointer events on the page's image element, aimed a
 rectangles /ui.json takes from ImGui after each frame, mapped through the element's
 displayed size (the window is smaller than the frame, so the page scales it).
 
-  test_live_browser.py MAGCHAIN CHECK     CHECK: pause_step, slider_breaks, view, save_resume
+  test_live_browser.py MAGCHAIN CHECK     CHECK: pause_step, slider_breaks, view, save_resume,
+                                          playback, lossless
+
+The playback checks play a stream back (`magchain live STREAM --lossless`): the page's
+pixels, read from its image element through a canvas, are compared byte for byte with the
+PNG `magchain play STREAM --out DIR --frame K` writes for the same frame (decoded here
+with zlib: no imaging module is needed).
 
 MAGCHAIN_LIVE_SCREENSHOT=PATH (with the check `slider_breaks`): a screenshot of the page
 after the chain broke, for the README (docs/figures/live.png).
@@ -21,6 +27,9 @@ import sys
 import tempfile
 import time
 import urllib.request
+import base64
+import struct
+import zlib
 
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
@@ -44,13 +53,13 @@ class Live:
     """A `magchain live` child process and its HTTP answers."""
     started = []
 
-    def __init__(self, magchain, workdir, args):
+    def __init__(self, magchain, workdir, args, out=True):
         self.workdir = workdir
         self.out = open(os.path.join(workdir, "live.out"), "w+")
         self.err = open(os.path.join(workdir, "live.err"), "w+")
         size = "%dx%d" % FRAME
-        self.proc = subprocess.Popen([magchain, "live", *args, "--port", "0", "--size", size, "--out",
-                                      os.path.join(workdir, "out")],
+        where = ["--out", os.path.join(workdir, "out")] if out else []  # a playback writes nothing
+        self.proc = subprocess.Popen([magchain, "live", *args, "--port", "0", "--size", size, *where],
                                      cwd=workdir, stdout=self.out, stderr=self.err)
         Live.started.append(self)
         self.url = None
@@ -164,6 +173,18 @@ class Page:
           let white = 0;
           for (let i = 0; i < d.length; i += 4) if (d[i] > 235 && d[i + 1] > 235 && d[i + 2] > 235) white++;
           return white / (d.length / 4); })()""")
+
+    def pixels(self):
+        """The RGBA bytes of the frame the page shows (its image element drawn on a canvas)."""
+        data = self.js("""(() => {
+          const img = document.getElementById('frame'), c = document.createElement('canvas');
+          c.width = img.naturalWidth; c.height = img.naturalHeight;
+          const x = c.getContext('2d'); x.drawImage(img, 0, 0);
+          const d = x.getImageData(0, 0, c.width, c.height).data;
+          let s = '';
+          for (let i = 0; i < d.length; i += 0x8000) s += String.fromCharCode.apply(null, d.subarray(i, i + 0x8000));
+          return [c.width, c.height, btoa(s)]; })()""")
+        return data[0], data[1], base64.b64decode(data[2])
 
     def close(self):
         try:
@@ -299,7 +320,149 @@ def save_resume(magchain, workdir):
         check(a[s] == b[s], "step %d: the live session's row\n  %s\nand run --resume's\n  %s\ndiffer" % (s, a[s], b[s]))
 
 
-CHECKS = {"pause_step": pause_step, "slider_breaks": slider_breaks, "view": view, "save_resume": save_resume}
+def read_png(path):
+    """(width, height, RGBA bytes) of an 8-bit RGB or RGBA PNG, non-interlaced (what magchain writes)."""
+    data = open(path, "rb").read()
+    check(data[:8] == b"\x89PNG\r\n\x1a\n", path + " is not a PNG")
+    pos, idat, w = 8, b"", 0
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + n]
+        if kind == b"IHDR":
+            w, h, depth, colour, _, _, interlace = struct.unpack(">IIBBBBB", body)
+            check(depth == 8 and colour in (2, 6) and interlace == 0, "%s: PNG kind %d/%d" % (path, depth, colour))
+            bpp = 4 if colour == 6 else 3
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    raw, stride = zlib.decompress(idat), w * bpp
+    out, prev = bytearray(), bytearray(stride)
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - bpp] if i >= bpp else 0
+            b, c = prev[i], prev[i - bpp] if i >= bpp else 0
+            if f == 1:
+                line[i] = (line[i] + a) & 255
+            elif f == 2:
+                line[i] = (line[i] + b) & 255
+            elif f == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        out += line if bpp == 4 else b"".join(bytes(line[i:i + 3]) + b"\xff" for i in range(0, stride, 3))
+        prev = line
+    return w, h, bytes(out)
+
+
+def record_stream(magchain, workdir):
+    r = subprocess.run([magchain, "run", "quick", "--out", os.path.join(workdir, "run"), "-q", "--no-frames",
+                        "--set", "time.rotations=0.1"], cwd=workdir, capture_output=True, text=True, timeout=120)
+    check(r.returncode == 0, "run failed: " + r.stderr)
+    return os.path.join(workdir, "run", "run.mcs")
+
+
+def play_frame(magchain, workdir, stream, k, args=()):
+    """What `magchain play STREAM --out DIR --frame K` renders for frame K: (w, h, RGBA)."""
+    out = os.path.join(workdir, "play_%d_%s" % (k, "_".join(args) or "fig2"))
+    r = subprocess.run([magchain, "play", stream, "--out", out, "--frame", str(k), "--size", "%dx%d" % FRAME,
+                        *args], cwd=workdir, capture_output=True, text=True, timeout=120)
+    check(r.returncode == 0, "play failed: " + r.stderr)
+    return read_png(os.path.join(out, "frame_%06d.png" % k))
+
+
+def differing(a, b, skip=None):
+    """Pixels that differ between two (w, h, RGBA) images, outside the rectangle skip."""
+    check(a[:2] == b[:2], "sizes differ: %r and %r" % (a[:2], b[:2]))
+    w, h = a[:2]
+    n = 0
+    for y in range(h):
+        row_a, row_b = a[2][4 * w * y:4 * w * (y + 1)], b[2][4 * w * y:4 * w * (y + 1)]
+        if row_a == row_b:
+            continue
+        for x in range(w):
+            if skip and skip[0] <= x <= skip[2] and skip[1] <= y <= skip[3]:
+                continue
+            if row_a[4 * x:4 * x + 4] != row_b[4 * x:4 * x + 4]:
+                n += 1
+    return n
+
+
+def playback(magchain, workdir):
+    stream = record_stream(magchain, workdir)
+    live = Live(magchain, workdir, [stream, "--paused", "--lossless", "--fps", "4"], out=False)
+    page = Page(live.url)
+    try:
+        ui = live.ui_when(lambda u: u.get("mode") == "playback" and u["frame"] == 0, what="the playback at frame 0")
+        n = ui["frames"]
+        check(n >= 8, "the stream has %d frames" % n)
+        time.sleep(0.5)
+        check(live.ui()["frame"] == 0, "paused, the frame moved on")
+        page.click(ui, widget(ui, "forward"))
+        ui = live.ui_when(lambda u: u["frame"] != 0, what="one frame forward")
+        check(ui["frame"] == 1, "Frame > went to frame %d, not 1" % ui["frame"])
+        page.click(ui, widget(ui, "forward"))
+        ui = live.ui_when(lambda u: u["frame"] != 1, what="one more frame forward")
+        check(ui["frame"] == 2, "Frame > went to frame %d, not 2" % ui["frame"])
+        page.click(ui, widget(ui, "back"))
+        ui = live.ui_when(lambda u: u["frame"] != 2, what="one frame back")
+        check(ui["frame"] == 1, "< Frame went to frame %d, not 1" % ui["frame"])
+        # The seek slider dragged from its grab to 0.6 of its track.
+        s = widget(ui, "seek")
+        y = 0.5 * (s["y0"] + s["y1"])
+        span = s["frame_x1"] - s["x0"]
+        page.drag(ui, s["x0"] + span * s["value"] / s["max"] + 4, y, s["x0"] + 0.6 * span, y)
+        ui = live.ui_when(lambda u: u["frame"] > 2 and widget(u, "seek")["value"] == u["frame"],
+                          what="the frame under the seek slider")
+        k = ui["frame"]
+        check(n // 3 < k < n - 1, "the slider dragged to 0.6 shows frame %d of %d" % (k, n))
+        time.sleep(0.5)
+        check(live.ui()["frame"] == k, "paused, the frame moved on from the slider's")
+        page.wait_js("window.live.step === %d" % ui["step"], 10, "frame %d on the page" % k)
+        got = page.pixels()
+        p = live.ui()["panel_rect"]
+        skip = (int(p["x0"]), int(p["y0"]), int(p["x1"]) + 1, int(p["y1"]) + 1)
+        want = play_frame(magchain, workdir, stream, k)
+        d = differing(got, want, skip)
+        check(d == 0, "frame %d: %d pixels outside the panel differ from play --out's" % (k, d))
+        check(differing(got, want) > 0, "the panel is not in the frame")
+        # Play advances; Pause holds.
+        page.click(ui, widget(ui, "play"))
+        ui = live.ui_when(lambda u: u["playing"] and u["frame"] > k, what="playing on from frame %d" % k)
+        ui = live.ui_when(lambda u: widget(u, "play")["label"] == "Pause", what="the Pause label")
+        page.click(ui, widget(ui, "play"))
+        ui = live.ui_when(lambda u: not u["playing"], what="paused again")
+        f = ui["frame"]
+        time.sleep(0.6)
+        check(live.ui()["frame"] == f, "paused, the frame moved on from %d" % f)
+    finally:
+        page.close()
+    check(live.stop() == 0, "live did not end cleanly: " + live.stderr())
+
+
+def lossless(magchain, workdir):
+    stream = record_stream(magchain, workdir)
+    for k, args in ((6, ()), (3, ("--view", "fig4"))):
+        live = Live(magchain, workdir, [stream, "--paused", "--lossless", "--no-panel", "--frame", str(k), *args],
+                    out=False)
+        page = Page(live.url)
+        try:
+            ui = live.ui_when(lambda u: u["frame"] == k, what="frame %d" % k)
+            check(ui["widgets"] == [], "--no-panel lists widgets")
+            page.wait_js("window.live.lossless && window.live.step === %d" % ui["step"], 10, "frame %d" % k)
+            got = page.pixels()
+        finally:
+            page.close()
+        check(live.stop() == 0, "live did not end cleanly: " + live.stderr())
+        want = play_frame(magchain, workdir, stream, k, args)
+        d = differing(got, want)
+        check(d == 0, "frame %d %s: %d pixels differ from play --out's" % (k, " ".join(args), d))
+
+
+CHECKS = {"pause_step": pause_step, "slider_breaks": slider_breaks, "view": view, "save_resume": save_resume,
+          "playback": playback, "lossless": lossless}
 
 
 def main():
