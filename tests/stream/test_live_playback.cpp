@@ -236,6 +236,45 @@ TEST_F(LivePlayback, TheLosslessFrameWithoutThePanelIsTheFramePlayOutRenders) {
   }
 }
 
+// The engine's own session (not a playback), --lossless --no-panel: the frame of sample S
+// is play --out's frame of S from the session's stream, bit for bit, with the overlay's
+// steps/s off on both sides (a wall-clock figure of the running engine; play shows "--").
+// The theta(t) plot agrees: the session plots every sample, and the quick scenario streams
+// every sample (output.stream_every = 1), which play plots.
+TEST_F(LivePlayback, TheEngineSessionsLosslessFrameOfASampleIsPlayOutsWithoutStepsPerSecond) {
+  const int port = start(
+      "quick --lossless --no-panel --size 400x300 --max-fps 5 --out out "
+      "--set render.overlay.speed=false --set time.rotations=100");
+  ASSERT_GT(port, 0) << slurp(dir_ / "live.err");
+  httplib::Client c("127.0.0.1", port);
+  std::string body, step;
+  for (int seq = 0; seq < 6;) {  // a few frames on, the engine well past its start
+    auto r = c.Get(("/frame.png?after=" + std::to_string(seq)).c_str());
+    ASSERT_TRUE(r);
+    if (r->status != 200) continue;
+    seq = std::stoi(r->get_header_value("X-Frame"));
+    body = r->body;
+    step = r->get_header_value("X-Step");
+  }
+  EXPECT_EQ(stop(), 0) << slurp(dir_ / "live.err");
+  ASSERT_GT(std::stoll(step), 0);
+  std::ofstream(dir_ / "got.png", std::ios::binary) << body;
+  magchain::stream::StateStreamReader r((dir_ / "out/run.mcs").string());
+  std::size_t k = r.frames();
+  for (std::size_t i = 0; i < r.frames(); ++i)
+    if (std::to_string(r.entries()[i].step) == step) k = i;
+  ASSERT_LT(k, r.frames()) << "no stream frame of step " << step;
+  ASSERT_EQ(magchain("play out/run.mcs --out play --size 400x300 --set render.overlay.speed=false "
+                     "--frame " +
+                     std::to_string(k)),
+            0)
+      << slurp(dir_ / "err.txt");
+  const magchain::Image got = magchain::read_png((dir_ / "got.png").string());
+  const magchain::Image want = magchain::read_png((dir_ / "play" / magchain_frame(k)).string());
+  ASSERT_EQ(got.width, want.width);
+  EXPECT_TRUE(got.rgba == want.rgba) << "step " << step << ": the session's frame differs";
+}
+
 // With the panel: the frame the seek slider shows is play --out's outside the panel's window.
 TEST_F(LivePlayback, TheSeekedFrameIsPlayOutsOutsideThePanel) {
   record();
