@@ -261,7 +261,8 @@ CLI::App* add_serve_command(CLI::App& app, magchain::ServeOptions& serve) {
 CLI::App* add_live_command(CLI::App& app, magchain::LiveOptions& live) {
   auto* cmd = app.add_subcommand(
       "live",
-      "an interactive session in a web browser: the engine runs, a Dear ImGui panel controls it");
+      "an interactive session in a web browser: the engine runs, a Dear ImGui panel controls it; "
+      "or a state stream played back");
   cmd->add_option("source", live.source,
                   "scenario file or name, a checkpoint file (save PATH), or a state stream (played "
                   "back; with --continue its run continues from its last checkpoint)")

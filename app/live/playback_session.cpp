@@ -252,7 +252,12 @@ void PlaybackSession::turn() {
     render_frame();
     take_actions(panel_->take_playback_actions());
   } else {
-    bell_.wait(std::chrono::milliseconds(playing_ ? 2 : 20));
+    // Until the next frame is due (input rings the bell), 20 ms at most.
+    auto wait = std::chrono::milliseconds(20);
+    if (playing_)
+      wait = std::clamp(std::chrono::duration_cast<std::chrono::milliseconds>(next_tick_ - now),
+                        std::chrono::milliseconds(1), wait);
+    bell_.wait(wait);
   }
 }
 
