@@ -1,7 +1,8 @@
 // `magchain live STREAM`: a recorded stream played back, driven over HTTP as the page
-// drives it (input batches aimed at the rectangles /ui.json takes from ImGui). Pause holds
-// the frame, one frame forward and back move exactly one frame, the seek slider shows the
-// frame under it (its index, t and step those of the stream's index), Play advances; with
+// drives it (input batches aimed at the rectangles /ui.json takes from ImGui). Pause (the
+// button or the space key) holds the frame, one frame forward and back move exactly one frame, the
+// seek slider shows the frame under it (its index, t and step those of the stream's index), Play
+// advances; with
 // --no-panel and --lossless the PNG the page gets is the frame `play --out --frame K`
 // renders, bit for bit; a stream still being written grows on the slider; --continue
 // still continues the run; a damaged stream is exit 2 named as `play` names it. (The same
@@ -176,6 +177,13 @@ TEST_F(LivePlayback, PauseHoldsStepsMoveOneFrameTheSeekSliderShowsItsFrameAndPla
   ui = ui_when(c, [&](const json& u) { return u["playing"].get<bool>() && frame_of(u) < n - 1; });
   ui = ui_when(c, [](const json& u) { return widget(u, "play")["label"] == "Pause"; });
   ASSERT_EQ(click(c, widget(ui, "play")), 200);
+  ui = ui_when(c, [](const json& u) { return !u["playing"].get<bool>(); });
+  expect_stays(c, frame_of(ui));
+  // The space key plays and pauses too.
+  const std::string space = R"([{"t":"key","k":" ","down":true},{"t":"key","k":" ","down":false}])";
+  ASSERT_EQ(send(c, space), 200);
+  ui = ui_when(c, [](const json& u) { return u["playing"].get<bool>(); });
+  ASSERT_EQ(send(c, space), 200);
   ui = ui_when(c, [](const json& u) { return !u["playing"].get<bool>(); });
   expect_stays(c, frame_of(ui));
   EXPECT_EQ(stop(), 0) << slurp(dir_ / "live.err");
