@@ -37,16 +37,24 @@ void frame_case(const char* label, RenderSettings s, const Snapshot& snap, const
   Image img = r.render(snap, info);  // first frame: shader compilation, font atlas
   const double first = since(t0);
   t0 = Clock::now();
+  timespec c0{}, c1{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
   for (int i = 0; i < reps; ++i) img = r.render(snap, info);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
   const double render_ms = 1e3 * since(t0) / reps;
+  // CPU time of the whole process: the render thread and llvmpipe's rasterizer threads.
+  const double cpu_ms = 1e3 *
+                        (static_cast<double>(c1.tv_sec - c0.tv_sec) +
+                         1e-9 * static_cast<double>(c1.tv_nsec - c0.tv_nsec)) /
+                        reps;
   const std::string png = (std::filesystem::temp_directory_path() / "magchain_bench_frame.png").string();
   t0 = Clock::now();
   for (int i = 0; i < reps; ++i) write_png(png, img);
   const double png_ms = 1e3 * since(t0) / reps;
   const auto bytes = std::filesystem::file_size(png);
   std::filesystem::remove(png);
-  fmt::print("  {:44} {:8.1f} ms render {:8.1f} ms PNG ({:.0f} KiB)   first frame {:.0f} ms\n", label, render_ms,
-             png_ms, static_cast<double>(bytes) / 1024.0, 1e3 * first);
+  fmt::print("  {:44} {:8.1f} ms render ({:.1f} ms CPU) {:8.1f} ms PNG ({:.0f} KiB)   first frame {:.0f} ms\n", label,
+             render_ms, cpu_ms, png_ms, static_cast<double>(bytes) / 1024.0, 1e3 * first);
 }
 
 struct EngineRun {

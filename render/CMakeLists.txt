@@ -28,7 +28,7 @@ target_link_libraries(magchain_imgui_gl3 PRIVATE PkgConfig::IMGUI)
 set_target_properties(magchain_imgui_gl3 PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(magchain_render STATIC
-  render_settings.cpp image.cpp colormap.cpp implied_flow.cpp sph_slice_field.cpp sph_slice_rows.cpp axis_ticks.cpp flow_marks.cpp osmesa_context.cpp framebuffer.cpp renderer.cpp chart.cpp
+  render_settings.cpp image.cpp colormap.cpp implied_flow.cpp sph_slice_field.cpp sph_slice_rows.cpp field_pixels.cpp axis_ticks.cpp flow_marks.cpp osmesa_context.cpp framebuffer.cpp renderer.cpp chart.cpp
   data_dir.cpp
   $<TARGET_OBJECTS:magchain_imgui_gl3>)
 magchain_precompile(magchain_render)

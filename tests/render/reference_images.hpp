@@ -52,6 +52,9 @@ inline void expect_matches_reference(const std::string& name, const Image& actua
   const Image expected = read_png(ref.string());
   const ImageDiff d = compare_images(actual, expected, kTolerance.channel_threshold);
   const std::string why = check_tolerance(d, kTolerance);
+  std::cout << name << " against its reference: max channel difference " << d.max_channel_diff
+            << ", " << d.differing << " pixels beyond " << kTolerance.channel_threshold << ", PSNR "
+            << d.psnr << " dB\n";
   if (!why.empty()) {
     const fs::path dir = failure_dir();
     fs::create_directories(dir);

@@ -1,0 +1,82 @@
+#include "render/field_pixels.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+namespace magchain {
+
+namespace {
+
+// The pixels [p0, p1) of a frame axis whose centres fall in [e0, e1) (GL's rule for
+// the pixels a rectangle covers), clipped to [0, n).
+void covered(double e0, double e1, int n, int& p0, int& p1) {
+  p0 = std::clamp(static_cast<int>(std::ceil(e0 - 0.5)), 0, n);
+  p1 = std::clamp(static_cast<int>(std::ceil(e1 - 0.5)), 0, n);
+}
+
+// Where a pixel centre falls among n samples spread over [e0, e1): the two samples
+// either side of it (clamped to the edge) and the weight of the second.
+struct Tap {
+  int a, b;
+  float f;
+};
+Tap tap(double centre, double e0, double e1, int n) {
+  const double t = (centre - e0) / (e1 - e0) * n - 0.5;
+  const double fl = std::floor(t);
+  const int i = static_cast<int>(fl);
+  return {std::clamp(i, 0, n - 1), std::clamp(i + 1, 0, n - 1), static_cast<float>(t - fl)};
+}
+
+}  // namespace
+
+FieldPixels colour_field(const std::vector<float>& speed, int nx, int nz, double x0, double z0,
+                         double x1, double z1, double vmax, const ColorTable& colors, double cx,
+                         double cz, double ppu, int w, int h) {
+  FieldPixels out;
+  if (nx <= 0 || nz <= 0 || speed.size() < static_cast<std::size_t>(nx) * nz) return out;
+  // The rectangle in frame pixels (GL: x right, y up from the bottom row).
+  const double ex0 = (x0 - cx) * ppu + 0.5 * w, ex1 = (x1 - cx) * ppu + 0.5 * w;
+  const double ey0 = (z0 - cz) * ppu + 0.5 * h, ey1 = (z1 - cz) * ppu + 0.5 * h;
+  int px0, px1, py0, py1;
+  covered(ex0, ex1, w, px0, px1);
+  covered(ey0, ey1, h, py0, py1);
+  if (px1 <= px0 || py1 <= py0) return out;
+  out.x = px0;
+  out.y = py0;
+  out.width = px1 - px0;
+  out.height = py1 - py0;
+  out.rgba.resize(static_cast<std::size_t>(out.width) * out.height * 4);
+  std::vector<Tap> columns(static_cast<std::size_t>(out.width));
+  for (int p = px0; p < px1; ++p)
+    columns[static_cast<std::size_t>(p - px0)] = tap(p + 0.5, ex0, ex1, nx);
+  // The colour table as floats, with its last entry repeated (t = 255 takes entry 255).
+  std::vector<float> table(257 * 3);
+  for (std::size_t k = 0; k < 257; ++k)
+    for (std::size_t c = 0; c < 3; ++c)
+      table[3 * k + c] = static_cast<float>(colors[std::min<std::size_t>(k, 255)][c]);
+  const float inv_vmax = static_cast<float>(1.0 / vmax);
+  std::vector<float> row(static_cast<std::size_t>(nx));
+  for (int q = py0; q < py1; ++q) {
+    // The samples' rows interpolated to this pixel row, then each pixel along it.
+    const Tap r = tap(q + 0.5, ey0, ey1, nz);
+    const float* a = speed.data() + static_cast<std::size_t>(r.a) * nx;
+    const float* b = speed.data() + static_cast<std::size_t>(r.b) * nx;
+    for (int i = 0; i < nx; ++i) row[i] = a[i] + r.f * (b[i] - a[i]);
+    std::uint8_t* dst = out.rgba.data() + static_cast<std::size_t>(q - py0) * out.width * 4;
+    for (const Tap& c : columns) {
+      const float v = row[c.a] + c.f * (row[c.b] - row[c.a]);
+      const float t = 255.0f * std::clamp(v * inv_vmax, 0.0f, 1.0f);
+      const auto k = static_cast<std::size_t>(t);
+      const float f = t - static_cast<float>(k);
+      for (std::size_t ch = 0; ch < 3; ++ch) {
+        const float lo = table[3 * k + ch], hi = table[3 * k + 3 + ch];
+        *dst++ = static_cast<std::uint8_t>(lo + f * (hi - lo) + 0.5f);
+      }
+      *dst++ = 255;
+    }
+  }
+  return out;
+}
+
+}  // namespace magchain
