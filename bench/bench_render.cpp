@@ -39,7 +39,13 @@ void frame_case(const char* label, RenderSettings s, const Snapshot& snap, const
   t0 = Clock::now();
   timespec c0{}, c1{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
-  for (int i = 0; i < reps; ++i) img = r.render(snap, info);
+  // Each frame a snapshot of its own time, as a run's frames are (a frame of the same
+  // snapshot again would take the renderer's cached SPH field).
+  Snapshot frame = snap;
+  for (int i = 0; i < reps; ++i) {
+    frame.t = snap.t + 1e-9 * (i + 1);
+    img = r.render(frame, info);
+  }
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
   const double render_ms = 1e3 * since(t0) / reps;
   // CPU time of the whole process: the render thread and llvmpipe's rasterizer threads.

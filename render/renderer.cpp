@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <functional>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -513,6 +514,55 @@ void Renderer::draw_slab_points(const Snapshot& s, const FrameInfo& info, const 
   }
 }
 
+namespace {
+
+// A 64-bit hash of an array of values, 4 bytes at a time (multiply and rotate).
+template <class T>
+void mix_bytes(std::uint64_t& hsh, const T* data, std::size_t count) {
+  const auto* b = reinterpret_cast<const unsigned char*>(data);
+  const std::size_t n = count * sizeof(T);
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    std::uint32_t w;
+    std::memcpy(&w, b + i, 4);
+    hsh = ((hsh ^ w) * 0x9E3779B97F4A7C15ull);
+    hsh ^= hsh >> 29;
+  }
+  for (; i < n; ++i) hsh = (hsh ^ b[i]) * 1099511628211ull;
+}
+template <class T>
+void mix(std::uint64_t& hsh, const T& v) {
+  mix_bytes(hsh, &v, 1);
+}
+
+}  // namespace
+
+const SliceField& Renderer::slice_field(const Snapshot& s, const FrameInfo& info,
+                                        const SliceGrid& grid, double h, double dx) {
+  // The key: a hash of everything the field depends on (every particle's position and
+  // velocity, about 0.1 ms for 30 k particles against milliseconds for the field).
+  std::uint64_t key = 1469598103934665603ull;
+  for (const double v : {s.t, grid.x0, grid.z0, grid.y0, grid.spacing, h, dx, info.box.x(),
+                         info.box.y(), info.box.z(), s.beads.radius})
+    mix(key, v);
+  mix(key, s.step);
+  mix(key, grid.nx);
+  mix(key, grid.nz);
+  const auto& fx = s.fluid->x;
+  const auto& fv = s.fluid->v;
+  mix(key, fx.size());
+  mix(key, fv.size());
+  mix_bytes(key, fx.data(), fx.size());
+  mix_bytes(key, fv.data(), fv.size());
+  for (const Vec3& b : s.beads.x) mix(key, b);
+  if (!slice_cache_.valid || slice_cache_.key != key) {
+    slice_cache_.field = sph_slice_field(*s.fluid, s.beads, info.box, h, dx, grid);
+    slice_cache_.key = key;
+    slice_cache_.valid = true;
+  }
+  return slice_cache_.field;
+}
+
 void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeometry& g) {
   Gl& gl = *gl_;
   const int w = settings_.width, h = settings_.height;
@@ -529,7 +579,7 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
     const double dx = info.particle_spacing > 0 ? info.particle_spacing : 1.0 / 3.0;
     const double hk = info.smoothing_length > 0 ? info.smoothing_length : dx;
     grid = view_slice_grid(g.cx, g.cz, g.y0, g.ppu, w, h, settings_.grid, hk);
-    field = sph_slice_field(*s.fluid, s.beads, info.box, hk, dx, grid);
+    field = slice_field(s, info, grid, hk, dx);
   }
   if (particles && settings_.fluid == "field") {
     // Drawn with linear filtering between the samples.

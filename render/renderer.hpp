@@ -17,6 +17,7 @@
 #include "engine/snapshot.hpp"
 #include "render/image.hpp"
 #include "render/render_settings.hpp"
+#include "render/sph_slice_field.hpp"
 
 struct ImGuiIO;
 
@@ -106,6 +107,16 @@ class Renderer {
   std::unique_ptr<Gl> gl_;
   std::vector<float> hist_t_, hist_theta_;
   double vmax_ = 1;  // colour scale of the current frame
+  // The SPH slice field of the last frame and what it was computed from: a frame of the
+  // same snapshot in the same view (the live panel's frames while paused, a playback
+  // standing on a frame) takes it again instead of summing it anew.
+  struct SliceCache {
+    std::uint64_t key = 0;
+    bool valid = false;
+    SliceField field;
+  } slice_cache_;
+  const SliceField& slice_field(const Snapshot& s, const FrameInfo& info, const SliceGrid& grid,
+                                double h, double dx);
 };
 
 }  // namespace magchain

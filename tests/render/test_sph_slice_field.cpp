@@ -233,3 +233,35 @@ TEST(SphSliceField, EverySampleIsTheBruteForceSumOverAllParticlesAndImages) {
   EXPECT_LT(worst_w, 1e-12);
   EXPECT_LT(worst_u, 1e-12);
 }
+
+TEST(SphSliceField, TheRendererRecomputesTheFieldWhenOneParticleChanges) {
+  // The renderer keeps the last frame's field for a frame of the same snapshot (the live
+  // panel while paused); a snapshot that differs in one particle's velocity only, at the
+  // same step and time, must not be drawn from it.
+  const Vec3 L(12, 4, 8);
+  Snapshot snap;
+  FluidState f = lattice(L, kDx, [](const Vec3& x) { return Vec3(0.01 * x.z(), 0, 0); });
+  snap.fluid = std::make_shared<FluidState>(f);
+  RenderSettings rs;
+  rs.width = 160;
+  rs.height = 96;
+  rs.whole_box = true;
+  rs.overlay.enabled = false;
+  rs.color_max = 0.2;
+  FrameInfo info;
+  info.box = L;
+  info.particle_spacing = kDx;
+  Renderer r(rs);
+  const Image first = r.render(snap, info);
+  EXPECT_EQ(compare_images(r.render(snap, info), first, 0).max_channel_diff, 0);
+  // The particle nearest the plane's centre, turned fast.
+  std::size_t near = 0;
+  for (std::size_t j = 0; j < f.x.size(); ++j)
+    if ((f.x[j].cast<double>() - Vec3(6, 2, 4)).norm() <
+        (f.x[near].cast<double>() - Vec3(6, 2, 4)).norm())
+      near = j;
+  f.v[near] = Vec3(0.2, 0, 0).cast<float>();
+  snap.fluid = std::make_shared<FluidState>(f);
+  const ImageDiff d = compare_images(r.render(snap, info), first, 2);
+  EXPECT_GT(d.differing, 10) << "a changed particle was drawn from the cached field";
+}
