@@ -11,7 +11,7 @@ add_library(magchain_app STATIC
   commands/cmd_chart.cpp commands/cmd_live.cpp commands/cmd_live_playback.cpp
   live/live_input.cpp live/live_panel.cpp live/live_frames.cpp live/live_session.cpp
   live/live_routes.cpp live/live_page.cpp live/jpeg_frame.cpp
-  live/playback_panel.cpp live/playback_session.cpp
+  live/playback_panel.cpp live/playback_session.cpp live/live_serving.cpp
   run/run_plan.cpp run/output_folder.cpp run/interrupt.cpp
   record/run_output.cpp record/run_recorder.cpp
   resume/simulation_source.cpp resume/checkpoint_file.cpp resume/run_resume.cpp resume/resume_frames.cpp

@@ -16,6 +16,7 @@
 #include "app/commands/commands.hpp"
 #include "app/live/live_page.hpp"
 #include "app/live/live_routes.hpp"
+#include "app/live/live_serving.hpp"
 #include "app/live/live_session.hpp"
 #include "app/record/run_recorder.hpp"
 #include "app/resume/simulation_source.hpp"
@@ -27,9 +28,6 @@
 namespace magchain {
 
 namespace {
-
-std::atomic<bool> g_live_stop{false};
-extern "C" void on_live_signal(int) { g_live_stop = true; }
 
 // A word of a shell command line, quoted when it needs it.
 std::string shell_word(const std::string& s) {
@@ -58,7 +56,6 @@ int cmd_live(const LiveOptions& o) {
                o.start_frame > 0 ? "--frame" : "--fps");
     return kExitBadInput;
   }
-  g_live_stop = false;
   RunOptions ro;
   static_cast<ViewOptions&>(ro) = o;
   ro.out = o.out;
@@ -114,28 +111,18 @@ int cmd_live(const LiveOptions& o) {
   endpoints.lossless = o.lossless;
   add_live_routes(server, endpoints);
 
-  auto previous_int = std::signal(SIGINT, on_live_signal);
-  auto previous_term = std::signal(SIGTERM, on_live_signal);
-  int code = kExitOk;
-  std::thread http;
-  try {
-    LiveSession session(plan, recorder, frames, input, bell,
-                        LiveConfig{o.samples_per_frame, o.frame_steps, o.max_fps, o.paused,
-                                   o.jpeg_quality, replay, !o.no_panel, o.lossless, o.render_nice});
-    http = std::thread([&] { server.listen_after_bind(); });
-    fmt::print("live: http://{}:{}/ controls {} ({} x {} px); output in {}; Ctrl-C ends it\n",
-               o.host, port, plan.sc.params.name, look.width, look.height, plan.dir);
-    std::fflush(stdout);
-    code = session.run(g_live_stop);
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    code = kExitFailure;
-  }
-  frames.close();
-  server.stop();
-  if (http.joinable()) http.join();
-  std::signal(SIGINT, previous_int);
-  std::signal(SIGTERM, previous_term);
+  const int code = serve_live_session(
+      server, frames, [&](const std::atomic<bool>& stop, const std::function<void()>& listen) {
+        LiveSession session(
+            plan, recorder, frames, input, bell,
+            LiveConfig{o.samples_per_frame, o.frame_steps, o.max_fps, o.paused, o.jpeg_quality,
+                       replay, !o.no_panel, o.lossless, o.render_nice});
+        listen();
+        fmt::print("live: http://{}:{}/ controls {} ({} x {} px); output in {}; Ctrl-C ends it\n",
+                   o.host, port, plan.sc.params.name, look.width, look.height, plan.dir);
+        std::fflush(stdout);
+        return session.run(stop);
+      });
   if (code == kExitOk) fmt::print("live: ended; {}/commands.txt replays it\n", plan.dir);
   return code;
 }

@@ -11,28 +11,24 @@
 #include <fmt/core.h>
 
 #include <atomic>
-#include <csignal>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <thread>
+#include <functional>
 
 #include "app/commands/commands.hpp"
 #include "app/live/live_page.hpp"
 #include "app/live/live_routes.hpp"
+#include "app/live/live_serving.hpp"
 #include "app/live/live_session.hpp"
 #include "app/live/playback_session.hpp"
 #include "app/play/stream_view.hpp"
 #include "app/resume/checkpoint_file.hpp"
+#include "app/resume/simulation_source.hpp"
 #include "app/serve/guarded_http_server.hpp"
 #include "engine/io/stream_format.hpp"
 
 namespace magchain {
 
 namespace {
-
-std::atomic<bool> g_playback_stop{false};
-extern "C" void on_playback_signal(int) { g_playback_stop = true; }
 
 bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
@@ -42,13 +38,7 @@ bool ends_with(const std::string& s, const std::string& tail) {
 
 bool is_stream_source(const std::string& path) {
   if (ends_with(path, ".mcs")) return true;  // a damaged one gets the reader's message
-  if (is_checkpoint_file(path)) return false;
-  std::ifstream in(path, std::ios::binary);
-  std::uint8_t head[4] = {};
-  in.read(reinterpret_cast<char*>(head), 4);
-  std::uint32_t magic = 0;
-  std::memcpy(&magic, head, 4);
-  return in.gcount() == 4 && magic == stream::kZstdMagic;
+  return !is_checkpoint_file(path) && starts_as_stream(path);
 }
 
 int cmd_live_playback(const LiveOptions& o) {
@@ -108,32 +98,19 @@ int cmd_live_playback(const LiveOptions& o) {
   endpoints.lossless = o.lossless;
   add_live_routes(server, endpoints);
 
-  g_playback_stop = false;
-  auto previous_int = std::signal(SIGINT, on_playback_signal);
-  auto previous_term = std::signal(SIGTERM, on_playback_signal);
-  int code = kExitOk;
-  std::thread http;
-  try {
-    PlaybackSession session(
-        r, sc.render, stream_frame_info(r.header()), frames, input, bell,
-        PlaybackConfig{o.source, o.playback_fps > 0 ? o.playback_fps : 10.0, o.paused, !o.no_panel,
-                       o.lossless, o.jpeg_quality, o.start_frame});
-    http = std::thread([&] { server.listen_after_bind(); });
-    fmt::print("live: http://{}:{}/ plays back {} ({} frames{}, {} x {} px); Ctrl-C ends it\n",
-               o.host, port, o.source, r.frames(), r.indexed() ? "" : " so far", look.width,
-               look.height);
-    std::fflush(stdout);
-    code = session.run(g_playback_stop);
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    code = kExitFailure;
-  }
-  frames.close();
-  server.stop();
-  if (http.joinable()) http.join();
-  std::signal(SIGINT, previous_int);
-  std::signal(SIGTERM, previous_term);
-  return code;
+  return serve_live_session(
+      server, frames, [&](const std::atomic<bool>& stop, const std::function<void()>& listen) {
+        PlaybackSession session(
+            r, sc.render, stream_frame_info(r.header()), frames, input, bell,
+            PlaybackConfig{o.source, o.playback_fps > 0 ? o.playback_fps : 10.0, o.paused,
+                           !o.no_panel, o.lossless, o.jpeg_quality, o.start_frame});
+        listen();
+        fmt::print("live: http://{}:{}/ plays back {} ({} frames{}, {} x {} px); Ctrl-C ends it\n",
+                   o.host, port, o.source, r.frames(), r.indexed() ? "" : " so far", look.width,
+                   look.height);
+        std::fflush(stdout);
+        return session.run(stop);
+      });
 }
 
 }  // namespace magchain

@@ -97,35 +97,63 @@ void LivePanel::open_combo_rect(const char* id) {
   if (it != last_.end()) rects_.push_back(it->second);
 }
 
-void LivePanel::build(const PanelState& s) {
-  rects_.clear();
+nlohmann::json widget_listing(const std::vector<WidgetRect>& rects) {
+  nlohmann::json widgets = nlohmann::json::array();
+  for (const WidgetRect& w : rects)
+    widgets.push_back({{"id", w.id},
+                       {"label", w.label},
+                       {"x0", w.x0},
+                       {"y0", w.y0},
+                       {"x1", w.x1},
+                       {"y1", w.y1},
+                       {"value", w.value},
+                       {"min", w.min},
+                       {"max", w.max},
+                       {"frame_x1", w.frame_x1}});
+  return widgets;
+}
+
+bool LivePanel::begin_window(const char* title) {
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - kWidth - 8, 8), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(kWidth, 0), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.85f);
-  if (!ImGui::Begin(
-          "magchain live", nullptr,
-          ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings)) {
-    ImGui::End();
-    active_ = ImGui::IsAnyItemActive();
-    return;
-  }
+  if (ImGui::Begin(
+          title, nullptr,
+          ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings))
+    return true;
+  ImGui::End();
+  active_ = ImGui::IsAnyItemActive();
+  return false;
+}
+
+bool LivePanel::button(const char* id, const char* label, float width) {
+  // "###id": the same widget whatever its label says.
+  const std::string shown = std::string(label) + "###" + id;
+  const bool clicked = ImGui::Button(shown.c_str(), ImVec2(width, 0));
+  rect(id, label);
+  return clicked;
+}
+
+bool LivePanel::toggle_button(const char* id, bool on, const char* label_on,
+                              const char* label_off) {
+  const bool space = ImGui::IsKeyPressed(kSpaceKey, false) && !ImGui::GetIO().WantTextInput;
+  return button(id, on ? label_off : label_on, 80) || space;
+}
+
+void LivePanel::build(const PanelState& s) {
+  rects_.clear();
+  if (!begin_window("magchain live")) return;
   ImGui::Text("t = %.3f / %.3f   step %lld", s.t, s.t_end, static_cast<long long>(s.step));
   ImGui::Text("omega/w_c = %.4f   breakups %d", s.omega_ratio, s.breakups);
   ImGui::Text("%s%s", s.paused ? "paused" : "running", s.busy ? " (stepping)" : "");
   ImGui::Separator();
 
-  const char* run_label = s.paused ? "Run###run" : "Pause###run";
-  if (ImGui::Button(run_label, ImVec2(80, 0)) ||
-      (ImGui::IsKeyPressed(kSpaceKey, false) && !io.WantTextInput))
-    actions_.toggle_run = true;
-  rect("run", s.paused ? "Run" : "Pause");
+  if (toggle_button("run", !s.paused, "Run", "Pause")) actions_.toggle_run = true;
   ImGui::SameLine();
-  if (ImGui::Button("Step sample")) actions_.step_sample = true;
-  rect("step_sample", "Step sample");
+  if (button("step_sample", "Step sample")) actions_.step_sample = true;
   ImGui::SameLine();
-  if (ImGui::Button("Step frame")) actions_.step_frame = true;
-  rect("step_frame", "Step frame");
+  if (button("step_frame", "Step frame")) actions_.step_frame = true;
 
   // The slider follows the engine unless it is being dragged.
   if (!ratio_dragging_) ratio_ = static_cast<float>(s.omega_ratio);
@@ -146,8 +174,7 @@ void LivePanel::build(const PanelState& s) {
   ImGui::InputFloat("##run_to_t", &run_to_, 0, 0, "%.3f");
   rect("run_to_t", "T", static_cast<double>(run_to_));
   ImGui::SameLine();
-  if (ImGui::Button("Run to T")) actions_.run_to = static_cast<double>(run_to_);
-  rect("run_to", "Run to T");
+  if (button("run_to", "Run to T")) actions_.run_to = static_cast<double>(run_to_);
 
   ImGui::Separator();
   build_look();
@@ -158,8 +185,7 @@ void LivePanel::build(const PanelState& s) {
   rect("record", "Record PNG frames", recording ? 1 : 0);
   ImGui::SameLine();
   ImGui::Text("%lld", static_cast<long long>(s.recorded));
-  if (ImGui::Button("Save checkpoint")) actions_.save = true;
-  rect("save", "Save checkpoint");
+  if (button("save", "Save checkpoint")) actions_.save = true;
   if (!s.message.empty()) ImGui::TextWrapped("%s", s.message.c_str());
   active_ = ImGui::IsAnyItemActive();
   ImGui::End();

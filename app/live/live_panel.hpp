@@ -7,6 +7,7 @@
 #pragma once
 #include <deque>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +53,9 @@ struct WidgetRect {
   float frame_x1 = 0;  // sliders, inputs: the right end of the frame (x1 includes the label)
 };
 
+// The widgets as /ui.json lists them: id, label, x0 y0 x1 y1, value, min, max, frame_x1.
+nlohmann::json widget_listing(const std::vector<WidgetRect>& rects);
+
 class LivePanel {
  public:
   static constexpr float kWidth = 300;
@@ -80,6 +84,13 @@ class LivePanel {
             double max = 0, float item_width = 0);
   void build_look();
   void open_combo_rect(const char* id);
+  // The panel's window at the frame's top right; false (the window ended) when collapsed.
+  bool begin_window(const char* title);
+  // A button listed in /ui.json as `id` with `label`; true when clicked.
+  bool button(const char* id, const char* label, float width = 0);
+  // The run / play button: its label says what a click does (`label_off` while `on`,
+  // else `label_on`); the space key clicks it too, unless a text field has the keys.
+  bool toggle_button(const char* id, bool on, const char* label_on, const char* label_off);
 
   RenderSettings look_;
   int samples_per_frame_;

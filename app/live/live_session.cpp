@@ -1,7 +1,6 @@
 #include "app/live/live_session.hpp"
 
 #include <fmt/core.h>
-
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -126,18 +125,7 @@ PanelState LiveSession::panel_state() const {
 
 nlohmann::json LiveSession::ui_json() const {
   using json = nlohmann::json;
-  json widgets = json::array();
-  for (const WidgetRect& w : panel_->widgets())
-    widgets.push_back({{"id", w.id},
-                       {"label", w.label},
-                       {"x0", w.x0},
-                       {"y0", w.y0},
-                       {"x1", w.x1},
-                       {"y1", w.y1},
-                       {"value", w.value},
-                       {"min", w.min},
-                       {"max", w.max},
-                       {"frame_x1", w.frame_x1}});
+  const json widgets = widget_listing(panel_->widgets());
   const SessionStatus& s = last_.status;
   const ChainGeometry& g = last_.geometry;
   const RenderSettings& look = renderer_->settings();

@@ -6,26 +6,12 @@
 
 namespace magchain {
 
-namespace {
-constexpr int kSpaceKey = 11;  // kLiveKeys: " " (as the live panel maps it)
-}  // namespace
-
 PlaybackPanel::PlaybackPanel(RenderSettings look, double fps)
     : LivePanel(std::move(look), 1), fps_(static_cast<float>(std::clamp(fps, kMinFps, kMaxFps))) {}
 
 void PlaybackPanel::build(const PlaybackState& s) {
   rects_.clear();
-  const ImGuiIO& io = ImGui::GetIO();
-  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - kWidth - 8, 8), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(kWidth, 0), ImGuiCond_Always);
-  ImGui::SetNextWindowBgAlpha(0.85f);
-  if (!ImGui::Begin(
-          "magchain playback", nullptr,
-          ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings)) {
-    ImGui::End();
-    active_ = ImGui::IsAnyItemActive();
-    return;
-  }
+  if (!begin_window("magchain playback")) return;
   {
     const ImVec2 p = ImGui::GetWindowPos(), z = ImGui::GetWindowSize();
     window_ = {"panel", "magchain playback", p.x, p.y, p.x + z.x, p.y + z.y, 0, 0, 0, p.x + z.x};
@@ -37,17 +23,11 @@ void PlaybackPanel::build(const PlaybackState& s) {
   ImGui::Text("%s", s.playing ? "playing" : "paused");
   ImGui::Separator();
 
-  const char* play_label = s.playing ? "Pause###play" : "Play###play";
-  if (ImGui::Button(play_label, ImVec2(80, 0)) ||
-      (ImGui::IsKeyPressed(kSpaceKey, false) && !io.WantTextInput))
-    playback_.toggle_play = true;
-  rect("play", s.playing ? "Pause" : "Play");
+  if (toggle_button("play", s.playing, "Play", "Pause")) playback_.toggle_play = true;
   ImGui::SameLine();
-  if (ImGui::Button("< Frame")) playback_.back = true;
-  rect("back", "< Frame");
+  if (button("back", "< Frame")) playback_.back = true;
   ImGui::SameLine();
-  if (ImGui::Button("Frame >")) playback_.forward = true;
-  rect("forward", "Frame >");
+  if (button("forward", "Frame >")) playback_.forward = true;
 
   // The slider follows the frame shown unless it is being dragged.
   if (!seek_dragging_) seek_ = static_cast<int>(s.frame);

@@ -12,26 +12,6 @@
 
 namespace magchain {
 
-namespace {
-
-nlohmann::json widget_listing(const std::vector<WidgetRect>& rects) {
-  nlohmann::json widgets = nlohmann::json::array();
-  for (const WidgetRect& w : rects)
-    widgets.push_back({{"id", w.id},
-                       {"label", w.label},
-                       {"x0", w.x0},
-                       {"y0", w.y0},
-                       {"x1", w.x1},
-                       {"y1", w.y1},
-                       {"value", w.value},
-                       {"min", w.min},
-                       {"max", w.max},
-                       {"frame_x1", w.frame_x1}});
-  return widgets;
-}
-
-}  // namespace
-
 PlaybackSession::PlaybackSession(stream::StateStreamReader& reader, RenderSettings look,
                                  FrameInfo base, LiveFrames& frames, LiveInputQueue& input,
                                  Doorbell& bell, PlaybackConfig config)

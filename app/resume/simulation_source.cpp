@@ -12,8 +12,6 @@
 
 namespace magchain {
 
-namespace {
-
 bool starts_as_stream(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::uint8_t head[4] = {};
@@ -22,8 +20,6 @@ bool starts_as_stream(const std::string& path) {
   std::memcpy(&magic, head, 4);
   return in.gcount() == 4 && magic == stream::kZstdMagic;
 }
-
-}  // namespace
 
 bool override_allowed_on_resume(const std::string& kv) {
   const std::string key = override_key(kv);

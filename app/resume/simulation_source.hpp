@@ -34,6 +34,8 @@ struct SavedState {
 
 // Whether the file is a checkpoint file or a state stream (by its first bytes).
 bool is_saved_state(const std::string& path);
+// Whether the file starts as a state stream does (a zstd frame's magic number).
+bool starts_as_stream(const std::string& path);
 // Throws std::runtime_error / stream::StreamError naming the path and byte offset.
 SavedState read_saved_state(const std::string& path);
 
