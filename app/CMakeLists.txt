@@ -9,7 +9,7 @@ add_library(magchain_app STATIC
   commands/cmd_run.cpp commands/cmd_play.cpp commands/cmd_serve.cpp commands/cmd_step.cpp
   commands/cmd_sweep.cpp commands/cmd_theory.cpp commands/cmd_keys.cpp commands/step_command.cpp
   commands/cmd_chart.cpp commands/cmd_live.cpp commands/cmd_live_playback.cpp
-  live/live_input.cpp live/live_panel.cpp live/live_frames.cpp live/live_session.cpp
+  live/live_input.cpp live/live_input_route.cpp live/live_panel.cpp live/live_frames.cpp live/live_session.cpp
   live/live_routes.cpp live/live_page.cpp live/jpeg_frame.cpp
   live/playback_panel.cpp live/playback_session.cpp
   run/run_plan.cpp run/output_folder.cpp run/interrupt.cpp

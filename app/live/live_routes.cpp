@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "app/live/live_input_route.hpp"
 #include "app/live/live_session.hpp"
 #include "render/image.hpp"
 
@@ -11,10 +12,6 @@ namespace magchain {
 namespace {
 
 using json = nlohmann::json;
-
-std::string param(const httplib::Request& q, const char* key) {
-  return q.has_param(key) ? q.get_param_value(key) : std::string();
-}
 
 void no_store(httplib::Response& res) { res.set_header("Cache-Control", "no-store"); }
 
@@ -45,16 +42,16 @@ void add_live_routes(httplib::Server& server, LiveEndpoints& ep) {
                     "application/json");
   });
   server.Get("/bye", [&ep](const httplib::Request& q, httplib::Response& res) {
-    ep.seat.release(param(q, "token"));
+    ep.seat.release(live_param(q, "token"));
     no_store(res);
     res.status = 204;
   });
   server.Get("/frame.jpg", [&ep](const httplib::Request& q, httplib::Response& res) {
-    const std::string token = param(q, "token");
+    const std::string token = live_param(q, "token");
     if (!token.empty()) (void)ep.seat.controls(token);  // the controller is still there
     std::int64_t after = 0;
     try {
-      const std::string a = param(q, "after");
+      const std::string a = live_param(q, "after");
       after = a.empty() ? 0 : std::stoll(a);
     } catch (...) {
       res.status = 400;
@@ -74,9 +71,9 @@ void add_live_routes(httplib::Server& server, LiveEndpoints& ep) {
     res.set_content(std::string(f.jpeg->begin(), f.jpeg->end()), "image/jpeg");
   });
   server.Get("/frame.png", [&ep](const httplib::Request& q, httplib::Response& res) {
-    const std::string token = param(q, "token");
+    const std::string token = live_param(q, "token");
     if (!token.empty()) (void)ep.seat.controls(token);  // the controller is still there
-    const std::string a = param(q, "after");
+    const std::string a = live_param(q, "after");
     std::int64_t after = 0;
     try {
       after = a.empty() ? 0 : std::stoll(a);
@@ -107,24 +104,12 @@ void add_live_routes(httplib::Server& server, LiveEndpoints& ep) {
     json ui = ep.frames.ui();
     ui["input"] = counts_json(ep.input.counts());
     ui["clients"] = ep.seat.clients();
-    ui["control"] = ep.seat.controls(param(q, "token"));
+    ui["control"] = ep.seat.controls(live_param(q, "token"));
     no_store(res);
     res.set_content(ui.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
   });
   server.Get("/input", [&ep](const httplib::Request& q, httplib::Response& res) {
-    no_store(res);
-    if (!ep.seat.controls(param(q, "token"))) {
-      ep.input.count_refused();
-      res.status = 403;
-      res.set_content(
-          json{{"ok", false}, {"error", "this client does not control the session (viewing only)"}}
-              .dump(),
-          "application/json");
-      return;
-    }
-    ep.input.push_batch(param(q, "e"), ep.width, ep.height);
-    ep.bell.ring();
-    res.set_content(R"({"ok":true})", "application/json");
+    if (answer_live_input(ep.input, ep.seat, ep.width, ep.height, q, res)) ep.bell.ring();
   });
 }
 
