@@ -15,7 +15,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-20}
 shift || true
-all=(fuzz_scenario_loader fuzz_state_stream fuzz_checkpoint_file fuzz_step_command fuzz_serve_http)
+all=(fuzz_scenario_loader fuzz_state_stream fuzz_checkpoint_file fuzz_step_command fuzz_serve_http fuzz_live_input)
 harnesses=("$@")
 [ ${#harnesses[@]} -gt 0 ] || harnesses=("${all[@]}")
 dir=${MAGCHAIN_FUZZ_BUILD:-build-fuzz}
