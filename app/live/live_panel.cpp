@@ -130,13 +130,16 @@ void LivePanel::build(const PanelState& s) {
   // The slider follows the engine unless it is being dragged.
   if (!ratio_dragging_) ratio_ = static_cast<float>(s.omega_ratio);
   const float iw = ImGui::CalcItemWidth();
-  if (ImGui::SliderFloat("omega/w_c", &ratio_, 0.0f, static_cast<float>(kMaxRatio), "%.3f"))
+  // Every slider clamps (ImGuiSliderFlags_AlwaysClamp): Tab turns one into a text field in
+  // which any number can be typed.
+  if (ImGui::SliderFloat("omega/w_c", &ratio_, 0.0f, static_cast<float>(kMaxRatio), "%.3f",
+                         ImGuiSliderFlags_AlwaysClamp))
     actions_.omega_ratio = static_cast<double>(ratio_);
   ratio_dragging_ = ImGui::IsItemActive();
   rect("omega_ratio", "omega/w_c", static_cast<double>(ratio_), 0, kMaxRatio, iw);
 
   int spf = samples_per_frame_;
-  if (ImGui::SliderInt("samples/frame", &spf, 1, 50)) {
+  if (ImGui::SliderInt("samples/frame", &spf, 1, 50, "%d", ImGuiSliderFlags_AlwaysClamp)) {
     samples_per_frame_ = spf;
     actions_.samples_per_frame = spf;
   }
@@ -146,7 +149,8 @@ void LivePanel::build(const PanelState& s) {
   ImGui::InputFloat("##run_to_t", &run_to_, 0, 0, "%.3f");
   rect("run_to_t", "T", static_cast<double>(run_to_));
   ImGui::SameLine();
-  if (ImGui::Button("Run to T")) actions_.run_to = static_cast<double>(run_to_);
+  if (ImGui::Button("Run to T") && std::isfinite(run_to_))  // (1e999 types as infinity)
+    actions_.run_to = static_cast<double>(run_to_);
   rect("run_to", "Run to T");
 
   ImGui::Separator();
@@ -183,7 +187,7 @@ void LivePanel::build_look() {
     ImGui::EndCombo();
   }
   if (look_.view == "fig2") {
-    if (ImGui::SliderFloat("slab [a]", &slab_, 0.25f, 8.0f, "%.2f")) {
+    if (ImGui::SliderFloat("slab [a]", &slab_, 0.25f, 8.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp)) {
       look_.slab = static_cast<double>(slab_);
       actions_.look_changed = true;
     }
@@ -211,7 +215,7 @@ void LivePanel::build_look() {
     rect("auto_scale", "auto scale", automatic ? 1 : 0);
     if (!automatic) {
       if (ImGui::SliderFloat("|v| max", &color_max_, 0.001f, 0.2f, "%.4f",
-                             ImGuiSliderFlags_Logarithmic)) {
+                             ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp)) {
         look_.color_max = static_cast<double>(color_max_);
         actions_.look_changed = true;
       }

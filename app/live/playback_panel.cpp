@@ -52,13 +52,16 @@ void PlaybackPanel::build(const PlaybackState& s) {
   // The slider follows the frame shown unless it is being dragged.
   if (!seek_dragging_) seek_ = static_cast<int>(s.frame);
   const float iw = ImGui::CalcItemWidth();
-  if (ImGui::SliderInt("frame", &seek_, 0, static_cast<int>(last)))
+  // (clamped as the live panel's sliders are: Tab makes a slider a text field)
+  if (ImGui::SliderInt("frame", &seek_, 0, static_cast<int>(last), "%d",
+                       ImGuiSliderFlags_AlwaysClamp))
     playback_.seek = static_cast<std::int64_t>(seek_);
   seek_dragging_ = ImGui::IsItemActive();
   rect("seek", "frame", seek_, 0, static_cast<double>(last), iw);
 
   if (ImGui::SliderFloat("frames/s", &fps_, static_cast<float>(kMinFps),
-                         static_cast<float>(kMaxFps), "%.1f", ImGuiSliderFlags_Logarithmic))
+                         static_cast<float>(kMaxFps), "%.1f",
+                         ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp))
     playback_.fps = static_cast<double>(fps_);
   rect("fps", "frames/s", static_cast<double>(fps_), kMinFps, kMaxFps, iw);
 
