@@ -67,8 +67,9 @@ if [ "$sanitize" = 1 ]; then
   echo "== the pipeline tests with ThreadSanitizer =="
   cmake -S . -B build-tsan -G "Unix Makefiles" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$sanitizer_opt" -DMAGCHAIN_TSAN=ON \
     -DMAGCHAIN_BENCH=OFF >/dev/null
-  # Only what the pipeline tests need: the program (the CLI, render-run and resume tests
-  # start it) and four test programs.
+  # Only what the pipeline tests need: the program (the CLI, render-run, resume and live
+  # tests start it) and four test programs. `magchain live` (Live.*, LivePlayback.*): the
+  # engine thread, the render loop, the HTTP threads and the clip writer.
   cmake --build build-tsan -j "$(nproc)" --target magchain magchain_pipeline_tests magchain_render_tests \
     magchain_cli_tests magchain_stream_tests
   # LP_NUM_THREADS=0: llvmpipe rasterizes on the calling (render) thread. Its own worker
@@ -78,6 +79,6 @@ if [ "$sanitize" = 1 ]; then
   # instrumented either.
   LP_NUM_THREADS=0 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
     ctest --test-dir build-tsan --output-on-failure -j "$(nproc)" \
-    -R "^(EngineSession|RenderWorker|FramePipeline|RenderRun|MovingChain|Overlay|StepCli|RunStream|Resume|Serve)\.|^Stream\.AStreamIsReadWhileItIsWritten$"
+    -R "^(EngineSession|RenderWorker|FramePipeline|RenderRun|MovingChain|Overlay|StepCli|RunStream|Resume|Serve|Live|LivePlayback)\.|^Stream\.AStreamIsReadWhileItIsWritten$"
 fi
 echo "test.sh: all passes done in ${SECONDS} s"
