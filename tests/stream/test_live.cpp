@@ -3,7 +3,9 @@
 // controller, the others refused; bad events dropped and counted; Step sample advances
 // exactly one sample; the command log fed to `magchain step` reproduces the session's last
 // state bit for bit; a taken port is exit 2; clients that vanish mid-frame or reconnect a
-// hundred times leave it serving. (The browser itself: tests/browser/test_live_browser.py.)
+// hundred times leave it serving; a flood of refused and malformed batches leaves the
+// engine stepping and the recording whole. (The browser itself:
+// tests/browser/test_live_browser.py.)
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
@@ -14,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -231,4 +234,72 @@ TEST_F(Live, ATakenPortIsExit2AndVanishingOrReconnectingClientsLeaveItRunning) {
   EXPECT_GT(step_of(ui), s0);
   EXPECT_EQ(stop(), 0) << slurp(dir_ / "live.err");
   EXPECT_TRUE(fs::exists(dir_ / "out/final.mcp"));
+}
+
+// The engine keeps its pace under a flood: a viewer sends batches it may not send and the
+// controller malformed and oversized ones, without a pause, while the engine's step count
+// is watched. Counts, not times: the step count grows three times, each after the flood
+// has sent 20 more refused batches; every batch is counted where it belongs; the session
+// ends with its recording whole (the stream's index, the final checkpoint, the summary).
+TEST_F(Live, AFloodOfRefusedAndMalformedBatchesLeavesTheEngineSteppingAndTheRecordingWhole) {
+  const int port = start("quick --size 320x180 --out out --set time.rotations=100");
+  ASSERT_GT(port, 0) << slurp(dir_ / "live.err");
+  httplib::Client c("127.0.0.1", port);
+  const std::string token = get_json(c, "/hello")["token"];
+  g_token = token;
+  ASSERT_FALSE(get_json(c, "/hello")["control"].get<bool>());  // the flooding viewer
+  std::string big = "[";
+  for (int i = 0; i < 100; ++i) big += std::string(i ? "," : "") + R"({"t":"move","x":9,"y":9})";
+  big += "]";
+  std::atomic<bool> done{false};
+  std::atomic<int> refused{0}, malformed{0}, bigs{0}, unexpected{0};
+  std::thread flood([&] {
+    httplib::Client v("127.0.0.1", port), k("127.0.0.1", port);
+    while (!done) {
+      ++(send(v, "", R"([{"t":"down","b":0,"x":5,"y":5}])") == 403 ? refused : unexpected);
+      ++(send(k, token, R"([{"t":"move","x":)") == 200 ? malformed : unexpected);
+      ++(send(k, token, big) == 200 ? bigs : unexpected);
+    }
+  });
+  std::int64_t s = step_of(ui_when(c, [](const json&) { return true; }));
+  for (int i = 0; i < 3; ++i) {
+    const int r0 = refused;
+    for (int w = 0; w < 600 && refused < r0 + 20; ++w)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    EXPECT_GE(refused.load(), r0 + 20) << "the flood stalled";
+    const json ui = ui_when(
+        c, [&](const json& u) { return step_of(u) > s; }, 30);
+    ASSERT_TRUE(ui.is_object());
+    EXPECT_GT(step_of(ui), s) << "the engine stopped stepping during the flood (" << i << ")";
+    s = step_of(ui);
+  }
+  done = true;
+  flood.join();
+  EXPECT_EQ(unexpected.load(), 0);
+  EXPECT_EQ(stop(), 0) << slurp(dir_ / "live.err");
+
+  const json summary = json::parse(slurp(dir_ / "out/summary.json"), nullptr, false);
+  ASSERT_TRUE(summary.is_object());
+  const json& live = summary["live"];
+  EXPECT_EQ(live["events_dropped"]["refused"].get<int>(), refused.load());
+  EXPECT_EQ(live["events_dropped"]["malformed"].get<int>(), malformed.load());
+  // Each big batch's 100 valid events: taken, or dropped as flood (past the batch limit,
+  // or finding the queue full).
+  EXPECT_EQ(live["events_accepted"].get<std::int64_t>() +
+                live["events_dropped"]["flood"].get<std::int64_t>(),
+            100 * static_cast<std::int64_t>(bigs.load()));
+  EXPECT_EQ(live["events_dropped"]["out_of_frame"], 0);
+  EXPECT_TRUE(fs::exists(dir_ / "out/final.mcp"));
+  ASSERT_EQ(
+      run_shell("cd '" + dir_.string() +
+                "' && '" MAGCHAIN_BIN "' play out/run.mcs --info --json >info.json 2>info.err"),
+      0)
+      << slurp(dir_ / "info.err");
+  const json info = json::parse(slurp(dir_ / "info.json"), nullptr, false);
+  ASSERT_TRUE(info.is_object());
+  EXPECT_EQ(info["indexed"], true);
+  ASSERT_FALSE(info["frames"].empty());
+  for (std::size_t i = 1; i < info["frames"].size(); ++i)
+    EXPECT_GT(info["frames"][i]["step"].get<std::int64_t>(),
+              info["frames"][i - 1]["step"].get<std::int64_t>());
 }
