@@ -297,11 +297,6 @@ CLI::App* add_live_command(CLI::App& app, magchain::LiveOptions& live) {
                   "of the machine; input is answered at once)")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 240.0));
-  cmd->add_option("--render-nice", live.render_nice,
-                  "the nice value of the render thread and llvmpipe's (0-19; the engine keeps 0): "
-                  "higher keeps the engine's pace on a busy machine, frames take what is left")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 19));
   cmd->add_flag("--paused", live.paused, "start paused");
   cmd->add_option("--jpeg-quality", live.jpeg_quality, "JPEG quality of the frames sent (1-100)")
       ->capture_default_str()

@@ -4,7 +4,9 @@ headless Chromium page at 1280 x 720 (the stokes quick chain, and a 30 k-particl
 chain), input-to-picture latency (a click on Run/Pause sent as the page sends it, to the
 first frame received that shows the button's new state), and the SPH engine's step rate
 in a `magchain live` session with the page attached against the same session with no
-client (no frames made; the engine and its recording only).
+client (no frames made; the engine and its recording only), and with a client that only
+downloads the frames (no page, no decoding: a browser on another machine, through ssh -L,
+costs this one no more).
 
   /usr/bin/python3 scripts/bench_live.py [MAGCHAIN] [--seconds S]
 
@@ -94,6 +96,27 @@ def page_rate(url, seconds):
     return (f1 - f0) / (t1 - t0), (u1["engine"]["step"] - u0["engine"]["step"]) / (t1 - t0)
 
 
+def pulled_rate(url, seconds):
+    """Frames/s taken and the engine's steps/s meanwhile, for a client that only downloads the
+    frames (no decoding, no page): what a browser on another machine (ssh -L) costs this one."""
+    token = None
+    end = time.time() + 10
+    while token is None and time.time() < end:
+        token = json.loads(get(url + "hello")[2])["token"]
+        if token is None:
+            time.sleep(0.5)
+    seq, frames = -1, 0
+    u0, t0 = ui(url), time.time()
+    while time.time() - t0 < seconds:
+        status, headers, _ = get("%sframe.jpg?after=%d&token=%s" % (url, seq, token or ""))
+        if status == 200:
+            seq, frames = int(headers["X-Frame"]), frames + 1
+    u1, t1 = ui(url), time.time()
+    if token:
+        get(url + "bye?token=" + token)
+    return frames / (t1 - t0), (u1["engine"]["step"] - u0["engine"]["step"]) / (t1 - t0)
+
+
 def latency(url, clicks):
     """Milliseconds from a click on Run/Pause to the first frame that shows its effect."""
     end = time.time() + 10  # the page just closed holds the seat until it is not seen for 5 s
@@ -133,7 +156,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("magchain", nargs="?", default="build/app/magchain")
     ap.add_argument("--seconds", type=float, default=10, help="measuring time of each frame rate")
-    ap.add_argument("--sph", nargs="+", default=["2:30", "10:4"],
+    ap.add_argument("--sph", nargs="+", default=["2:30", "2:15", "10:4"],
                     help="SPH rows, each STEPS:FPS: the session's --frame-steps and --max-fps")
     a = ap.parse_args()
     magchain = os.path.abspath(a.magchain)
@@ -147,7 +170,7 @@ def main():
         render = ui(url)["render_ms"]
         lat = latency(url, 10)
         stop(proc)
-        rows.append("| stokes quick chain (N = 7), 1 sample/frame, --max-fps 30 | %.1f | %.0f / %.0f | %.0f | | |"
+        rows.append("| stokes quick chain (N = 7), 1 sample/frame, --max-fps 30 | %.1f | %.0f / %.0f | %.0f | | | |"
                     % (fps, med(lat), max(lat), render))
         # The SPH chain, a frame every few base steps: its engine's rate in the same session
         # first with no client (no frames are made then; the recording goes on), then with
@@ -162,21 +185,25 @@ def main():
             time.sleep(a.seconds)
             u1, t1 = ui(url), time.time()
             alone = (u1["engine"]["step"] - u0["engine"]["step"]) / (t1 - t0)
+            light_fps, light_rate = pulled_rate(url, a.seconds)
             fps, live_rate = page_rate(url, a.seconds)
             render = ui(url)["render_ms"]
             lat = latency(url, 5)
             stop(proc)
             n = json.load(open(os.path.join(work, "out", "summary.json")))["fluid"]["particles"]
             rows.append("| SPH chain (N = 7, %d particles), %d steps/frame, --max-fps %g | %.1f | %.0f / %.0f | %.0f "
-                        "| %.1f / %.1f | %.0f %% |" % (n, frame_steps, max_fps, fps, med(lat), max(lat), render,
-                                                    live_rate, alone, 100 * (1 - live_rate / alone)))
+                        "| %.1f / %.1f | %.0f %% | %.1f frames/s, %.1f steps/s: %.0f %% |"
+                        % (n, frame_steps, max_fps, fps, med(lat),
+                           max(lat), render, live_rate, alone, 100 * (1 - live_rate / alone), light_fps,
+                           light_rate, 100 * (1 - light_rate / alone)))
     finally:
         for p in STARTED:  # none left running, whatever happened
             stop(p)
         shutil.rmtree(work, ignore_errors=True)
     print("| case (1280 x 720, one headless Chromium page) | frames/s delivered | latency median / max [ms] "
-          "| render [ms/frame] | engine steps/s, page attached / no client | slowdown |")
-    print("|---|---|---|---|---|---|")
+          "| render [ms/frame] | engine steps/s, page attached / no client | slowdown | frames only pulled "
+          "(a browser elsewhere): slowdown |")
+    print("|---|---|---|---|---|---|---|")
     for r in rows:
         print(r)
 

@@ -116,7 +116,7 @@ int cmd_live(const LiveOptions& o) {
         LiveSession session(
             plan, recorder, frames, input, bell,
             LiveConfig{o.samples_per_frame, o.frame_steps, o.max_fps, o.paused, o.jpeg_quality,
-                       replay, !o.no_panel, o.lossless, o.render_nice});
+                       replay, !o.no_panel, o.lossless});
         listen();
         fmt::print("live: http://{}:{}/ controls {} ({} x {} px); output in {}; Ctrl-C ends it\n",
                    o.host, port, plan.sc.params.name, look.width, look.height, plan.dir);

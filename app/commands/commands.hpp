@@ -79,7 +79,6 @@ struct LiveOptions : ViewOptions {
   bool paused = false;                 // start paused
   int jpeg_quality = 85;
   double max_fps = 30;           // frames of the engine's progress per second at most
-  int render_nice = 0;           // the render thread's nice value (0-19): the engine first
   bool continue_run = false;     // STREAM: continue the run from its last checkpoint (no playback)
   double playback_fps = 0;       // STREAM playback: frames per second while playing (0: 10)
   std::int64_t start_frame = 0;  // STREAM playback: the frame shown first

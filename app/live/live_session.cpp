@@ -1,14 +1,8 @@
 #include "app/live/live_session.hpp"
 
 #include <fmt/core.h>
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 
 #include "app/live/jpeg_frame.hpp"
@@ -250,12 +244,6 @@ void LiveSession::apply_pending() {
 }
 
 void LiveSession::start() {
-  // The render loop's priority, before the GL context starts llvmpipe's threads (they
-  // inherit it); the engine thread and its OpenMP team, started earlier, keep theirs.
-  if (config_.render_nice > 0 &&
-      setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), config_.render_nice) != 0)
-    fmt::print(stderr, "warning: --render-nice {}: {}\n", config_.render_nice,
-               std::strerror(errno));
   renderer_ = std::make_unique<Renderer>(plan_.sc.render);
   panel_ = std::make_unique<LivePanel>(plan_.sc.render, config_.samples_per_frame);
   if (config_.panel)

@@ -43,7 +43,6 @@ struct LiveConfig {
   std::string replay_command;  // the `magchain step ...` line that replays commands.txt
   bool panel = true;           // false (--no-panel): the frame without the panel, view only
   bool lossless = false;       // (--lossless) the page takes PNG frames: no JPEG is encoded
-  int render_nice = 0;         // (--render-nice) the render thread's nice value
 };
 
 // Wakes the render loop (an input batch came).
