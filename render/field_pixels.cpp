@@ -66,7 +66,10 @@ FieldPixels colour_field(const std::vector<float>& speed, int nx, int nz, double
     std::uint8_t* dst = out.rgba.data() + static_cast<std::size_t>(q - py0) * out.width * 4;
     for (const Tap& c : columns) {
       const float v = row[c.a] + c.f * (row[c.b] - row[c.a]);
-      const float t = 255.0f * std::clamp(v * inv_vmax, 0.0f, 1.0f);
+      // Clamped to [0, 1]; a NaN takes 0 (a cast of NaN to an index would be undefined).
+      float x = v * inv_vmax;
+      x = x > 0 ? (x < 1 ? x : 1.0f) : 0.0f;
+      const float t = 255.0f * x;
       const auto k = static_cast<std::size_t>(t);
       const float f = t - static_cast<float>(k);
       for (std::size_t ch = 0; ch < 3; ++ch) {

@@ -516,7 +516,7 @@ void Renderer::draw_slab_points(const Snapshot& s, const FrameInfo& info, const 
 
 namespace {
 
-// A 64-bit hash of an array of values, 4 bytes at a time (multiply and rotate).
+// A 64-bit hash of an array of values, 4 bytes at a time (multiply and xor-shift).
 template <class T>
 void mix_bytes(std::uint64_t& hsh, const T* data, std::size_t count) {
   const auto* b = reinterpret_cast<const unsigned char*>(data);
@@ -540,7 +540,7 @@ void mix(std::uint64_t& hsh, const T& v) {
 const SliceField& Renderer::slice_field(const Snapshot& s, const FrameInfo& info,
                                         const SliceGrid& grid, double h, double dx) {
   // The key: a hash of everything the field depends on (every particle's position and
-  // velocity, about 0.1 ms for 30 k particles against milliseconds for the field).
+  // velocity: one pass over the arrays, against a kernel sum over each sample's reach).
   std::uint64_t key = 1469598103934665603ull;
   for (const double v : {s.t, grid.x0, grid.z0, grid.y0, grid.spacing, h, dx, info.box.x(),
                          info.box.y(), info.box.z(), s.beads.radius})
@@ -582,7 +582,7 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
     field = slice_field(s, info, grid, hk, dx);
   }
   if (particles && settings_.fluid == "field") {
-    // Drawn with linear filtering between the samples.
+    // Coloured with bilinear interpolation between the samples (field_pixels.hpp).
     const double spacing = grid.spacing;
     std::vector<float> speed(field.u.size());
     float vmax = 0;
