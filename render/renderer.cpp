@@ -573,14 +573,17 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
       particles ? nullptr : implied_velocity(s.beads, info.implied_flow);
   // The SPH interpolant of the velocity on the plane y = y0 (sph_slice_field.hpp): the
   // picture of render.fluid = "field", and the velocity the flow marks follow.
+  // The renderer's cached field, read in place.
   SliceGrid grid;
-  SliceField field;
+  static const SliceField kNoField;
+  const SliceField* fieldp = &kNoField;
   if (particles && (settings_.fluid == "field" || marks)) {
     const double dx = info.particle_spacing > 0 ? info.particle_spacing : 1.0 / 3.0;
     const double hk = info.smoothing_length > 0 ? info.smoothing_length : dx;
     grid = view_slice_grid(g.cx, g.cz, g.y0, g.ppu, w, h, settings_.grid, hk);
-    field = slice_field(s, info, grid, hk, dx);
+    fieldp = &slice_field(s, info, grid, hk, dx);
   }
+  const SliceField& field = *fieldp;
   if (particles && settings_.fluid == "field") {
     // Coloured with bilinear interpolation between the samples (field_pixels.hpp).
     const double spacing = grid.spacing;
