@@ -83,11 +83,8 @@ int cmd_live(const LiveOptions& o) {
   }
   // The HTTP server first: a port in use is found before anything is written.
   GuardedHttpServer server;
-  const int port = server.bind_and_listen(o.host, o.port);
-  if (port <= 0) {
-    fmt::print(stderr, "error: {}\n", GuardedHttpServer::listen_error(o.host, o.port));
-    return kExitBadInput;
-  }
+  const int port = server.bind_and_listen_or_say(o.host, o.port);
+  if (port <= 0) return kExitBadInput;
   RunRecorder recorder(plan, RecorderOptions{true, true, nullptr, nullptr});
   if (const int code = recorder.open_stream(); code != kExitOk) return code;
   try {

@@ -78,11 +78,8 @@ int cmd_live_playback(const LiveOptions& o) {
     return kExitBadInput;
   }
   GuardedHttpServer server;
-  const int port = server.bind_and_listen(o.host, o.port);
-  if (port <= 0) {
-    fmt::print(stderr, "error: {}\n", GuardedHttpServer::listen_error(o.host, o.port));
-    return kExitBadInput;
-  }
+  const int port = server.bind_and_listen_or_say(o.host, o.port);
+  if (port <= 0) return kExitBadInput;
   LiveFrames frames;
   LiveInputQueue input;
   LiveSeat seat;

@@ -131,11 +131,8 @@ int cmd_serve(const ServeOptions& o) {
   // (slow, idle and malformed clients: app/serve/guarded_http_server.hpp)
   GuardedHttpServer server;
   add_live_view_routes(server, newest, live_view_page(o.stream));
-  const int port = server.bind_and_listen(o.host, o.port);
-  if (port <= 0) {
-    fmt::print(stderr, "error: {}\n", GuardedHttpServer::listen_error(o.host, o.port));
-    return kExitBadInput;
-  }
+  const int port = server.bind_and_listen_or_say(o.host, o.port);
+  if (port <= 0) return kExitBadInput;
   fmt::print("serve: http://{}:{}/ shows the newest frame of {} (Ctrl-C stops)\n", o.host, port,
              o.stream);
   std::fflush(stdout);

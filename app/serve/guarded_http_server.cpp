@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 
 namespace magchain {
@@ -316,6 +317,12 @@ GuardedHttpServer::GuardedHttpServer() {
 std::string GuardedHttpServer::listen_error(const std::string& host, int port) {
   return "--host " + host + " --port " + std::to_string(port) +
          ": cannot listen there (in use, or not an address of this machine)";
+}
+
+int GuardedHttpServer::bind_and_listen_or_say(const std::string& host, int port) {
+  const int bound = bind_and_listen(host, port);
+  if (bound <= 0) std::fprintf(stderr, "error: %s\n", listen_error(host, port).c_str());
+  return bound;
 }
 
 int GuardedHttpServer::bind_and_listen(const std::string& host, int port) {

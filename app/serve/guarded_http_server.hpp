@@ -48,6 +48,8 @@ class GuardedHttpServer : public httplib::Server {
   int bind_and_listen(const std::string& host, int port);
   // The refusal when bind_and_listen fails, naming --host and --port.
   static std::string listen_error(const std::string& host, int port);
+  // bind_and_listen, printing the refusal on stderr when it fails (then <= 0).
+  int bind_and_listen_or_say(const std::string& host, int port);
 
   // The bytes the server answers to `request` (one connection's worth of bytes: one or
   // more requests), as it would over a socket, without one.

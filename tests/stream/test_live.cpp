@@ -26,6 +26,7 @@
 #include <thread>
 
 #include "tests/support/files.hpp"
+#include "tests/support/live_client.hpp"
 #include "tests/support/program.hpp"
 #include "tests/support/served_program.hpp"
 
@@ -65,23 +66,9 @@ json ui_when(httplib::Client& c, const std::function<bool(const json&)>& ok, dou
   return ui;
 }
 
-json widget(const json& ui, const std::string& id) {
-  for (const auto& w : ui["widgets"])
-    if (w["id"] == id) return w;
-  return json();
-}
-
-int send(httplib::Client& c, const std::string& token, const std::string& batch) {
-  const std::string path =
-      "/input?token=" + token + "&e=" + httplib::detail::encode_query_param(batch);
-  auto r = c.Get(path.c_str());
-  return r ? r->status : -1;
-}
-
-std::string pointer(const char* type, double x, double y) {
-  return std::string(R"({"t":")") + type + R"(","b":0,"x":)" + std::to_string(x) + R"(,"y":)" +
-         std::to_string(y) + "}";
-}
+using magchain::live_client::pointer;
+using magchain::live_client::send;
+using magchain::live_client::widget;
 
 // A click at the centre of a widget: move there, press, release (as the page sends them).
 int click(httplib::Client& c, const std::string& token, const json& w) {

@@ -25,6 +25,7 @@
 #include "engine/io/state_stream_writer.hpp"
 #include "render/image.hpp"
 #include "tests/support/files.hpp"
+#include "tests/support/live_client.hpp"
 #include "tests/support/served_program.hpp"
 
 namespace fs = std::filesystem;
@@ -73,22 +74,11 @@ json ui_when(httplib::Client& c, const std::function<bool(const json&)>& ok, dou
   return ui;
 }
 
-json widget(const json& ui, const std::string& id) {
-  for (const auto& w : ui["widgets"])
-    if (w["id"] == id) return w;
-  return json();
-}
+using magchain::live_client::pointer;
+using magchain::live_client::widget;
 
 int send(httplib::Client& c, const std::string& batch) {
-  const std::string path =
-      "/input?token=" + g_token + "&e=" + httplib::detail::encode_query_param(batch);
-  auto r = c.Get(path.c_str());
-  return r ? r->status : -1;
-}
-
-std::string pointer(const char* type, double x, double y) {
-  return std::string(R"({"t":")") + type + R"(","b":0,"x":)" + std::to_string(x) + R"(,"y":)" +
-         std::to_string(y) + "}";
+  return magchain::live_client::send(c, g_token, batch);
 }
 
 // Press and release at (x, y), as the page sends a click.
