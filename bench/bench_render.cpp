@@ -20,6 +20,7 @@
 #include "render/image.hpp"
 #include "render/renderer.hpp"
 #include "render/sph_slice_field.hpp"
+#include "render/row_bands.hpp"
 #include "tests/render/render_scenes.hpp"
 
 using namespace magchain;
@@ -106,14 +107,20 @@ void field_cost(const RenderSettings& s, const Snapshot& snap, const FrameInfo& 
       view_slice_grid(g.cx, g.cz, g.y0, g.ppu, s.width, s.height, s.grid, info.particle_spacing);
   std::size_t near = 0;
   for (const auto& x : snap.fluid->x) near += std::abs(x.y() - g.y0) < 3 * info.particle_spacing;
-  timespec t0{}, t1{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+  // Process CPU: the interpolation runs on row_band_threads() threads.
+  timespec c0{}, c1{}, w0{}, w1{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+  clock_gettime(CLOCK_MONOTONIC, &w0);
   for (int k = 0; k < reps; ++k)
     (void)sph_slice_field(*snap.fluid, snap.beads, info.box, info.particle_spacing, info.particle_spacing, grid);
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
-  const double ms = 1e3 * (static_cast<double>(t1.tv_sec - t0.tv_sec) + 1e-9 * static_cast<double>(t1.tv_nsec - t0.tv_nsec)) / reps;
-  fmt::print("    of which the SPH interpolation: {:.1f} ms CPU ({} x {} samples, {} particles within 3h)\n", ms,
-             grid.nx, grid.nz, near);
+  clock_gettime(CLOCK_MONOTONIC, &w1);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+  auto ms = [reps](const timespec& a, const timespec& b) {
+    return 1e3 * (static_cast<double>(b.tv_sec - a.tv_sec) + 1e-9 * static_cast<double>(b.tv_nsec - a.tv_nsec)) / reps;
+  };
+  fmt::print("    of which the SPH interpolation: {:.1f} ms ({:.1f} ms CPU, {} threads; {} x {} samples, {} particles "
+             "within 3h)\n",
+             ms(w0, w1), ms(c0, c1), row_band_threads(), grid.nx, grid.nz, near);
 }
 
 }  // namespace

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
+
+#include "render/row_bands.hpp"
 
 namespace magchain {
 
@@ -28,6 +31,26 @@ Tap tap(double centre, double e0, double e1, int n) {
   return {std::clamp(i, 0, n - 1), std::clamp(i + 1, 0, n - 1), static_cast<float>(t - fl)};
 }
 
+constexpr int kFineEntries = 4096;
+
+// The colour at t = 255 j / (kFineEntries - 1) for every j: entries k and k + 1 of the
+// table mixed by the fraction of t, rounded, with alpha 255, in the frame's byte order.
+std::vector<std::uint32_t> fine_table(const ColorTable& colors) {
+  std::vector<std::uint32_t> out(kFineEntries);
+  for (int j = 0; j < kFineEntries; ++j) {
+    const double t = 255.0 * j / (kFineEntries - 1);
+    const auto k = std::min<std::size_t>(static_cast<std::size_t>(t), 254);
+    const double f = t - static_cast<double>(k);
+    std::uint8_t rgba[4] = {0, 0, 0, 255};
+    for (std::size_t ch = 0; ch < 3; ++ch) {
+      const double lo = colors[k][ch], hi = colors[k + 1][ch];
+      rgba[ch] = static_cast<std::uint8_t>(lo + f * (hi - lo) + 0.5);
+    }
+    std::memcpy(&out[static_cast<std::size_t>(j)], rgba, 4);
+  }
+  return out;
+}
+
 }  // namespace
 
 FieldPixels colour_field(const std::vector<float>& speed, int nx, int nz, double x0, double z0,
@@ -50,35 +73,32 @@ FieldPixels colour_field(const std::vector<float>& speed, int nx, int nz, double
   std::vector<Tap> columns(static_cast<std::size_t>(out.width));
   for (int p = px0; p < px1; ++p)
     columns[static_cast<std::size_t>(p - px0)] = tap(p + 0.5, ex0, ex1, nx);
-  // The colour table as floats, with its last entry repeated (t = 255 takes entry 255).
-  std::vector<float> table(257 * 3);
-  for (std::size_t k = 0; k < 257; ++k)
-    for (std::size_t c = 0; c < 3; ++c)
-      table[3 * k + c] = static_cast<float>(colors[std::min<std::size_t>(k, 255)][c]);
-  const float inv_vmax = static_cast<float>(1.0 / vmax);
-  std::vector<float> row(static_cast<std::size_t>(nx));
-  for (int q = py0; q < py1; ++q) {
-    // The samples' rows interpolated to this pixel row, then each pixel along it.
-    const Tap r = tap(q + 0.5, ey0, ey1, nz);
-    const float* a = speed.data() + static_cast<std::size_t>(r.a) * nx;
-    const float* b = speed.data() + static_cast<std::size_t>(r.b) * nx;
-    for (int i = 0; i < nx; ++i) row[i] = a[i] + r.f * (b[i] - a[i]);
-    std::uint8_t* dst = out.rgba.data() + static_cast<std::size_t>(q - py0) * out.width * 4;
-    for (const Tap& c : columns) {
-      const float v = row[c.a] + c.f * (row[c.b] - row[c.a]);
-      // Clamped to [0, 1]; a NaN takes 0 (a cast of NaN to an index would be undefined).
-      float x = v * inv_vmax;
-      x = x > 0 ? (x < 1 ? x : 1.0f) : 0.0f;
-      const float t = 255.0f * x;
-      const auto k = static_cast<std::size_t>(t);
-      const float f = t - static_cast<float>(k);
-      for (std::size_t ch = 0; ch < 3; ++ch) {
-        const float lo = table[3 * k + ch], hi = table[3 * k + 3 + ch];
-        *dst++ = static_cast<std::uint8_t>(lo + f * (hi - lo) + 0.5f);
+  // The colour table, linearly interpolated between its 256 entries, tabulated at
+  // kFineEntries points as packed RGBA: one load a pixel. Rounding the speed to the nearest
+  // point moves t by at most 0.031 of an entry, so a channel by less than one level where
+  // neighbouring entries differ by fewer than 16 levels.
+  const std::vector<std::uint32_t> fine = fine_table(colors);
+  const float top = static_cast<float>(kFineEntries - 1);
+  const float scale = static_cast<float>(top / vmax);
+  for_row_bands(out.height, [&](int lo, int hi) {
+    std::vector<float> row(static_cast<std::size_t>(nx));
+    for (int q = py0 + lo; q < py0 + hi; ++q) {
+      // The samples' rows interpolated to this pixel row, then each pixel along it.
+      const Tap r = tap(q + 0.5, ey0, ey1, nz);
+      const float* a = speed.data() + static_cast<std::size_t>(r.a) * nx;
+      const float* b = speed.data() + static_cast<std::size_t>(r.b) * nx;
+      for (int i = 0; i < nx; ++i) row[i] = a[i] + r.f * (b[i] - a[i]);
+      std::uint8_t* dst = out.rgba.data() + static_cast<std::size_t>(q - py0) * out.width * 4;
+      for (const Tap& c : columns) {
+        const float v = row[c.a] + c.f * (row[c.b] - row[c.a]);
+        // Clamped to [0, top]; a NaN takes 0 (a cast of NaN to an index would be undefined).
+        float x = v * scale;
+        x = x > 0 ? (x < top ? x : top) : 0.0f;
+        std::memcpy(dst, &fine[static_cast<std::size_t>(x + 0.5f)], 4);
+        dst += 4;
       }
-      *dst++ = 255;
     }
-  }
+  });
   return out;
 }
 

@@ -2,7 +2,8 @@
 // (shaders/field.frag) colours it on the GPU: the samples interpolated bilinearly at each
 // pixel centre of the rectangle they cover (a GL_LINEAR texture clamped to its edges),
 // divided by vmax and clamped to [0, 1], and mapped through the colour table with linear
-// interpolation between its 256 entries. The renderer copies the block into the frame
+// interpolation between its 256 entries (tabulated at 4096 points: one lookup a pixel, at
+// most one level from the exact mix). The renderer copies the block into the frame
 // (llvmpipe spends several times as long shading the same rectangle through two filtered
 // texture fetches per pixel).
 #pragma once

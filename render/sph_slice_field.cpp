@@ -115,7 +115,7 @@ SliceField sph_slice_field(const FluidState& fluid, const BeadState& beads, cons
   // The sums, one array per component, each row padded by kSliceLanes samples.
   const std::size_t stride = static_cast<std::size_t>(g.nx) + kSliceLanes;
   const std::size_t padded = stride * static_cast<std::size_t>(g.nz);
-  std::vector<double> sw(padded, 0.0), sux(padded, 0.0), suy(padded, 0.0), suz(padded, 0.0);
+  std::vector<float> sw(padded, 0.0f), sux(padded, 0.0f), suy(padded, 0.0f), suz(padded, 0.0f);
   scatter_slice_stamps(stamps, SliceRowGrid{g.x0, g.z0, s, g.nx, g.nz}, h, dx * dx * dx,
                        SliceSums{sw.data(), sux.data(), suy.data(), suz.data(), stride});
   for (int k = 0; k < g.nz; ++k)
@@ -127,7 +127,7 @@ SliceField sph_slice_field(const FluidState& fluid, const BeadState& beads, cons
       if (sw[p] < kMinShepard)
         f.no_fluid[c] = 1;
       else
-        f.u[c] = Vec3(sux[p], suy[p], suz[p]) / sw[p];
+        f.u[c] = Vec3(sux[p], suy[p], suz[p]) / static_cast<double>(sw[p]);
     }
   // Bead interiors: the liquid is not there (the beads are drawn over them).
   for (const Vec3& b : beads.x) flag_bead_interior(b, beads.radius, box, g, f);

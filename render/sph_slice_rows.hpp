@@ -3,14 +3,16 @@
 // reach, a row's span run in whole blocks of kSliceLanes samples in the vector lanes of
 // the best SIMD target this CPU has (Google Highway, chosen at run time as the SPH pair
 // passes choose theirs: engine/sph/simd_dispatch.hpp). Past a span the weight is exactly
-// zero, so the blocks' extra samples (the rows' padding) change nothing.
+// zero, so the blocks' extra samples (the rows' padding) change nothing. The lanes and the
+// sums are single precision: the field is for the picture (8-bit colour), and twice the
+// lanes halve the blocks of a row (a row's span is 10-30 samples).
 #pragma once
 #include <cstddef>
 #include <vector>
 
 namespace magchain {
 
-inline constexpr int kSliceLanes = 8;  // a multiple of every target's lane count
+inline constexpr int kSliceLanes = 16;  // a multiple of every target's float lane count
 
 // A particle, or one of its periodic images, in reach of the plane.
 struct SliceStamp {
@@ -20,7 +22,7 @@ struct SliceStamp {
 };
 
 struct SliceSums {
-  double *w, *ux, *uy, *uz;  // nz rows of `stride` >= nx + kSliceLanes samples each
+  float *w, *ux, *uy, *uz;  // nz rows of `stride` >= nx + kSliceLanes samples each
   std::size_t stride;
 };
 
@@ -29,7 +31,8 @@ struct SliceRowGrid {
   int nx, nz;
 };
 
-// sums += the stamps' weights (h the smoothing length, volume V = dx^3).
+// sums += the stamps' weights (h the smoothing length, volume V = dx^3), in bands of rows
+// (row_bands.hpp).
 void scatter_slice_stamps(const std::vector<SliceStamp>& stamps, const SliceRowGrid& grid, double h,
                           double volume, const SliceSums& sums);
 

@@ -70,7 +70,9 @@ TEST(SphSliceField, AUniformFlowIsReproducedExactlyEverywhereInAPeriodicBox) {
   }
   std::printf("uniform flow: max |u - U| = %.2e; Shepard sum %.6f..%.6f\n", worst, shepard_lo,
               shepard_hi);
-  EXPECT_LT(worst, 1e-12);  // normalised: exact to round-off
+  // Normalised: exact to the round-off of the single-precision sums (the field is for the
+  // picture: a colour level is 1/255 of the scale).
+  EXPECT_LT(worst, 1e-5);
   // dx^3 sum_j W(x - x_j) over the lattice at h = dx: 1 to a part in a thousand anywhere.
   EXPECT_GT(shepard_lo, 0.999);
   EXPECT_LT(shepard_hi, 1.001);
@@ -230,8 +232,9 @@ TEST(SphSliceField, EverySampleIsTheBruteForceSumOverAllParticlesAndImages) {
       g.nx, g.nz, worst_w, worst_u, flagged);
   EXPECT_EQ(mismatched_flags, 0);
   EXPECT_GT(flagged, 100);
-  EXPECT_LT(worst_w, 1e-12);
-  EXPECT_LT(worst_u, 1e-12);
+  // The sums are single precision (sph_slice_rows.hpp): round-off of a few tens of terms.
+  EXPECT_LT(worst_w, 1e-5);
+  EXPECT_LT(worst_u, 1e-5);
 }
 
 TEST(SphSliceField, TheRendererRecomputesTheFieldWhenOneParticleChanges) {

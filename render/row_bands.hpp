@@ -1,0 +1,35 @@
+// Work split into bands of rows, one a thread, for the two costly CPU parts of a Fig. 2
+// field frame (the SPH slice field's sums and their colouring). On the 2-core machines
+// this is run on, a live session's frame then takes both engine threads off their cores
+// together, for half as long, instead of one of them for the whole frame while the other
+// waits for it at the step's next barrier. Each row is done by one thread in the same
+// order whatever the count, so the result is the same bits with any.
+#pragma once
+#include <algorithm>
+#include <thread>
+#include <vector>
+
+namespace magchain {
+
+inline constexpr int kMaxRowBandThreads = 4;
+
+// The cores, up to kMaxRowBandThreads.
+inline int row_band_threads() {
+  return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kMaxRowBandThreads);
+}
+
+// fn(lo, hi) for bands [lo, hi) covering [0, n), the first on the calling thread. The other
+// threads are started for the call (tens of microseconds against milliseconds of work): no
+// pool spins on a core once the work is done.
+template <class Fn>
+void for_row_bands(int n, Fn&& fn) {
+  const int bands = std::max(1, std::min(row_band_threads(), n));
+  std::vector<std::thread> helpers;
+  helpers.reserve(static_cast<std::size_t>(bands - 1));
+  for (int b = 1; b < bands; ++b)
+    helpers.emplace_back([&fn, n, b, bands] { fn(n * b / bands, n * (b + 1) / bands); });
+  fn(0, n / bands);
+  for (std::thread& t : helpers) t.join();
+}
+
+}  // namespace magchain
