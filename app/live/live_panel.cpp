@@ -144,7 +144,12 @@ bool LivePanel::toggle_button(const char* id, bool on, const char* label_on,
 void LivePanel::build(const PanelState& s) {
   rects_.clear();
   if (!begin_window("magchain live")) return;
-  ImGui::Text("t = %.3f / %.3f   step %lld", s.t, s.t_end, static_cast<long long>(s.step));
+  // A live session runs on past the scenario's end until it is stopped.
+  if (s.t <= s.t_end)
+    ImGui::Text("t = %.3f / %.3f   step %lld", s.t, s.t_end, static_cast<long long>(s.step));
+  else
+    ImGui::Text("t = %.3f (past t_end %.3f)   step %lld", s.t, s.t_end,
+                static_cast<long long>(s.step));
   ImGui::Text("omega/w_c = %.4f   breakups %d", s.omega_ratio, s.breakups);
   ImGui::Text("%s%s", s.paused ? "paused" : "running", s.busy ? " (stepping)" : "");
   ImGui::Separator();
