@@ -14,8 +14,9 @@
 #   scripts/reproduce.sh fig5
 #     w_c(N), N = 2..11, at the paper's Sec. IV parameters (assets/scenarios/fig5_sweep):
 #     Eqs. 21, 27, 33, 34, 35 as lines; the stokes and rpy models' sweeps (N = 4..11) as
-#     points with their brackets; the SPH brackets docs/validation.md lists (not re-run:
-#     hours of CPU); and the straight rigid chain of the multiblob's exact Stokes friction
+#     points with their brackets; the SPH brackets docs/validation.md lists and
+#     docs/data/sph_wc_brackets.csv holds (not re-run: hours of CPU,
+#     scripts/sph_convergence.sh); and the straight rigid chain of the multiblob's exact Stokes friction
 #     (bench/chain_friction, beads free to spin) with the magnetic torque of all pairs and
 #     with Eq. 12's (end beads). Writes out/reproduce/fig5/fig5.csv (the chart's series,
 #     `magchain chart` format) and fig5.png, and the inputs next to them. About 5 minutes.
