@@ -82,6 +82,12 @@ int click(httplib::Client& c, const std::string& token, const json& w) {
 
 std::int64_t step_of(const json& ui) { return ui["engine"]["step"].get<std::int64_t>(); }
 
+// The first client's /hello: the control token, kept for ui_when.
+std::string take_control(httplib::Client& c) {
+  g_token = get_json(c, "/hello")["token"];
+  return g_token;
+}
+
 }  // namespace
 
 TEST_F(Live, OneClientControlsTheOthersAreRefusedAndBadEventsAreCounted) {
@@ -122,8 +128,7 @@ TEST_F(Live, StepSampleIsOneSampleAndTheCommandLogReplaysTheSessionBitForBit) {
   const int port = start("quick --paused --size 640x360 --out out --set field.omega_ratio=0.8");
   ASSERT_GT(port, 0) << slurp(dir_ / "live.err");
   httplib::Client c("127.0.0.1", port);
-  const std::string token = get_json(c, "/hello")["token"];
-  g_token = token;
+  const std::string token = take_control(c);
   json ui = ui_when(c, [](const json& u) { return !widget(u, "step_sample").is_null(); });
   const std::int64_t every = ui["engine"]["sample_every"], s0 = step_of(ui);
   ASSERT_TRUE(ui["engine"]["paused"].get<bool>());
@@ -232,8 +237,7 @@ TEST_F(Live, AFloodOfRefusedAndMalformedBatchesLeavesTheEngineSteppingAndTheReco
   const int port = start("quick --size 320x180 --out out --set time.rotations=100");
   ASSERT_GT(port, 0) << slurp(dir_ / "live.err");
   httplib::Client c("127.0.0.1", port);
-  const std::string token = get_json(c, "/hello")["token"];
-  g_token = token;
+  const std::string token = take_control(c);
   ASSERT_FALSE(get_json(c, "/hello")["control"].get<bool>());  // the flooding viewer
   std::string big = "[";
   for (int i = 0; i < 100; ++i) big += std::string(i ? "," : "") + R"({"t":"move","x":9,"y":9})";
