@@ -270,7 +270,18 @@ TEST_F(LivePlayback, TheEngineSessionsLosslessFrameOfASampleIsPlayOutsWithoutSte
   const magchain::Image got = magchain::read_png((dir_ / "got.png").string());
   const magchain::Image want = magchain::read_png((dir_ / "play" / magchain_frame(k)).string());
   ASSERT_EQ(got.width, want.width);
-  EXPECT_TRUE(got.rgba == want.rgba) << "step " << step << ": the session's frame differs";
+  if (got.rgba != want.rgba) {
+    // What differs, and the two images with the session's outputs kept for a look (this
+    // test failed once in many runs under a loaded ctest -j2, not reproduced since).
+    const magchain::ImageDiff d = magchain::compare_images(got, want, 0);
+    const fs::path keep = fs::temp_directory_path() / ("magchain-live-frame-failure-" + step);
+    fs::remove_all(keep);
+    fs::create_directories(keep);
+    fs::copy(dir_, keep, fs::copy_options::recursive);
+    ADD_FAILURE() << "step " << step << " (stream frame " << k << "): the session's frame differs in "
+                  << d.differing << " pixels (largest channel difference " << d.max_channel_diff
+                  << "); kept in " << keep;
+  }
 }
 
 // With the panel: the frame the seek slider shows is play --out's outside the panel's window.
