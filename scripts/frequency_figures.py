@@ -15,7 +15,7 @@ import sys
 # 18 x 6 x 18 at dx = a/2, measured at commit 370fee3), as w_c / w_c(Eq. 27); not re-run here.
 SPH_BRACKETS = {4: (1.4000, 1.4875), 5: (1.4000, 1.4875), 6: (1.3000, 1.4000)}
 SPH_LABEL = "SPH box 18x6x18 dx=a/2 1 rotation a trial (docs/validation.md bracket)"
-# The N = 4 convergence cases (scripts/sph_convergence.sh), one row each, as
+# The convergence cases (scripts/sph_convergence.sh), one row each, as
 # docs/validation.md's "SPH convergence" table lists them.
 SPH_CONVERGENCE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "data",
                                "sph_wc_brackets.csv")
@@ -72,12 +72,15 @@ def fig5(d):
     points("rpy model (RPY + near field) sweep bracket", sorted(rp.items()))
     points(SPH_LABEL, [(n, (0.5 * (lo + hi) * th[n]["eq27"], lo * th[n]["eq27"], hi * th[n]["eq27"]))
                        for n, (lo, hi) in sorted(SPH_BRACKETS.items())])
-    # Each convergence case beside the others, 0.08 apart in N so that their bars show.
-    for k, r in enumerate(rows(SPH_CONVERGENCE) if os.path.exists(SPH_CONVERGENCE) else []):
+    # Each convergence case beside the others of its N, 0.08 apart so that their bars show.
+    drawn = {}
+    for r in rows(SPH_CONVERGENCE) if os.path.exists(SPH_CONVERGENCE) else []:
         n, lo, hi = int(r["N"]), float(r["ratio_lo"]), float(r["ratio_hi"])
-        label = "SPH N=4 box %s dx=a/%g %g rotation(s) a trial (drawn at N %+.2f)" % (
-            r["box"].replace(" ", ""), round(1 / float(r["dx"]), 3), float(r["rotations"]), 0.08 * (k + 1))
-        points(label, [(n + 0.08 * (k + 1), (0.5 * (lo + hi) * th[n]["eq27"], lo * th[n]["eq27"], hi * th[n]["eq27"]))])
+        drawn[n] = drawn.get(n, 0) + 1
+        x = n + 0.08 * drawn[n]
+        label = "SPH N=%d box %s dx=a/%g %g rotation(s) a trial (drawn at N %+.2f)" % (
+            n, r["box"].replace(" ", ""), round(1 / float(r["dx"]), 3), float(r["rotations"]), 0.08 * drawn[n])
+        points(label, [(x, (0.5 * (lo + hi) * th[n]["eq27"], lo * th[n]["eq27"], hi * th[n]["eq27"]))])
     return out
 
 
