@@ -8,7 +8,12 @@
 // ConcatEven/ConcatOdd, instead of one gather per field: a record is a cache line (F = 8) or
 // half of one (F = 4), so the loads touch what the gathers touched, in fewer instructions.
 //
-// Why it is right for a lane count N that divides F or is 2F: the N records, laid end to
+// Two and four lanes (SSE4 and the portable EMU128; AVX2) take the classic transposes
+// instead: pairs of fields interleaved (2 x 2), or four fields of four records interleaved
+// within each 128-bit half and the halves combined (4 x 4): 2 and 8 shuffles for what the
+// rounds below do in 2 log2(F) and 4 log2(F).
+//
+// Why the rounds are right for a lane count N that divides F or is 2F: the N records, laid end to
 // end, form an array A[r F + f]; the loads fill out[0..F) with consecutive pieces of A, N
 // elements each. Each round splits the whole array into its even and then its odd elements,
 // keeping their order; round k sorts on bit k of f, so after log2(F) rounds element (r, f)
@@ -47,7 +52,27 @@ HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
   for (std::size_t f = 0; f < F; ++f)
     out[f] = hn::Set(d, R[F * static_cast<std::int64_t>(idx[0]) + f]);
 #else
-  if constexpr (N == 2 * F) {
+  if constexpr (N == 2) {  // SSE4, EMU128: each pair of fields is a 2 x 2 transpose
+    for (std::size_t f = 0; f < F; f += 2) {
+      const auto a = hn::LoadU(d, R + F * static_cast<std::int64_t>(idx[0]) + f);
+      const auto b = hn::LoadU(d, R + F * static_cast<std::int64_t>(idx[1]) + f);
+      out[f] = hn::InterleaveLower(d, a, b);
+      out[f + 1] = hn::InterleaveUpper(d, a, b);
+    }
+  } else if constexpr (N == 4) {  // AVX2: each four fields are a 4 x 4 transpose
+    for (std::size_t f = 0; f < F; f += 4) {
+      hn::Vec<D> r[4];
+      for (std::size_t k = 0; k < 4; ++k)
+        r[k] = hn::LoadU(d, R + F * static_cast<std::int64_t>(idx[k]) + f);
+      // Within each 128-bit half: (r0, r1) and (r2, r3) interleaved; then the halves.
+      const auto t0 = hn::InterleaveLower(d, r[0], r[1]), t1 = hn::InterleaveUpper(d, r[0], r[1]);
+      const auto t2 = hn::InterleaveLower(d, r[2], r[3]), t3 = hn::InterleaveUpper(d, r[2], r[3]);
+      out[f] = hn::ConcatLowerLower(d, t2, t0);
+      out[f + 1] = hn::ConcatLowerLower(d, t3, t1);
+      out[f + 2] = hn::ConcatUpperUpper(d, t2, t0);
+      out[f + 3] = hn::ConcatUpperUpper(d, t3, t1);
+    }
+  } else if constexpr (N == 2 * F) {
     const hn::Half<D> dh;
     for (std::size_t m = 0; m < F; ++m)
       out[m] = hn::Combine(d, hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[2 * m + 1])),
@@ -58,7 +83,7 @@ HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
       out[m] = hn::LoadU(d, R + F * static_cast<std::int64_t>(idx[e / F]) + e % F);
     }
   }
-  {
+  if constexpr (N != 2 && N != 4) {  // the rounds
     for (std::size_t round = 1; round < F; round *= 2) {
       hn::Vec<D> w[F];
       for (std::size_t p = 0; p < F / 2; ++p) {
