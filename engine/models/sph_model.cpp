@@ -296,7 +296,7 @@ void SphModel::compute_forces() {
   auto& q = particles_;
   {
     PhaseTimer timer(timings_.density);
-    sph::compute_density(q, *list_, box_, kernel_, threads_, simd_, &pair_records_);
+    sph::compute_density(q, *list_, box_, kernel_, threads_, simd_);
     sph::compute_pressure(q, mass_, eos_, threads_);
   }
   const bool with_beads = !beads_.empty();
@@ -304,7 +304,7 @@ void SphModel::compute_forces() {
     PhaseTimer timer(timings_.forces);
     sph::compute_accelerations(q, q.vx, q.vy, q.vz, *list_, box_, kernel_, params_.fluid.viscosity,
                                mass_, threads_, with_beads ? row_mask_.data() : nullptr, simd_,
-                               viscous_, &pair_records_);
+                               viscous_);
   }
   if (with_beads) {
     PhaseTimer timer(timings_.no_slip);

@@ -121,7 +121,6 @@ class SphModel final : public Simulation {
   sph::Particles particles_;
   std::unique_ptr<sph::NeighbourList> list_;
   std::vector<double> dispx_, dispy_, dispz_;  // displacement since the last build
-  std::vector<double> pair_records_;  // the pair passes' packed records, kept between steps
   double mass_;
   double dt_limit_, dt_acoustic_, dt_viscous_, dt_force_;
   double body_k_ = 0;

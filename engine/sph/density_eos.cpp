@@ -70,14 +70,12 @@ double EquationOfState::pressure(double rho) const {
 }
 
 void compute_density(Particles& p, const NeighbourList& nl, const PeriodicBox& box,
-                     const QuinticKernel& kernel, int threads, SimdTarget simd,
-                     std::vector<double>* records) {
+                     const QuinticKernel& kernel, int threads, SimdTarget simd) {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
   // Positions packed per particle (one 32-byte record a neighbour instead of loads from
   // three arrays), and one record for the padding entries of the list rows: NaN, so
-  // that the r < rcut test drops them. Every record is written below.
-  std::vector<double> own;
-  double* pos = record_buffer(records ? *records : own, 4 * (static_cast<std::size_t>(n) + 1));
+  // that the r < rcut test drops them.
+  std::vector<double> pos(4 * (static_cast<std::size_t>(n) + 1));
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t i = 0; i < n; ++i) {
     pos[4 * i] = p.x[i];
@@ -88,7 +86,7 @@ void compute_density(Particles& p, const NeighbourList& nl, const PeriodicBox& b
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::int64_t pad = nl.pad_index();
   for (int k = 0; k < 4; ++k) pos[4 * pad + k] = nan;
-  const DensityJob job{pos, pair_geometry(nl, box, kernel), kernel.sigma, kernel.w0(),
+  const DensityJob job{pos.data(), pair_geometry(nl, box, kernel), kernel.sigma, kernel.w0(),
                        p.d.data()};
   static const SimdEntry<decltype(HWY_STATIC_DISPATCH(DensityRows))> table[] =
       MAGCHAIN_SIMD_TABLE(DensityRows);

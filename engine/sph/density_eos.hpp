@@ -2,8 +2,6 @@
 //   d_i = sum_j W(r_ij)  (self term included, as in the authors' code),  rho_i = m d_i,
 //   P_i = p0 ((rho_i/rho0)^gamma - 1) + pb,  cs = sqrt(gamma p0/rho0).
 #pragma once
-#include <vector>
-
 #include "engine/sph/kernel_quintic.hpp"
 #include "engine/sph/neighbour_list.hpp"
 #include "engine/sph/particles.hpp"
@@ -18,11 +16,8 @@ struct EquationOfState {
 };
 
 // simd: the instruction set of the pass (engine/sph/simd_target.hpp; auto = the best).
-// records: where the pass packs the positions (kept by a caller that runs it every step,
-// so that the buffer is not allocated and cleared each time); null: a buffer of its own.
 void compute_density(Particles& p, const NeighbourList& nl, const PeriodicBox& box,
-                     const QuinticKernel& kernel, int threads, SimdTarget simd = kSimdAuto,
-                     std::vector<double>* records = nullptr);
+                     const QuinticKernel& kernel, int threads, SimdTarget simd = kSimdAuto);
 
 void compute_pressure(Particles& p, double mass, const EquationOfState& eos, int threads);
 

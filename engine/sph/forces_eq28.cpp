@@ -126,14 +126,12 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
                            const std::vector<double>& vys, const std::vector<double>& vzs,
                            const NeighbourList& nl, const PeriodicBox& box,
                            const QuinticKernel& kernel, double eta, double mass, int threads,
-                           const std::uint8_t* skip, SimdTarget simd, ViscousOperator op,
-                           std::vector<double>* records) {
+                           const std::uint8_t* skip, SimdTarget simd, ViscousOperator op) {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
   // Everything a neighbour contributes, packed in one 64-byte record per particle (one
   // cache line per neighbour). Record n is the one of the padding entries of the list
-  // rows: NaN, so that the r < rcut test drops them. Every record is written below.
-  std::vector<double> own;
-  double* rec = record_buffer(records ? *records : own, 8 * (static_cast<std::size_t>(n) + 1));
+  // rows: NaN, so that the r < rcut test drops them.
+  std::vector<double> rec(8 * (static_cast<std::size_t>(n) + 1));
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t i = 0; i < n; ++i) {
     const double id2 = 1.0 / (p.d[i] * p.d[i]);
@@ -150,7 +148,7 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
   const std::int64_t pad = nl.pad_index();
   for (int k = 0; k < 8; ++k) rec[8 * pad + k] = std::numeric_limits<double>::quiet_NaN();
   const ViscousCoefficients vc = viscous_coefficients(op, eta);
-  const ForceJob job{rec,
+  const ForceJob job{rec.data(),
                      pair_geometry(nl, box, kernel),
                      skip,
                      kernel.sigma * kernel.inv_h,  // W'(r) = dw_scale * s(q)

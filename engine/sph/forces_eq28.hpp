@@ -41,13 +41,12 @@ ViscousCoefficients viscous_coefficients(ViscousOperator op, double eta);
 // (vx, vy, vz) (the predicted velocities of the integrator) and p.d, p.p. Rows with
 // skip[i] != 0 are left alone (the particles next to beads, which no_slip_forces.hpp
 // computes); skip may be null. simd: the instruction set of the pass
-// (engine/sph/simd_target.hpp; auto = the best). records: as compute_density's.
+// (engine/sph/simd_target.hpp; auto = the best).
 void compute_accelerations(Particles& p, const std::vector<double>& vx,
                            const std::vector<double>& vy, const std::vector<double>& vz,
                            const NeighbourList& nl, const PeriodicBox& box,
                            const QuinticKernel& kernel, double eta, double mass, int threads,
                            const std::uint8_t* skip = nullptr, SimdTarget simd = kSimdAuto,
-                           ViscousOperator op = ViscousOperator::Paper,
-                           std::vector<double>* records = nullptr);
+                           ViscousOperator op = ViscousOperator::Paper);
 
 }  // namespace magchain::sph

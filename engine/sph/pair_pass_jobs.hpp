@@ -1,9 +1,7 @@
 // The inputs of the vectorised SPH pair passes (density_eos.cpp, forces_eq28.cpp), one
 // struct per pass, handed to the pass compiled for the chosen SIMD target.
 #pragma once
-#include <cstddef>
 #include <cstdint>
-#include <vector>
 
 #include "engine/sph/kernel_quintic.hpp"
 #include "engine/sph/neighbour_list.hpp"
@@ -25,13 +23,6 @@ inline PairGeometry pair_geometry(const NeighbourList& nl, const PeriodicBox& bo
           {box.inv[0], box.inv[1], box.inv[2]},
           kernel.rcut * kernel.rcut,
           kernel.inv_h};
-}
-
-// A pass's record buffer of at least `size` doubles: grown when short (the only time it is
-// cleared), else reused as it is, since the pass writes every record it reads.
-inline double* record_buffer(std::vector<double>& buffer, std::size_t size) {
-  if (buffer.size() < size) buffer.resize(size);
-  return buffer.data();
 }
 
 // Number density: d_i = w0 + sigma sum_j w(q_ij) over the list row of i.
