@@ -36,7 +36,7 @@ if [ "$figure" = "fig5" ]; then
   timed "multiblob chain friction (gap $gap a, 162 blobs a bead)" \
     build/bench/chain_friction --csv --nmax 11 --level 2 --gap "$gap" > "$outdir/chain_friction.csv"
   "$py" scripts/frequency_figures.py fig5 "$outdir" > "$outdir/fig5.csv"
-  "$bin" chart "$outdir/fig5.csv" --plot "$outdir/fig5.png" --plot-size 1600x1000 --log-y \
+  "$bin" chart "$outdir/fig5.csv" --plot "$outdir/fig5.png" --plot-size 1600x1000 --log-y --y-top 1 \
     --integer-x --y-label "w_c (dimensionless)" \
     --title "Fig. 5: critical frequency against N (F0 = 1.63, eta = 0.2, gap $gap a)"
 elif [ "$figure" = "fig6" ]; then
