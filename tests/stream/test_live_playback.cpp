@@ -278,9 +278,10 @@ TEST_F(LivePlayback, TheEngineSessionsLosslessFrameOfASampleIsPlayOutsWithoutSte
     fs::remove_all(keep);
     fs::create_directories(keep);
     fs::copy(dir_, keep, fs::copy_options::recursive);
-    ADD_FAILURE() << "step " << step << " (stream frame " << k << "): the session's frame differs in "
-                  << d.differing << " pixels (largest channel difference " << d.max_channel_diff
-                  << "); kept in " << keep;
+    ADD_FAILURE() << "step " << step << " (stream frame " << k
+                  << "): the session's frame differs in " << d.differing
+                  << " pixels (largest channel difference " << d.max_channel_diff << "); kept in "
+                  << keep;
   }
 }
 
