@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The SPH critical frequency of the N = 4 chain against resolution, box and rotations per
-# trial (docs/validation.md, "SPH convergence"): bisection sweeps of the sph_sweep scenario
-# in two lanes of one core each (about four hours on 2 cores):
+# The SPH critical frequency of the N = 4 chain (and N = 5) against resolution, box and
+# rotations per trial (docs/validation.md, "SPH convergence"): seven bisection sweeps of the
+# sph_sweep scenario in two lanes of one core each (about 5.3 hours of CPU, 2.7 hours on 2
+# cores):
 #   lane 1: 18 x 6 x 18 at dx = a/2, 1 rotation a trial; the same, 2 rotations a trial
 #           (the bias of breaking within one rotation); 27 x 9 x 27 at dx = a/2, 1 and 2
 #           rotations a trial; N = 5 in the small box, 2 rotations a trial
@@ -9,10 +10,16 @@
 # The 1-rotation sweeps and the small box's 2-rotation sweep bisect [1.35, 1.55] x Eq. 27 to
 # brackets 2 % wide. The other 2-rotation sweeps start from their 1-rotation bracket's upper
 # end (a chain that breaks within one rotation breaks within two, at the same step: the runs
-# are deterministic) and a lower end a bracket below the small box's 2-rotation one, and stop
+# are deterministic) and a lower end below the small box's 2-rotation bracket, and stop
 # at 3 %: two bisections, four trials of up to 2 rotations each, instead of five. N = 5
 # starts from the upper end of its 1-rotation bracket of docs/validation.md's SPH sweep
 # (1.4875) and 1.3, and stops at 4 % (two bisections).
+# Each sweep records its trials in DIR/<case>/ (magchain sweep --out: resumable, rerun the
+# script to continue a case cut off; a finished case returns at once) and its CPU time in
+# DIR/<case>.time; then scripts/sph_convergence.py DIR writes the table (Markdown) and
+# DIR/sph_wc_brackets.csv, the file docs/data/sph_wc_brackets.csv is a copy of (the Fig. 5
+# chart reads it).
+#   scripts/sph_convergence.sh [DIR] [MAGCHAIN]    (default out/sph_convergence, build/app/magchain)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dir=${1:-out/sph_convergence}
