@@ -98,29 +98,41 @@ EngineRun run_engine(Simulation& sim, std::int64_t steps, std::int64_t every, co
   return r;
 }
 
-// Where a field frame's time goes: the interpolation alone, in CPU time of this thread
-// (what the render thread spends on it whatever else runs on the machine).
+// Where a field frame's time goes: the interpolation alone, in CPU time of the process (the
+// render thread and its row bands), summed at every sample and refined from every second
+// one (what the renderer draws, sph_slice_field.hpp), and how far the two speeds differ.
 void field_cost(const RenderSettings& s, const Snapshot& snap, const FrameInfo& info, int reps) {
   Renderer r(s);
   const ViewGeometry g = r.view_geometry(snap, info);
-  const SliceGrid grid =
-      view_slice_grid(g.cx, g.cz, g.y0, g.ppu, s.width, s.height, s.grid, info.particle_spacing);
+  const double h = info.smoothing_length > 0 ? info.smoothing_length : info.particle_spacing;
+  const SliceGrid grid = view_slice_grid(g.cx, g.cz, g.y0, g.ppu, s.width, s.height, s.grid, h);
   std::size_t near = 0;
-  for (const auto& x : snap.fluid->x) near += std::abs(x.y() - g.y0) < 3 * info.particle_spacing;
-  // Process CPU: the interpolation runs on row_band_threads() threads.
-  timespec c0{}, c1{}, w0{}, w1{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
-  clock_gettime(CLOCK_MONOTONIC, &w0);
-  for (int k = 0; k < reps; ++k)
-    (void)sph_slice_field(*snap.fluid, snap.beads, info.box, info.particle_spacing, info.particle_spacing, grid);
-  clock_gettime(CLOCK_MONOTONIC, &w1);
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+  for (const auto& x : snap.fluid->x) near += std::abs(x.y() - g.y0) < 3 * h;
   auto ms = [reps](const timespec& a, const timespec& b) {
     return 1e3 * (static_cast<double>(b.tv_sec - a.tv_sec) + 1e-9 * static_cast<double>(b.tv_nsec - a.tv_nsec)) / reps;
   };
-  fmt::print("    of which the SPH interpolation: {:.1f} ms ({:.1f} ms CPU, {} threads; {} x {} samples, {} particles "
-             "within 3h)\n",
-             ms(w0, w1), ms(c0, c1), row_band_threads(), grid.nx, grid.nz, near);
+  SliceField fields[2];
+  for (int refined = 0; refined < 2; ++refined) {
+    timespec c0{}, c1{}, w0{}, w1{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+    clock_gettime(CLOCK_MONOTONIC, &w0);
+    for (int k = 0; k < reps; ++k)
+      fields[refined] = refined ? sph_slice_field_refined(*snap.fluid, snap.beads, info.box, h, info.particle_spacing, grid)
+                                : sph_slice_field(*snap.fluid, snap.beads, info.box, h, info.particle_spacing, grid);
+    clock_gettime(CLOCK_MONOTONIC, &w1);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+    fmt::print("    of which the SPH interpolation, {:22} {:.1f} ms ({:.1f} ms CPU, {} threads; {} x {} samples, {} "
+               "particles within 3h)\n",
+               refined ? "refined (drawn):" : "every sample summed:", ms(w0, w1), ms(c0, c1), row_band_threads(), grid.nx,
+               grid.nz, near);
+  }
+  double umax = 0, worst = 0;
+  for (std::size_t c = 0; c < fields[0].u.size(); ++c)
+    if (!fields[0].no_fluid[c] && !fields[1].no_fluid[c]) {
+      umax = std::max(umax, fields[0].u[c].norm());
+      worst = std::max(worst, std::abs(fields[1].u[c].norm() - fields[0].u[c].norm()));
+    }
+  fmt::print("    refined against summed: max |speed difference| = {:.2g} of the largest speed\n", worst / umax);
 }
 
 }  // namespace

@@ -53,18 +53,24 @@ std::vector<std::uint32_t> fine_table(const ColorTable& colors) {
 
 }  // namespace
 
-FieldPixels colour_field(const std::vector<float>& speed, int nx, int nz, double x0, double z0,
-                         double x1, double z1, double vmax, const ColorTable& colors, double cx,
-                         double cz, double ppu, int w, int h) {
-  FieldPixels out;
-  if (nx <= 0 || nz <= 0 || speed.size() < static_cast<std::size_t>(nx) * nz) return out;
+void colour_field(const std::vector<float>& speed, int nx, int nz, double x0, double z0, double x1,
+                  double z1, double vmax, const ColorTable& colors, double cx, double cz,
+                  double ppu, int w, int h, FieldPixels& out) {
+  out.x = out.y = out.width = out.height = 0;
+  if (nx <= 0 || nz <= 0 || speed.size() < static_cast<std::size_t>(nx) * nz) {
+    out.rgba.clear();
+    return;
+  }
   // The rectangle in frame pixels (GL: x right, y up from the bottom row).
   const double ex0 = (x0 - cx) * ppu + 0.5 * w, ex1 = (x1 - cx) * ppu + 0.5 * w;
   const double ey0 = (z0 - cz) * ppu + 0.5 * h, ey1 = (z1 - cz) * ppu + 0.5 * h;
   int px0, px1, py0, py1;
   covered(ex0, ex1, w, px0, px1);
   covered(ey0, ey1, h, py0, py1);
-  if (px1 <= px0 || py1 <= py0) return out;
+  if (px1 <= px0 || py1 <= py0) {
+    out.rgba.clear();
+    return;
+  }
   out.x = px0;
   out.y = py0;
   out.width = px1 - px0;
@@ -99,7 +105,6 @@ FieldPixels colour_field(const std::vector<float>& speed, int nx, int nz, double
       }
     }
   });
-  return out;
 }
 
 }  // namespace magchain

@@ -21,9 +21,11 @@ struct FieldPixels {
 };
 
 // speed: nx * nz samples, row 0 at z0; the rectangle [x0, x1] x [z0, z1] of the plane seen
-// at ppu pixels per unit around (cx, cz), in a w x h frame.
-FieldPixels colour_field(const std::vector<float>& speed, int nx, int nz, double x0, double z0,
-                         double x1, double z1, double vmax, const ColorTable& colors, double cx,
-                         double cz, double ppu, int w, int h);
+// at ppu pixels per unit around (cx, cz), in a w x h frame. Into `out`, whose buffer is
+// reused from frame to frame (every pixel of the block is written; an empty block when
+// the rectangle is outside the frame).
+void colour_field(const std::vector<float>& speed, int nx, int nz, double x0, double z0, double x1,
+                  double z1, double vmax, const ColorTable& colors, double cx, double cz,
+                  double ppu, int w, int h, FieldPixels& out);
 
 }  // namespace magchain

@@ -3,15 +3,19 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "render/gl.hpp"
 
 namespace magchain {
 
 Framebuffer::~Framebuffer() {
-  if (color_) glDeleteRenderbuffers(1, &color_);
+  if (color_) glDeleteTextures(1, &color_);
   if (fbo_) glDeleteFramebuffers(1, &fbo_);
 }
 
@@ -21,11 +25,13 @@ void Framebuffer::ensure(int w, int h) {
     return;
   }
   if (!fbo_) glGenFramebuffers(1, &fbo_);
-  if (!color_) glGenRenderbuffers(1, &color_);
-  glBindRenderbuffer(GL_RENDERBUFFER, color_);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+  if (!color_) glGenTextures(1, &color_);
+  glBindTexture(GL_TEXTURE_2D, color_);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_, 0);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw std::runtime_error("OpenGL: cannot make a " + std::to_string(w) + " x " + std::to_string(h) +
                              " framebuffer");
@@ -35,20 +41,55 @@ void Framebuffer::ensure(int w, int h) {
 
 void Framebuffer::bind() const { glBindFramebuffer(GL_FRAMEBUFFER, fbo_); }
 
+void Framebuffer::write(int x, int y, int w, int h, const unsigned char* rgba) const {
+  glBindTexture(GL_TEXTURE_2D, color_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, x, y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+}
+
 Image Framebuffer::read() const {
   bind();
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  std::vector<std::uint8_t> raw(static_cast<std::size_t>(w_) * static_cast<std::size_t>(h_) * 4);
-  glReadPixels(0, 0, w_, h_, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
-  if (const GLenum err = glGetError(); err != GL_NO_ERROR)
-    throw std::runtime_error(fmt::format("OpenGL error 0x{:x} while rendering", err));
   Image img(w_, h_);
   const std::size_t row = static_cast<std::size_t>(w_) * 4;
-  for (int y = 0; y < h_; ++y)  // GL rows are bottom first; images top first
-    std::copy_n(raw.data() + static_cast<std::size_t>(h_ - 1 - y) * row, row,
-                img.rgba.data() + static_cast<std::size_t>(y) * row);
-  for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;  // opaque
+  // GL's rows are bottom first, an image's top first: Mesa turns them over as it reads
+  // (GL_MESA_pack_invert), otherwise the rows are read into a buffer and copied over.
+  if (pack_invert()) {
+    glPixelStorei(GL_PACK_INVERT_MESA, GL_TRUE);
+    glReadPixels(0, 0, w_, h_, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
+    glPixelStorei(GL_PACK_INVERT_MESA, GL_FALSE);
+  } else {
+    std::vector<std::uint8_t> raw(img.rgba.size());
+    glReadPixels(0, 0, w_, h_, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
+    for (int y = 0; y < h_; ++y)
+      std::copy_n(raw.data() + static_cast<std::size_t>(h_ - 1 - y) * row, row,
+                  img.rgba.data() + static_cast<std::size_t>(y) * row);
+  }
+  if (const GLenum err = glGetError(); err != GL_NO_ERROR)
+    throw std::runtime_error(fmt::format("OpenGL error 0x{:x} while rendering", err));
+  // Opaque: the alpha byte (the fourth: the word's highest on the little-endian machines
+  // this builds for) set.
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__);
+  for (std::size_t i = 0; i < img.rgba.size(); i += 4) {
+    std::uint32_t px;
+    std::memcpy(&px, img.rgba.data() + i, 4);
+    px |= 0xff000000u;
+    std::memcpy(img.rgba.data() + i, &px, 4);
+  }
   return img;
+}
+
+bool Framebuffer::pack_invert() const {
+  if (pack_invert_ < 0) {
+    pack_invert_ = 0;
+    GLint n = 0;
+    glGetIntegerv(GL_NUM_EXTENSIONS, &n);
+    for (GLint i = 0; i < n; ++i) {
+      const auto* name = reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i)));
+      if (name && std::string_view(name) == "GL_MESA_pack_invert") pack_invert_ = 1;
+    }
+  }
+  return pack_invert_ == 1;
 }
 
 }  // namespace magchain

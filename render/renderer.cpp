@@ -275,34 +275,10 @@ struct Renderer::Gl {
   }
   GLuint speed_tex() const { return speed_texture; }
 
-  // The field coloured on the CPU (field_pixels.hpp), copied into the frame: an RGBA8
-  // texture of the frame's size behind a framebuffer of its own, blitted 1:1.
-  void draw_field_pixels(const FieldPixels& px, int w, int h) {
-    if (px.rgba.empty()) return;
-    if (!field_fbo || field_w != w || field_h != h) {
-      if (!field_rgba) glGenTextures(1, &field_rgba);
-      glBindTexture(GL_TEXTURE_2D, field_rgba);
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-      if (!field_fbo) glGenFramebuffers(1, &field_fbo);
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, field_fbo);
-      glFramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, field_rgba, 0);
-      field_w = w;
-      field_h = h;
-    }
-    glBindTexture(GL_TEXTURE_2D, field_rgba);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, px.x, px.y, px.width, px.height, GL_RGBA, GL_UNSIGNED_BYTE,
-                    px.rgba.data());
-    target.bind();
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, field_fbo);
-    const int x1 = px.x + px.width, y1 = px.y + px.height;
-    glBlitFramebuffer(px.x, px.y, x1, y1, px.x, px.y, x1, y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    target.bind();
+  // The field coloured on the CPU (field_pixels.hpp), written into the frame's pixels.
+  void draw_field_pixels(const FieldPixels& px) {
+    if (!px.rgba.empty()) target.write(px.x, px.y, px.width, px.height, px.rgba.data());
   }
-  GLuint field_rgba = 0, field_fbo = 0;
-  int field_w = 0, field_h = 0;
 };
 
 Renderer::Renderer(RenderSettings settings, std::string dir)
@@ -363,9 +339,8 @@ Renderer::~Renderer() {
   glDeleteProgram(g.shape);
   const GLuint buffers[] = {g.quad_vbo, g.instance_vbo, g.points_vbo, g.field_vbo, g.shape_vbo};
   glDeleteBuffers(5, buffers);
-  const GLuint tex[] = {g.lut, g.speed_texture, g.field_rgba};
-  glDeleteTextures(3, tex);
-  if (g.field_fbo) glDeleteFramebuffers(1, &g.field_fbo);
+  const GLuint tex[] = {g.lut, g.speed_texture};
+  glDeleteTextures(2, tex);
   glDeleteVertexArrays(1, &g.vao);
 }
 
@@ -556,7 +531,7 @@ const SliceField& Renderer::slice_field(const Snapshot& s, const FrameInfo& info
   mix_bytes(key, fv.data(), fv.size());
   for (const Vec3& b : s.beads.x) mix(key, b);
   if (!slice_cache_.valid || slice_cache_.key != key) {
-    slice_cache_.field = sph_slice_field(*s.fluid, s.beads, info.box, h, dx, grid);
+    slice_cache_.field = sph_slice_field_refined(*s.fluid, s.beads, info.box, h, dx, grid);
     slice_cache_.key = key;
     slice_cache_.valid = true;
   }
@@ -595,11 +570,10 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
     }
     fill_from_neighbours(speed, field.no_fluid, grid.nx, grid.nz);
     vmax_ = settings_.color_max > 0 ? settings_.color_max : (vmax > 0 ? vmax : 1.0);
-    gl.draw_field_pixels(colour_field(speed, grid.nx, grid.nz, grid.x0, grid.z0,
-                                      grid.x0 + grid.nx * spacing, grid.z0 + grid.nz * spacing,
-                                      vmax_, color_table(settings_.colormap), g.cx, g.cz, g.ppu,
-                                      w, h),
-                         w, h);
+    colour_field(speed, grid.nx, grid.nz, grid.x0, grid.z0, grid.x0 + grid.nx * spacing,
+                 grid.z0 + grid.nz * spacing, vmax_, color_table(settings_.colormap), g.cx, g.cz,
+                 g.ppu, w, h, field_pixels_);
+    gl.draw_field_pixels(field_pixels_);
   } else if (particles) {
     draw_slab_points(s, info, g);
   } else if (s.beads.size()) {
@@ -615,10 +589,9 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
     for (std::size_t i = 0; i < speed.size(); ++i)
       if (!inside[i]) vmax = std::max(vmax, speed[i]);
     vmax_ = settings_.color_max > 0 ? settings_.color_max : (vmax > 0 ? vmax : 1.0);
-    gl.draw_field_pixels(colour_field(speed, nx, nz, x0, z0, x0 + nx * spacing, z0 + nz * spacing,
-                                      vmax_, color_table(settings_.colormap), g.cx, g.cz, g.ppu,
-                                      w, h),
-                         w, h);
+    colour_field(speed, nx, nz, x0, z0, x0 + nx * spacing, z0 + nz * spacing, vmax_,
+                 color_table(settings_.colormap), g.cx, g.cz, g.ppu, w, h, field_pixels_);
+    gl.draw_field_pixels(field_pixels_);
   }
   if (marks && (particles || s.beads.size())) {
     PlaneVelocity u;

@@ -15,6 +15,7 @@
 
 #include "engine/model_traits.hpp"
 #include "engine/snapshot.hpp"
+#include "render/field_pixels.hpp"
 #include "render/image.hpp"
 #include "render/render_settings.hpp"
 #include "render/sph_slice_field.hpp"
@@ -115,6 +116,7 @@ class Renderer {
     bool valid = false;
     SliceField field;
   } slice_cache_;
+  FieldPixels field_pixels_;  // the Fig. 2 field's block of pixels, its buffer reused
   const SliceField& slice_field(const Snapshot& s, const FrameInfo& info, const SliceGrid& grid,
                                 double h, double dx);
 };

@@ -84,14 +84,24 @@ SliceGrid view_slice_grid(double cx, double cz, double y0, double ppu, int w, in
   return g;
 }
 
-SliceField sph_slice_field(const FluidState& fluid, const BeadState& beads, const Vec3& box,
-                           double h, double dx, const SliceGrid& g) {
-  const std::size_t cells = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.nz);
-  SliceField f;
-  f.u.assign(cells, Vec3::Zero());
-  f.shepard.assign(cells, 0.0);
-  f.no_fluid.assign(cells, 0);
-  if (cells == 0 || !(h > 0) || !(g.spacing > 0)) return f;
+namespace {
+
+// The four kernel sums at the samples of a grid: row k of each at k * stride.
+struct SliceSumGrid {
+  std::size_t stride = 0;
+  std::vector<float> w, ux, uy, uz;
+};
+
+SliceSumGrid slice_sums(const FluidState& fluid, const Vec3& box, double h, double dx,
+                        const SliceGrid& g) {
+  // Each row padded by kSliceLanes samples (the scatter's blocks run past a span's end).
+  SliceSumGrid out;
+  out.stride = static_cast<std::size_t>(g.nx) + kSliceLanes;
+  const std::size_t padded = out.stride * static_cast<std::size_t>(g.nz);
+  out.w.assign(padded, 0.0f);
+  out.ux.assign(padded, 0.0f);
+  out.uy.assign(padded, 0.0f);
+  out.uz.assign(padded, 0.0f);
   const sph::QuinticKernel w(h);
   const double rc = w.rcut, rc2 = rc * rc, s = g.spacing;
   const double xlo = g.x0, xhi = g.x0 + g.nx * s, zlo = g.z0, zhi = g.z0 + g.nz * s;
@@ -112,26 +122,121 @@ SliceField sph_slice_field(const FluidState& fluid, const BeadState& beads, cons
       for (int a = 0; a < nox; ++a)
         stamps.push_back({xj.x() + ox[a], xj.z() + oz[b], dy * dy, vj.x(), vj.y(), vj.z()});
   }
-  // The sums, one array per component, each row padded by kSliceLanes samples.
-  const std::size_t stride = static_cast<std::size_t>(g.nx) + kSliceLanes;
-  const std::size_t padded = stride * static_cast<std::size_t>(g.nz);
-  std::vector<float> sw(padded, 0.0f), sux(padded, 0.0f), suy(padded, 0.0f), suz(padded, 0.0f);
-  scatter_slice_stamps(stamps, SliceRowGrid{g.x0, g.z0, s, g.nx, g.nz}, h, dx * dx * dx,
-                       SliceSums{sw.data(), sux.data(), suy.data(), suz.data(), stride});
+  scatter_slice_stamps(
+      stamps, SliceRowGrid{g.x0, g.z0, s, g.nx, g.nz}, h, dx * dx * dx,
+      SliceSums{out.w.data(), out.ux.data(), out.uy.data(), out.uz.data(), out.stride});
+  return out;
+}
+
+// The value midway between the middle two of six equally spaced samples f[0..5]: the
+// quintic through the six (error 5/1024 S^6 f^(6) at spacing S).
+inline float midpoint(const float* f, std::size_t step) {
+  return (150.0f * (f[2 * step] + f[3 * step]) - 25.0f * (f[step] + f[4 * step]) +
+          3.0f * (f[0] + f[5 * step])) *
+         (1.0f / 256.0f);
+}
+
+// The grid of twice g's spacing that refine_sums reads: its sample I + 2 is sample 2 I of
+// g along both axes, with two samples more before and enough after for the stencils.
+SliceGrid coarse_grid(const SliceGrid& g) {
+  SliceGrid c = g;
+  c.spacing = 2 * g.spacing;
+  c.x0 = g.x0 - 4.5 * g.spacing;
+  c.z0 = g.z0 - 4.5 * g.spacing;
+  c.nx = g.nx / 2 + 5;
+  c.nz = g.nz / 2 + 5;
+  return c;
+}
+
+// One sum on g from the same sum on coarse_grid(g): g's even samples taken, its odd ones
+// the midpoint of the six around them, along x and then along z.
+std::vector<float> refine_sums(const std::vector<float>& coarse, std::size_t cstride, int ncz,
+                               const SliceGrid& g) {
+  const std::size_t nx = static_cast<std::size_t>(g.nx);
+  std::vector<float> rows(nx * static_cast<std::size_t>(ncz));
+  for (int K = 0; K < ncz; ++K) {
+    const float* c = coarse.data() + static_cast<std::size_t>(K) * cstride;
+    float* r = rows.data() + static_cast<std::size_t>(K) * nx;
+    for (std::size_t i = 0; i < nx; ++i) {
+      const std::size_t m = i / 2;
+      r[i] = i % 2 == 0 ? c[m + 2] : midpoint(c + m, 1);
+    }
+  }
+  std::vector<float> fine(nx * static_cast<std::size_t>(g.nz));
+  for (int k = 0; k < g.nz; ++k) {
+    const float* r0 = rows.data() + static_cast<std::size_t>(k / 2) * nx;
+    float* out = fine.data() + static_cast<std::size_t>(k) * nx;
+    if (k % 2 == 0)
+      std::copy_n(r0 + 2 * nx, nx, out);
+    else
+      for (std::size_t i = 0; i < nx; ++i) out[i] = midpoint(r0 + i, nx);
+  }
+  return fine;
+}
+
+// The field from the sums, the samples without fluid and inside beads flagged.
+SliceField field_from_sums(const SliceSumGrid& sums, const BeadState& beads, const Vec3& box,
+                           const SliceGrid& g) {
+  const std::size_t cells = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.nz);
+  SliceField f;
+  f.u.assign(cells, Vec3::Zero());
+  f.shepard.assign(cells, 0.0);
+  f.no_fluid.assign(cells, 0);
   for (int k = 0; k < g.nz; ++k)
     for (int i = 0; i < g.nx; ++i) {
       const std::size_t c = static_cast<std::size_t>(k) * static_cast<std::size_t>(g.nx) +
                             static_cast<std::size_t>(i);
-      const std::size_t p = static_cast<std::size_t>(k) * stride + static_cast<std::size_t>(i);
-      f.shepard[c] = sw[p];
-      if (sw[p] < kMinShepard)
+      const std::size_t p =
+          static_cast<std::size_t>(k) * sums.stride + static_cast<std::size_t>(i);
+      const float sw = sums.w[p];
+      f.shepard[c] = sw;
+      if (sw < kMinShepard)
         f.no_fluid[c] = 1;
       else
-        f.u[c] = Vec3(sux[p], suy[p], suz[p]) / static_cast<double>(sw[p]);
+        f.u[c] = Vec3(sums.ux[p], sums.uy[p], sums.uz[p]) / static_cast<double>(sw);
     }
   // Bead interiors: the liquid is not there (the beads are drawn over them).
   for (const Vec3& b : beads.x) flag_bead_interior(b, beads.radius, box, g, f);
   return f;
+}
+
+// A grid with no samples or a smoothing length of zero: every sample zero, not flagged.
+SliceField empty_field(const SliceGrid& g) {
+  const std::size_t cells = static_cast<std::size_t>(std::max(g.nx, 0)) *
+                            static_cast<std::size_t>(std::max(g.nz, 0));
+  SliceField f;
+  f.u.assign(cells, Vec3::Zero());
+  f.shepard.assign(cells, 0.0);
+  f.no_fluid.assign(cells, 0);
+  return f;
+}
+
+bool usable(const SliceGrid& g, double h) {
+  return g.nx > 0 && g.nz > 0 && h > 0 && g.spacing > 0;
+}
+
+}  // namespace
+
+SliceField sph_slice_field(const FluidState& fluid, const BeadState& beads, const Vec3& box,
+                           double h, double dx, const SliceGrid& g) {
+  if (!usable(g, h)) return empty_field(g);
+  return field_from_sums(slice_sums(fluid, box, h, dx, g), beads, box, g);
+}
+
+SliceField sph_slice_field_refined(const FluidState& fluid, const BeadState& beads,
+                                   const Vec3& box, double h, double dx, const SliceGrid& g) {
+  if (!usable(g, h)) return empty_field(g);
+  if (2 * g.spacing > kMaxRefinedSpacing * h * (1 + 1e-9))
+    return sph_slice_field(fluid, beads, box, h, dx, g);
+  const SliceGrid c = coarse_grid(g);
+  const SliceSumGrid coarse = slice_sums(fluid, box, h, dx, c);
+  SliceSumGrid fine;
+  fine.stride = static_cast<std::size_t>(g.nx);
+  fine.w = refine_sums(coarse.w, coarse.stride, c.nz, g);
+  fine.ux = refine_sums(coarse.ux, coarse.stride, c.nz, g);
+  fine.uy = refine_sums(coarse.uy, coarse.stride, c.nz, g);
+  fine.uz = refine_sums(coarse.uz, coarse.stride, c.nz, g);
+  return field_from_sums(fine, beads, box, g);
 }
 
 bool sample_slice_field(const SliceField& f, const SliceGrid& g, double x, double z, Vec3& u) {

@@ -41,9 +41,24 @@ SliceGrid view_slice_grid(double cx, double cz, double y0, double ppu, int w, in
                           int px_per_sample, double smoothing_length);
 
 // box: the periodic lengths (a zero component: not periodic along it); h the smoothing
-// length, dx the lattice spacing (V_j = dx^3).
+// length, dx the lattice spacing (V_j = dx^3). Every sample summed over its particles.
 SliceField sph_slice_field(const FluidState& fluid, const BeadState& beads, const Vec3& box,
                            double h, double dx, const SliceGrid& grid);
+
+// The coarsest spacing, in units of h, at which the sums are taken for the refined field.
+constexpr double kMaxRefinedSpacing = 0.5;
+
+// The same field, what the renderer draws: where twice the grid's spacing is at most
+// kMaxRefinedSpacing h, the four kernel sums (the Shepard sum and the three of V W v:
+// smooth functions of the place, sums of a C4 kernel) are taken at every second sample
+// along both axes and the others are the midpoints of the six around them (along x, then
+// z: an error of 5/1024 (2 s)^6 f^(6)), then divided and flagged as above. A quarter of the
+// samples summed; the speed differs from sph_slice_field's by at most 0.5 % of its largest
+// value (1.3 levels of the automatic colour scale; tests/render/test_sph_slice_field.cpp,
+// and bench_render prints it for the live benchmark's SPH chain). Coarser grids are
+// summed at every sample.
+SliceField sph_slice_field_refined(const FluidState& fluid, const BeadState& beads, const Vec3& box,
+                                   double h, double dx, const SliceGrid& grid);
 
 // The field at (x, z) of the plane, bilinear between the four samples around it; false
 // when one of them has no fluid or the point is outside the grid's sample centres.

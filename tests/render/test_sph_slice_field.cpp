@@ -268,3 +268,57 @@ TEST(SphSliceField, TheRendererRecomputesTheFieldWhenOneParticleChanges) {
   const ImageDiff d = compare_images(r.render(snap, info), first, 2);
   EXPECT_GT(d.differing, 10) << "a changed particle was drawn from the cached field";
 }
+
+TEST(SphSliceField, TheRefinedFieldIsTheSummedOneWithinAColourLevel) {
+  // What the renderer draws (sph_slice_field_refined: the sums taken at every second sample,
+  // the others their six-point midpoints) against every sample summed, on the flow of the
+  // live benchmark's kind: a lattice at dx = h = a/2 jittered by up to 0.2 dx, a bead of
+  // radius 1 turning in a shear flow (no particles inside it), random velocity noise of
+  // 5 % of the shear's largest speed, in a periodic box, at the renderer's finest spacing
+  // h/4. Each speed within 0.5 % of the largest one (1.3 levels of the automatic colour
+  // scale's 255), and the same samples flagged.
+  const Vec3 L(12, 6, 12), c(6.1, 3.05, 5.9);
+  unsigned seed = 777;
+  auto uniform = [&] {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<double>(seed >> 8) / static_cast<double>(1u << 24) - 0.5;
+  };
+  const double gamma = 0.2, spin = 0.1;  // shear rate and the bead's rate of turning
+  const FluidState f0 =
+      lattice(L, kDx, [&](const Vec3& x) { return Vec3(gamma * (x.z() - 0.5 * L.z()), 0.0, 0.0); });
+  FluidState f;
+  for (std::size_t j = 0; j < f0.x.size(); ++j) {
+    const Vec3 x = f0.x[j].cast<double>() + 0.4 * kDx * Vec3(uniform(), uniform(), uniform());
+    const Vec3 r = x - c;
+    if (r.norm() < 1.0) continue;
+    // The bead's rotation, fading with distance, on the shear and noise.
+    const Vec3 v = f0.v[j].cast<double>() + spin * Vec3(0, 1, 0).cross(r) / std::pow(r.norm(), 3) +
+                   0.05 * gamma * 0.5 * L.z() * Vec3(uniform(), uniform(), uniform());
+    f.x.push_back(x.cast<float>());
+    f.v.push_back(v.cast<float>());
+  }
+  BeadState bead;
+  bead.radius = 1.0;
+  bead.x.push_back(c);
+  const SliceGrid g = grid_over(-1, 13, -1, 13, c.y(), 0.25 * kH);
+  const SliceField direct = sph_slice_field(f, bead, L, kH, kDx, g);
+  const SliceField refined = sph_slice_field_refined(f, bead, L, kH, kDx, g);
+  ASSERT_EQ(refined.u.size(), direct.u.size());
+  double umax = 0, worst = 0;
+  int mismatched_flags = 0;
+  for (std::size_t k = 0; k < direct.u.size(); ++k) {
+    mismatched_flags += direct.no_fluid[k] != refined.no_fluid[k];
+    if (direct.no_fluid[k] || refined.no_fluid[k]) continue;
+    umax = std::max(umax, direct.u[k].norm());
+    worst = std::max(worst, std::abs(refined.u[k].norm() - direct.u[k].norm()));
+  }
+  std::printf("refined field: %d x %d samples, max |speed - summed speed| = %.4f of the largest\n",
+              g.nx, g.nz, worst / umax);
+  EXPECT_EQ(mismatched_flags, 0);
+  EXPECT_GT(umax, 0.5 * gamma * 0.5 * L.z());
+  EXPECT_LT(worst, 0.005 * umax);
+  // A grid coarser than the refinement allows is summed at every sample.
+  const SliceGrid coarse = grid_over(-1, 13, -1, 13, c.y(), 0.3 * kH);
+  EXPECT_EQ(sph_slice_field_refined(f, bead, L, kH, kDx, coarse).u,
+            sph_slice_field(f, bead, L, kH, kDx, coarse).u);
+}
