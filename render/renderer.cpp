@@ -491,18 +491,22 @@ void Renderer::draw_slab_points(const Snapshot& s, const FrameInfo& info, const 
 
 namespace {
 
-// A 64-bit hash of an array of values, 4 bytes at a time (multiply and xor-shift).
+// A 64-bit hash of an array of values, 8 bytes at a time (multiply and xor-shift).
 template <class T>
 void mix_bytes(std::uint64_t& hsh, const T* data, std::size_t count) {
   const auto* b = reinterpret_cast<const unsigned char*>(data);
   const std::size_t n = count * sizeof(T);
   std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    std::uint32_t w;
-    std::memcpy(&w, b + i, 4);
-    hsh = ((hsh ^ w) * 0x9E3779B97F4A7C15ull);
-    hsh ^= hsh >> 29;
-  }
+  // Four independent lanes of 8 bytes (a chain of multiplies each), folded at the end.
+  std::uint64_t lane[4] = {hsh, hsh ^ 1, hsh ^ 2, hsh ^ 3};
+  for (; i + 32 <= n; i += 32)
+    for (int k = 0; k < 4; ++k) {
+      std::uint64_t w;
+      std::memcpy(&w, b + i + 8 * k, 8);
+      lane[k] = (lane[k] ^ w) * 0x9E3779B97F4A7C15ull;
+      lane[k] ^= lane[k] >> 29;
+    }
+  for (const std::uint64_t l : lane) hsh = ((hsh ^ l) * 0x9E3779B97F4A7C15ull) ^ (hsh >> 29);
   for (; i < n; ++i) hsh = (hsh ^ b[i]) * 1099511628211ull;
 }
 template <class T>

@@ -107,10 +107,12 @@ SliceSumGrid slice_sums(const FluidState& fluid, const Vec3& box, double h, doub
   const double xlo = g.x0, xhi = g.x0 + g.nx * s, zlo = g.z0, zhi = g.z0 + g.nz * s;
   // Every particle image in reach of the plane (sph_slice_rows.hpp adds them up).
   std::vector<SliceStamp> stamps;
+  const double Ly = box.y();
   for (std::size_t j = 0; j < fluid.x.size(); ++j) {
     const Vec3 xj = fluid.x[j].cast<double>();
     double dy = xj.y() - g.y0;
-    if (box.y() > 0) dy -= box.y() * std::nearbyint(dy / box.y());
+    // The nearest image (nearbyint(dy / Ly) is 0 whenever |dy| <= Ly / 2: not called then).
+    if (Ly > 0 && std::abs(dy) > 0.5 * Ly) dy -= Ly * std::nearbyint(dy / Ly);
     const double r2_plane = rc2 - dy * dy;
     if (r2_plane <= 0) continue;
     const double reach = std::sqrt(r2_plane);
