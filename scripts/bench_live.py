@@ -10,7 +10,9 @@ costs this one no more).
 
   /usr/bin/python3 scripts/bench_live.py [MAGCHAIN] [--seconds S]
 
-Prints a Markdown table. Wall-clock figures: on a shared machine, say so.
+Prints two Markdown tables (the second: the SPH engine threads' run and run-queue time and the
+other threads' CPU a frame, from /proc/PID/task/TID/schedstat). Wall-clock figures: on a
+shared machine, say so.
 Goals: >= 15 frames/s, <= 150 ms latency, <= 10 % SPH slowdown.
 """
 import argparse
@@ -96,6 +98,24 @@ def page_rate(url, seconds):
     return (f1 - f0) / (t1 - t0), (u1["engine"]["step"] - u0["engine"]["step"]) / (t1 - t0)
 
 
+def thread_times(proc):
+    """{tid: (run ns, run-queue wait ns)} of every thread of proc (/proc/PID/task/*/schedstat)."""
+    out = {}
+    for tid in os.listdir("/proc/%d/task" % proc.pid):
+        try:
+            run, wait, _ = open("/proc/%d/task/%s/schedstat" % (proc.pid, tid)).read().split()
+            out[int(tid)] = (int(run), int(wait))
+        except (OSError, ValueError):
+            pass  # a thread that ended meanwhile
+    return out
+
+
+def cores(t0, t1, tids, seconds, k):
+    """Cores' worth of run (k = 0) or run-queue wait (k = 1) time of tids between two
+    thread_times (threads that ended before t1 are not counted)."""
+    return sum(t1[t][k] - t0.get(t, (0, 0))[k] for t in tids if t in t1) / 1e9 / seconds
+
+
 def pulled_rate(url, seconds):
     """Frames/s taken and the engine's steps/s meanwhile, for a client that only downloads the
     frames (no decoding, no page): what a browser on another machine (ssh -L) costs this one."""
@@ -161,7 +181,7 @@ def main():
     a = ap.parse_args()
     magchain = os.path.abspath(a.magchain)
     work = tempfile.mkdtemp(prefix="magchain_bench_live_")
-    rows = []
+    rows, threads = [], []
     med = statistics.median
     try:
         # The stokes quick chain, one sample per frame.
@@ -181,11 +201,21 @@ def main():
             proc, url = start_live(magchain, work, SPH + ["--frame-steps", str(frame_steps),
                                                         "--max-fps", "%g" % max_fps])
             time.sleep(3.0)
-            u0, t0 = ui(url), time.time()
+            u0, t0, s0 = ui(url), time.time(), thread_times(proc)
             time.sleep(a.seconds)
-            u1, t1 = ui(url), time.time()
+            u1, t1, s1 = ui(url), time.time(), thread_times(proc)
             alone = (u1["engine"]["step"] - u0["engine"]["step"]) / (t1 - t0)
+            # The engine's threads: the two that ran most with no client.
+            engine = sorted(s1, key=lambda t: s1[t][0] - s0.get(t, (0, 0))[0])[-2:]
+            alone_run = cores(s0, s1, engine, t1 - t0, 0)
+            s0, t0 = thread_times(proc), time.time()
             light_fps, light_rate = pulled_rate(url, a.seconds)
+            s1, t1 = thread_times(proc), time.time()
+            others = [t for t in s1 if t not in engine]
+            threads.append("| %d steps/frame, --max-fps %g | %.2f | %.2f / %.2f | %.1f |"
+                           % (frame_steps, max_fps, alone_run, cores(s0, s1, engine, t1 - t0, 0),
+                              cores(s0, s1, engine, t1 - t0, 1),
+                              1e3 * cores(s0, s1, others, t1 - t0, 0) * (t1 - t0) / max(1, light_fps * (t1 - t0))))
             fps, live_rate = page_rate(url, a.seconds)
             render = ui(url)["render_ms"]
             lat = latency(url, 5)
@@ -205,6 +235,13 @@ def main():
           "(a browser elsewhere): slowdown |")
     print("|---|---|---|---|---|---|---|")
     for r in rows:
+        print(r)
+    print("\nSPH engine threads with no client and with frames only pulled (cores' worth of "
+          "/proc/PID/task/TID/schedstat time), and the other threads' CPU a frame pulled:\n")
+    print("| SPH case | engine run, no client [cores] | engine run / run-queue wait, frames pulled "
+          "[cores] | other threads [ms CPU/frame] |")
+    print("|---|---|---|---|")
+    for r in threads:
         print(r)
 
 
