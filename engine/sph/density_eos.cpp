@@ -19,32 +19,42 @@ HWY_BEFORE_NAMESPACE();
 namespace magchain::sph::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Rows [i0, i1): d_i = w0 + sigma sum_j w(q_ij), lanes of up to 8 neighbours (list rows
-// are padded to NeighbourList::kRowPad = 8 entries, a multiple of every lane count).
-void DensityRows(const DensityJob& job, std::int64_t i0, std::int64_t i1) {
-  const hn::CappedTag<double, NeighbourList::kRowPad> d;
-  const PairLanes<decltype(d)> pl(d, job.pairs);
-  const double* X = job.pos;
+// sum_j w(q_ij) over the list row of i, lanes of up to 8 neighbours (list rows are padded
+// to NeighbourList::kRowPad = 8 entries, a multiple of every lane count); kImage: through
+// the periodic box (a row that is not interior()).
+template <bool kImage, class D>
+HWY_INLINE double DensityRowSum(D d, const PairLanes<D>& pl, const double* HWY_RESTRICT X,
+                                std::int64_t i) {
   const auto zero = hn::Zero(d), m6 = hn::Set(d, -6.0), p15 = hn::Set(d, 15.0);
+  const auto xi = hn::Set(d, X[4 * i]), yi = hn::Set(d, X[4 * i + 1]),
+             zi = hn::Set(d, X[4 * i + 2]);
+  auto acc = zero;
+  const std::int64_t kb = pl.list->begin(i), ke = pl.list->padded_end(i);
+  for (std::int64_t k = kb; k < ke; k += pl.lanes) {
+    hn::Vec<D> xj[4], r[3];  // the neighbours' positions; minimum-image r_ij
+    const auto r2 = LoadNeighbours<4, kImage>(d, pl, X, k, xi, yi, zi, xj, r);
+    const auto q = hn::Mul(hn::Sqrt(r2), pl.inv_h);
+    hn::Vec<D> a, b, c;
+    QuinticBrackets(d, q, a, b, c);
+    const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(c, c);
+    const auto w =
+        hn::MulAdd(p15, hn::Mul(hn::Mul(cc, cc), c),
+                   hn::MulAdd(m6, hn::Mul(hn::Mul(b2, b2), b), hn::Mul(hn::Mul(a2, a2), a)));
+    // Entries in the skin and padding entries (NaN) add nothing.
+    acc = hn::Add(acc, hn::IfThenElseZero(hn::Lt(r2, pl.rc2), w));
+  }
+  return hn::GetLane(hn::SumOfLanes(d, acc));
+}
+
+// Rows [i0, i1): d_i = w0 + sigma sum_j w(q_ij).
+void DensityRows(const DensityJob& job, std::int64_t i0, std::int64_t i1) {
+  using D = hn::CappedTag<double, NeighbourList::kRowPad>;
+  const D d;
+  const PairLanes<D> pl(d, job.pairs);
   for (std::int64_t i = i0; i < i1; ++i) {
-    const auto xi = hn::Set(d, X[4 * i]), yi = hn::Set(d, X[4 * i + 1]),
-               zi = hn::Set(d, X[4 * i + 2]);
-    auto acc = zero;
-    const std::int64_t kb = pl.list->begin(i), ke = pl.list->padded_end(i);
-    for (std::int64_t k = kb; k < ke; k += pl.lanes) {
-      hn::Vec<decltype(d)> xj[4], r[3];  // the neighbours' positions; minimum-image r_ij
-      const auto r2 = LoadNeighbours<4>(d, pl, X, k, xi, yi, zi, xj, r);
-      const auto q = hn::Mul(hn::Sqrt(r2), pl.inv_h);
-      hn::Vec<decltype(d)> a, b, c;
-      QuinticBrackets(d, q, a, b, c);
-      const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(c, c);
-      const auto w =
-          hn::MulAdd(p15, hn::Mul(hn::Mul(cc, cc), c),
-                     hn::MulAdd(m6, hn::Mul(hn::Mul(b2, b2), b), hn::Mul(hn::Mul(a2, a2), a)));
-      // Entries in the skin and padding entries (NaN) add nothing.
-      acc = hn::Add(acc, hn::IfThenElseZero(hn::Lt(r2, pl.rc2), w));
-    }
-    job.d[i] = job.w0 + job.sigma * hn::GetLane(hn::SumOfLanes(d, acc));
+    const double sum = pl.interior[i] ? DensityRowSum<false>(d, pl, job.pos, i)
+                                      : DensityRowSum<true>(d, pl, job.pos, i);
+    job.d[i] = job.w0 + job.sigma * sum;
   }
 }
 

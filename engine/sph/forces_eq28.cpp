@@ -19,71 +19,95 @@ HWY_BEFORE_NAMESPACE();
 namespace magchain::sph::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Rows [i0, i1) of the force pass, lanes of up to 8 neighbours (rows are padded to
-// NeighbourList::kRowPad = 8). kVelocityTerm: the viscous operator has a term along
-// v_ij (Espanol-Revenga, Morris) besides the central one.
+// The force pass's constants in lanes.
+template <class D>
+struct ForceLanes {
+  hn::Vec<D> dw_scale, central, velocity, eps2, zero, one, tiny, m5, p30, m75;
+  ForceLanes(D d, const ForceJob& job)
+      : dw_scale(hn::Set(d, job.dw_scale)),
+        central(hn::Set(d, job.central)),
+        velocity(hn::Set(d, job.velocity)),
+        eps2(hn::Set(d, job.eps2)),
+        zero(hn::Zero(d)),
+        one(hn::Set(d, 1.0)),
+        tiny(hn::Set(d, 1e-300)),
+        m5(hn::Set(d, -5.0)),
+        p30(hn::Set(d, 30.0)),
+        m75(hn::Set(d, -75.0)) {}
+};
+
+// Row i of the force pass, lanes of up to 8 neighbours (rows are padded to
+// NeighbourList::kRowPad = 8). kVelocityTerm: the viscous operator has a term along v_ij
+// (Espanol-Revenga, Morris) besides the central one; kImage: the differences through the
+// periodic box (a row that is not interior()).
+template <bool kVelocityTerm, bool kImage, class D>
+HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, const ForceJob& job,
+                         std::int64_t i) {
+  const double* R = job.rec;
+  const double* ri = R + 8 * i;
+  const auto xi = hn::Set(d, ri[0]), yi = hn::Set(d, ri[1]), zi = hn::Set(d, ri[2]);
+  const auto vxi = hn::Set(d, ri[3]), vyi = hn::Set(d, ri[4]), vzi = hn::Set(d, ri[5]);
+  const auto Pi = hn::Set(d, ri[6]), Ii = hn::Set(d, ri[7]);
+  auto sx = c.zero, sy = c.zero, sz = c.zero;
+  const std::int64_t kb = pl.list->begin(i), ke = pl.list->padded_end(i);
+  for (std::int64_t k = kb; k < ke; k += pl.lanes) {
+    hn::Vec<D> rj[8], r[3];  // the neighbours' records, field by field; r_ij
+    const auto r2 = LoadNeighbours<8, kImage>(d, pl, R, k, xi, yi, zi, rj, r);
+    const auto dx = r[0], dy = r[1], dz = r[2];
+    // 1/r (coincident particles, r2 = 0, give W'(0) = 0 and so zero, not a NaN).
+    const auto inv_r = hn::Div(c.one, hn::Sqrt(hn::Max(r2, c.tiny)));
+    const auto q = hn::Mul(hn::Mul(r2, inv_r), pl.inv_h);
+    hn::Vec<D> a, b, cb;
+    QuinticBrackets(d, q, a, b, cb);
+    const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(cb, cb);
+    const auto poly = hn::MulAdd(
+        c.m75, hn::Mul(cc, cc), hn::MulAdd(c.p30, hn::Mul(b2, b2), hn::Mul(c.m5, hn::Mul(a2, a2))));
+    const auto dw_over_r = hn::Mul(hn::Mul(c.dw_scale, poly), inv_r);  // W'(r)/r
+    const auto dvx = hn::Sub(vxi, rj[3]);
+    const auto dvy = hn::Sub(vyi, rj[4]);
+    const auto dvz = hn::Sub(vzi, rj[5]);
+    const auto Pj = rj[6], Ij = rj[7];
+    const auto ev_over_r =
+        hn::Mul(hn::MulAdd(dz, dvz, hn::MulAdd(dy, dvy, hn::Mul(dx, dvx))), hn::Mul(inv_r, inv_r));
+    const auto Iij = hn::Add(Ii, Ij);
+    // Along r_ij = (dx, dy, dz): (central (1/d_i^2 + 1/d_j^2) (e.v)/r - (P_i/d_i^2 +
+    // P_j/d_j^2)) W'/r.
+    const auto coef =
+        hn::Mul(hn::MulSub(hn::Mul(c.central, Iij), ev_over_r, hn::Add(Pi, Pj)), dw_over_r);
+    // Pairs in the skin (rcut <= r) and padding entries (NaN) contribute nothing.
+    const auto in = hn::Lt(r2, pl.rc2);
+    if constexpr (kVelocityTerm) {
+      // B (1/d_i^2 + 1/d_j^2) W'/r, times r^2/(r^2 + e h^2) (1 without a regulariser).
+      const auto rr = hn::Max(r2, c.tiny);
+      const auto cv =
+          hn::Mul(hn::Mul(hn::Mul(c.velocity, Iij), dw_over_r), hn::Div(rr, hn::Add(rr, c.eps2)));
+      sx = hn::Add(sx, hn::IfThenElseZero(in, hn::MulAdd(cv, dvx, hn::Mul(coef, dx))));
+      sy = hn::Add(sy, hn::IfThenElseZero(in, hn::MulAdd(cv, dvy, hn::Mul(coef, dy))));
+      sz = hn::Add(sz, hn::IfThenElseZero(in, hn::MulAdd(cv, dvz, hn::Mul(coef, dz))));
+    } else {
+      sx = hn::Add(sx, hn::IfThenElseZero(in, hn::Mul(coef, dx)));
+      sy = hn::Add(sy, hn::IfThenElseZero(in, hn::Mul(coef, dy)));
+      sz = hn::Add(sz, hn::IfThenElseZero(in, hn::Mul(coef, dz)));
+    }
+  }
+  job.ax[i] = hn::GetLane(hn::SumOfLanes(d, sx)) * job.inv_m;
+  job.ay[i] = hn::GetLane(hn::SumOfLanes(d, sy)) * job.inv_m;
+  job.az[i] = hn::GetLane(hn::SumOfLanes(d, sz)) * job.inv_m;
+}
+
+// Rows [i0, i1) of the force pass (rows in job.skip left alone).
 template <bool kVelocityTerm>
 void ForceRowsT(const ForceJob& job, std::int64_t i0, std::int64_t i1) {
-  const hn::CappedTag<double, NeighbourList::kRowPad> d;
-  const PairLanes<decltype(d)> pl(d, job.pairs);
-  const double* R = job.rec;
-  const auto dw_scale = hn::Set(d, job.dw_scale), central = hn::Set(d, job.central),
-             velocity = hn::Set(d, job.velocity), eps2 = hn::Set(d, job.eps2);
-  const auto zero = hn::Zero(d), one = hn::Set(d, 1.0), tiny = hn::Set(d, 1e-300);
-  const auto m5 = hn::Set(d, -5.0), p30 = hn::Set(d, 30.0), m75 = hn::Set(d, -75.0);
+  using D = hn::CappedTag<double, NeighbourList::kRowPad>;
+  const D d;
+  const PairLanes<D> pl(d, job.pairs);
+  const ForceLanes<D> c(d, job);
   for (std::int64_t i = i0; i < i1; ++i) {
     if (job.skip && job.skip[i]) continue;
-    const double* ri = R + 8 * i;
-    const auto xi = hn::Set(d, ri[0]), yi = hn::Set(d, ri[1]), zi = hn::Set(d, ri[2]);
-    const auto vxi = hn::Set(d, ri[3]), vyi = hn::Set(d, ri[4]), vzi = hn::Set(d, ri[5]);
-    const auto Pi = hn::Set(d, ri[6]), Ii = hn::Set(d, ri[7]);
-    auto sx = zero, sy = zero, sz = zero;
-    const std::int64_t kb = pl.list->begin(i), ke = pl.list->padded_end(i);
-    for (std::int64_t k = kb; k < ke; k += pl.lanes) {
-      hn::Vec<decltype(d)> rj[8], r[3];  // the neighbours' records, field by field; r_ij
-      const auto r2 = LoadNeighbours<8>(d, pl, R, k, xi, yi, zi, rj, r);
-      const auto dx = r[0], dy = r[1], dz = r[2];
-      // 1/r (coincident particles, r2 = 0, give W'(0) = 0 and so zero, not a NaN).
-      const auto inv_r = hn::Div(one, hn::Sqrt(hn::Max(r2, tiny)));
-      const auto q = hn::Mul(hn::Mul(r2, inv_r), pl.inv_h);
-      hn::Vec<decltype(d)> a, b, c;
-      QuinticBrackets(d, q, a, b, c);
-      const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(c, c);
-      const auto poly = hn::MulAdd(m75, hn::Mul(cc, cc),
-                                   hn::MulAdd(p30, hn::Mul(b2, b2), hn::Mul(m5, hn::Mul(a2, a2))));
-      const auto dw_over_r = hn::Mul(hn::Mul(dw_scale, poly), inv_r);  // W'(r)/r
-      const auto dvx = hn::Sub(vxi, rj[3]);
-      const auto dvy = hn::Sub(vyi, rj[4]);
-      const auto dvz = hn::Sub(vzi, rj[5]);
-      const auto Pj = rj[6], Ij = rj[7];
-      const auto ev_over_r = hn::Mul(hn::MulAdd(dz, dvz, hn::MulAdd(dy, dvy, hn::Mul(dx, dvx))),
-                                     hn::Mul(inv_r, inv_r));
-      const auto Iij = hn::Add(Ii, Ij);
-      // Along r_ij = (dx, dy, dz): (central (1/d_i^2 + 1/d_j^2) (e.v)/r - (P_i/d_i^2 +
-      // P_j/d_j^2)) W'/r.
-      const auto coef =
-          hn::Mul(hn::MulSub(hn::Mul(central, Iij), ev_over_r, hn::Add(Pi, Pj)), dw_over_r);
-      // Pairs in the skin (rcut <= r) and padding entries (NaN) contribute nothing.
-      const auto in = hn::Lt(r2, pl.rc2);
-      if constexpr (kVelocityTerm) {
-        // B (1/d_i^2 + 1/d_j^2) W'/r, times r^2/(r^2 + e h^2) (1 without a regulariser).
-        const auto rr = hn::Max(r2, tiny);
-        const auto cv =
-            hn::Mul(hn::Mul(hn::Mul(velocity, Iij), dw_over_r), hn::Div(rr, hn::Add(rr, eps2)));
-        sx = hn::Add(sx, hn::IfThenElseZero(in, hn::MulAdd(cv, dvx, hn::Mul(coef, dx))));
-        sy = hn::Add(sy, hn::IfThenElseZero(in, hn::MulAdd(cv, dvy, hn::Mul(coef, dy))));
-        sz = hn::Add(sz, hn::IfThenElseZero(in, hn::MulAdd(cv, dvz, hn::Mul(coef, dz))));
-      } else {
-        (void)velocity;
-        (void)eps2;
-        sx = hn::Add(sx, hn::IfThenElseZero(in, hn::Mul(coef, dx)));
-        sy = hn::Add(sy, hn::IfThenElseZero(in, hn::Mul(coef, dy)));
-        sz = hn::Add(sz, hn::IfThenElseZero(in, hn::Mul(coef, dz)));
-      }
-    }
-    job.ax[i] = hn::GetLane(hn::SumOfLanes(d, sx)) * job.inv_m;
-    job.ay[i] = hn::GetLane(hn::SumOfLanes(d, sy)) * job.inv_m;
-    job.az[i] = hn::GetLane(hn::SumOfLanes(d, sz)) * job.inv_m;
+    if (pl.interior[i])
+      ForceRow<kVelocityTerm, false>(d, pl, c, job, i);
+    else
+      ForceRow<kVelocityTerm, true>(d, pl, c, job, i);
   }
 }
 

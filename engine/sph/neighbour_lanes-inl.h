@@ -1,7 +1,8 @@
 // What the SIMD pair passes (density_eos.cpp, forces_eq28.cpp) do with a vector's worth of
 // neighbours: load their records and transpose them, take the minimum-image differences to
-// them (BoxLanes, ImageDifference: the lane-wise PeriodicBox::image, d - L nearbyint(d / L)),
-// and the quintic kernel's clamped brackets (QuinticBrackets).
+// them (BoxLanes, ImageDifference: the lane-wise PeriodicBox::image, d - L nearbyint(d / L);
+// PlainDifference for the list's interior rows, which need no image: the same bits without
+// the three roundings), and the quintic kernel's clamped brackets (QuinticBrackets).
 //
 // The loads and transpose: field f of the neighbour in lane r ends up in
 // lane r of out[f]. One contiguous load per record (or per part of it) and log2(F) rounds of
@@ -118,19 +119,31 @@ HWY_INLINE V ImageDifference(const BoxLanes<D>& box, V xi, V yi, V zi, V xj, V y
   return hn::MulAdd(out[2], out[2], hn::MulAdd(out[1], out[1], hn::Mul(out[0], out[0])));
 }
 
+// out = xi - xj per axis, for a row that needs no image (NeighbourList::interior: the same
+// bits as ImageDifference there, whose rounding gives 0); returns |out|^2.
+template <class V>
+HWY_INLINE V PlainDifference(V xi, V yi, V zi, V xj, V yj, V zj, V (&out)[3]) {
+  out[0] = hn::Sub(xi, xj);
+  out[1] = hn::Sub(yi, yj);
+  out[2] = hn::Sub(zi, zj);
+  return hn::MulAdd(out[2], out[2], hn::MulAdd(out[1], out[1], hn::Mul(out[0], out[0])));
+}
+
 // A row range's view of the pairs (pair_pass_jobs.hpp's PairGeometry) in lanes: the list,
-// the box and the cut-off and 1/h broadcast.
+// its rows that need no image, the box and the cut-off and 1/h broadcast.
 template <class D>
 struct PairLanes {
   std::int64_t lanes;
   const NeighbourList* list;
   const std::int32_t* nb;
+  const std::uint8_t* interior;
   BoxLanes<D> box;
   hn::Vec<D> rc2, inv_h;
   PairLanes(D d, const PairGeometry& g)
       : lanes(static_cast<std::int64_t>(hn::Lanes(d))),
         list(g.list),
         nb(g.list->neighbours().data()),
+        interior(g.list->interior()),
         box(d, g.L, g.inv_L),
         rc2(hn::Set(d, g.rc2)),
         inv_h(hn::Set(d, g.inv_h)) {}
@@ -138,12 +151,15 @@ struct PairLanes {
 
 // The records of the neighbours at list entries [k, k + lanes) (rec[f], as
 // LoadRecordsTransposed) and their minimum-image differences r to the row's particle at
-// (xi, yi, zi); returns |r|^2.
-template <std::size_t F, class D, class P, class V>
+// (xi, yi, zi), through the box (kImage) or plain for an interior row; returns |r|^2.
+template <std::size_t F, bool kImage, class D, class P, class V>
 HWY_INLINE V LoadNeighbours(D d, const P& pl, const double* HWY_RESTRICT R, std::int64_t k, V xi,
                             V yi, V zi, V (&rec)[F], V (&r)[3]) {
   LoadRecordsTransposed<F>(d, R, pl.nb + k, rec);
-  return ImageDifference(pl.box, xi, yi, zi, rec[0], rec[1], rec[2], r);
+  if constexpr (kImage)
+    return ImageDifference(pl.box, xi, yi, zi, rec[0], rec[1], rec[2], r);
+  else
+    return PlainDifference(xi, yi, zi, rec[0], rec[1], rec[2], r);
 }
 
 // The quintic kernel's brackets at q = r/h (engine/sph/kernel_quintic.hpp), each clamped at

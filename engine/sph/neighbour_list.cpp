@@ -139,6 +139,22 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
   pad_index_ = static_cast<std::int32_t>(n);
   const double r2 = radius_ * radius_;
   const double L[3] = {box_.L[0], box_.L[1], box_.L[2]};
+  // The rows that need no periodic image (interior()): at least radius + skin from every
+  // periodic face.
+  interior_.resize(static_cast<std::size_t>(n));
+  {
+    const double m = radius_ + skin_;
+    const std::vector<double>* c[3] = {&x, &y, &z};
+    for (std::int64_t i = 0; i < n; ++i) {
+      bool inside = true;
+      for (int k = 0; k < 3; ++k)
+        if (L[k] > 0) {
+          const double v = (*c[k])[i];
+          inside = inside && 2 * m < L[k] && v >= m && v <= L[k] - m;
+        }
+      interior_[i] = inside;
+    }
+  }
   // Positions in cell order, so the candidates of a row of cells are contiguous.
   // Kept after the build: build_positions() gives them back for checkpoints.
   sx_.resize(static_cast<std::size_t>(n));

@@ -48,6 +48,12 @@ class NeighbourList {
   std::int32_t pad_index() const { return pad_index_; }
   int count(std::int64_t i) const { return count_[i]; }
   const std::vector<std::int32_t>& neighbours() const { return neighbours_; }
+  // interior()[i] is 1 when row i needs no periodic image for as long as the list is used:
+  // at the build, its particle was at least radius() + skin() from every periodic face
+  // (and the box longer than twice that), so its neighbours' coordinates are their nearest
+  // images, and neither it nor they cross a face while every particle moves less than
+  // skin/2. The plain difference x_i - x_j is then the minimum image, bit for bit.
+  const std::uint8_t* interior() const { return interior_.data(); }
   double radius() const { return radius_; }
   double skin() const { return skin_; }
   std::int64_t pairs() const;  // entries of the list (each pair counted from both sides)
@@ -73,6 +79,7 @@ class NeighbourList {
   std::int32_t pad_index_ = 0;
   std::vector<std::int32_t> count_;
   std::vector<std::int32_t> neighbours_;
+  std::vector<std::uint8_t> interior_;
   std::vector<std::int32_t> cell_start_, cell_particles_;
   std::vector<double> sx_, sy_, sz_;  // positions of the last build, in cell order
 };

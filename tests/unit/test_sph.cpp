@@ -3,7 +3,9 @@
 // independence and a brute-force serial force oracle, and the refusal of bad set-ups.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
 
@@ -111,6 +113,62 @@ TEST(SphNeighbourList, MatchesBruteForceOnRandomAndEdgeParticles) {
     }
   }
   EXPECT_THROW(NeighbourList(PeriodicBox(Vec3(2.9, 3, 3)), 1.0, 0.0), std::invalid_argument);
+}
+
+TEST(SphNeighbourList, InteriorRowsNeedNoImageWhileParticlesMoveLessThanHalfTheSkin) {
+  // The pair passes take x_i - x_j without the minimum image for the rows the list flags
+  // interior (NeighbourList::interior). The promise behind it: after every particle has
+  // moved by less than skin/2 (and been wrapped into the box), the plain difference of
+  // such a row's entries is still the minimum image, bit for bit. Random particles in a
+  // box that has both kinds of row; the moves of up to 0.49 skin along random directions.
+  const Vec3 L(6.0, 5.0, 7.0);
+  const PeriodicBox box(L);
+  const double rcut = 1.0, skin = 0.2;
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0, 1), dir(-1, 1);
+  std::vector<double> x, y, z;
+  for (int i = 0; i < 3000; ++i) {
+    x.push_back(L.x() * u(rng));
+    y.push_back(L.y() * u(rng));
+    z.push_back(L.z() * u(rng));
+  }
+  NeighbourList nl(box, rcut, skin);
+  nl.build(x, y, z);
+  int interior = 0, wrapped_elsewhere = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const bool flagged = nl.interior()[i];
+    interior += flagged;
+    // Flagged exactly when radius + skin from every face.
+    const double m = nl.radius() + skin;
+    const bool inside = x[i] >= m && x[i] <= L.x() - m && y[i] >= m && y[i] <= L.y() - m &&
+                        z[i] >= m && z[i] <= L.z() - m;
+    ASSERT_EQ(flagged, inside) << "particle " << i;
+  }
+  for (std::size_t i = 0; i < x.size(); ++i) {  // the moves
+    Vec3 d(dir(rng), dir(rng), dir(rng));
+    d *= 0.49 * skin / std::max(d.norm(), 1e-12);
+    x[i] = box.wrap(x[i] + d.x(), 0);
+    y[i] = box.wrap(y[i] + d.y(), 1);
+    z[i] = box.wrap(z[i] + d.z(), 2);
+  }
+  const double* c[3] = {x.data(), y.data(), z.data()};
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) {
+      const auto j = static_cast<std::size_t>(nl.neighbours()[k]);
+      bool plain_is_image = true;
+      for (int a = 0; a < 3; ++a) {
+        const double diff = c[a][i] - c[a][j];
+        plain_is_image = plain_is_image && diff == PeriodicBox::image(diff, L[a], 1 / L[a]);
+      }
+      if (nl.interior()[i])
+        ASSERT_TRUE(plain_is_image) << "interior row " << i << ", entry " << j;
+      else
+        wrapped_elsewhere += !plain_is_image;
+    }
+  std::printf("%d of %zu rows interior; %d entries of the other rows need the image\n", interior,
+              x.size(), wrapped_elsewhere);
+  EXPECT_GT(interior, 200);
+  EXPECT_GT(wrapped_elsewhere, 1000);  // the flag is not for rows that would pass anyway
 }
 
 TEST(SphFluid, AtRestStaysAtRest) {
