@@ -50,9 +50,22 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
   const auto Pi = hn::Set(d, ri[6]), Ii = hn::Set(d, ri[7]);
   auto sx = c.zero, sy = c.zero, sz = c.zero;
   const std::int64_t kb = pl.list->begin(i), ke = pl.list->padded_end(i);
+  // With up to four lanes (AVX2, SSE4) a record is transposed in two halves, the second
+  // (vy, vz, P/d^2, 1/d^2) after the kernel's terms: fewer vectors live at once, where
+  // there are 16 registers (the AVX-512 transpose takes the whole record at once).
+  constexpr bool kHalves = hn::MaxLanes(D()) <= 4;
   for (std::int64_t k = kb; k < ke; k += pl.lanes) {
     hn::Vec<D> rj[8], r[3];  // the neighbours' records, field by field; r_ij
-    const auto r2 = LoadNeighbours<8, kImage>(d, pl, R, k, xi, yi, zi, rj, r);
+    hn::Vec<D> r2;
+    if constexpr (kHalves) {
+      hn::Vec<D> first[4];
+      LoadRecordsTransposed<4, D, 8, 0>(d, R, pl.nb + k, first);
+      for (int f = 0; f < 4; ++f) rj[f] = first[f];
+      r2 = kImage ? ImageDifference(pl.box, xi, yi, zi, rj[0], rj[1], rj[2], r)
+                  : PlainDifference(xi, yi, zi, rj[0], rj[1], rj[2], r);
+    } else {
+      r2 = LoadNeighbours<8, kImage>(d, pl, R, k, xi, yi, zi, rj, r);
+    }
     const auto dx = r[0], dy = r[1], dz = r[2];
     // 1/r (coincident particles, r2 = 0, give W'(0) = 0 and so zero, not a NaN).
     const auto inv_r = hn::Div(c.one, hn::Sqrt(hn::Max(r2, c.tiny)));
@@ -63,6 +76,11 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
     const auto poly = hn::MulAdd(
         c.m75, hn::Mul(cc, cc), hn::MulAdd(c.p30, hn::Mul(b2, b2), hn::Mul(c.m5, hn::Mul(a2, a2))));
     const auto dw_over_r = hn::Mul(hn::Mul(c.dw_scale, poly), inv_r);  // W'(r)/r
+    if constexpr (kHalves) {
+      hn::Vec<D> second[4];
+      LoadRecordsTransposed<4, D, 8, 4>(d, R, pl.nb + k, second);
+      for (int f = 0; f < 4; ++f) rj[4 + f] = second[f];
+    }
     const auto dvx = hn::Sub(vxi, rj[3]);
     const auto dvy = hn::Sub(vyi, rj[4]);
     const auto dvz = hn::Sub(vzi, rj[5]);
