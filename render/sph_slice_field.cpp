@@ -176,14 +176,21 @@ std::vector<float> refine_sums(const std::vector<float>& coarse, std::size_t cst
   return fine;
 }
 
-// The field from the sums, the samples without fluid and inside beads flagged.
-SliceField field_from_sums(const SliceSumGrid& sums, const BeadState& beads, const Vec3& box,
-                           const SliceGrid& g) {
-  const std::size_t cells = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.nz);
+// Every sample zero and not flagged (also what a grid with no samples or h = 0 gives).
+SliceField empty_field(const SliceGrid& g) {
+  const std::size_t cells = static_cast<std::size_t>(std::max(g.nx, 0)) *
+                            static_cast<std::size_t>(std::max(g.nz, 0));
   SliceField f;
   f.u.assign(cells, Vec3::Zero());
   f.shepard.assign(cells, 0.0);
   f.no_fluid.assign(cells, 0);
+  return f;
+}
+
+// The field from the sums, the samples without fluid and inside beads flagged.
+SliceField field_from_sums(const SliceSumGrid& sums, const BeadState& beads, const Vec3& box,
+                           const SliceGrid& g) {
+  SliceField f = empty_field(g);
   for (int k = 0; k < g.nz; ++k)
     for (int i = 0; i < g.nx; ++i) {
       const std::size_t c = static_cast<std::size_t>(k) * static_cast<std::size_t>(g.nx) +
@@ -199,17 +206,6 @@ SliceField field_from_sums(const SliceSumGrid& sums, const BeadState& beads, con
     }
   // Bead interiors: the liquid is not there (the beads are drawn over them).
   for (const Vec3& b : beads.x) flag_bead_interior(b, beads.radius, box, g, f);
-  return f;
-}
-
-// A grid with no samples or a smoothing length of zero: every sample zero, not flagged.
-SliceField empty_field(const SliceGrid& g) {
-  const std::size_t cells = static_cast<std::size_t>(std::max(g.nx, 0)) *
-                            static_cast<std::size_t>(std::max(g.nz, 0));
-  SliceField f;
-  f.u.assign(cells, Vec3::Zero());
-  f.shepard.assign(cells, 0.0);
-  f.no_fluid.assign(cells, 0);
   return f;
 }
 

@@ -215,7 +215,7 @@ def main():
             threads.append("| %d steps/frame, --max-fps %g | %.2f | %.2f / %.2f | %.1f |"
                            % (frame_steps, max_fps, alone_run, cores(s0, s1, engine, t1 - t0, 0),
                               cores(s0, s1, engine, t1 - t0, 1),
-                              1e3 * cores(s0, s1, others, t1 - t0, 0) * (t1 - t0) / max(1, light_fps * (t1 - t0))))
+                              1e3 * cores(s0, s1, others, t1 - t0, 0) / max(light_fps, 1e-9)))
             fps, live_rate = page_rate(url, a.seconds)
             render = ui(url)["render_ms"]
             lat = latency(url, 5)

@@ -61,8 +61,7 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
       hn::Vec<D> first[4];
       LoadRecordsTransposed<4, D, 8, 0>(d, R, pl.nb + k, first);
       for (int f = 0; f < 4; ++f) rj[f] = first[f];
-      r2 = kImage ? ImageDifference(pl.box, xi, yi, zi, rj[0], rj[1], rj[2], r)
-                  : PlainDifference(xi, yi, zi, rj[0], rj[1], rj[2], r);
+      r2 = RowDifference<kImage>(pl.box, xi, yi, zi, rj[0], rj[1], rj[2], r);
     } else {
       r2 = LoadNeighbours<8, kImage>(d, pl, R, k, xi, yi, zi, rj, r);
     }

@@ -133,6 +133,17 @@ HWY_INLINE V PlainDifference(V xi, V yi, V zi, V xj, V yj, V zj, V (&out)[3]) {
   return hn::MulAdd(out[2], out[2], hn::MulAdd(out[1], out[1], hn::Mul(out[0], out[0])));
 }
 
+// The minimum-image differences of a row's pairs: through the box (kImage), or plain for an
+// interior row; returns |out|^2.
+template <bool kImage, class D, class V>
+HWY_INLINE V RowDifference(const BoxLanes<D>& box, V xi, V yi, V zi, V xj, V yj, V zj,
+                           V (&out)[3]) {
+  if constexpr (kImage)
+    return ImageDifference(box, xi, yi, zi, xj, yj, zj, out);
+  else
+    return PlainDifference(xi, yi, zi, xj, yj, zj, out);
+}
+
 // A row range's view of the pairs (pair_pass_jobs.hpp's PairGeometry) in lanes: the list,
 // its rows that need no image, the box and the cut-off and 1/h broadcast.
 template <class D>
@@ -160,10 +171,7 @@ template <std::size_t F, bool kImage, class D, class P, class V>
 HWY_INLINE V LoadNeighbours(D d, const P& pl, const double* HWY_RESTRICT R, std::int64_t k, V xi,
                             V yi, V zi, V (&rec)[F], V (&r)[3]) {
   LoadRecordsTransposed<F>(d, R, pl.nb + k, rec);
-  if constexpr (kImage)
-    return ImageDifference(pl.box, xi, yi, zi, rec[0], rec[1], rec[2], r);
-  else
-    return PlainDifference(xi, yi, zi, rec[0], rec[1], rec[2], r);
+  return RowDifference<kImage>(pl.box, xi, yi, zi, rec[0], rec[1], rec[2], r);
 }
 
 // The quintic kernel's brackets at q = r/h (engine/sph/kernel_quintic.hpp), each clamped at
