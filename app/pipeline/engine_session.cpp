@@ -1,6 +1,7 @@
 #include "app/pipeline/engine_session.hpp"
 
 #include <fmt/core.h>
+#include <omp.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -28,6 +29,13 @@ EngineSession::EngineSession(std::unique_ptr<Simulation> sim, ChainProgress prog
       model_(sim_->model_name()),
       progress_(std::move(progress)),
       on_sample_(std::move(on_sample)) {
+  // The simulation was built on this thread, whose OpenMP pool would stay docked (its
+  // workers alive) while the engine thread steps with a pool of its own. With more
+  // OpenMP threads alive than cores, libgomp spins only briefly at a barrier before it
+  // sleeps (its throttled spin count), so the engine's threads would sleep and wake at
+  // the end of every pass. This thread's pool is freed here (a parallel region on this
+  // thread later makes one again).
+  omp_pause_resource(omp_pause_soft, omp_get_initial_device());
   thread_ = std::thread([this] { loop(); });
 }
 

@@ -6,12 +6,14 @@
 // different settings from a thread that is not the GL thread. These tests (with the
 // frame pipeline's) also run under ThreadSanitizer (scripts/test.sh).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <iterator>
 #include <set>
 #include <thread>
 
@@ -219,6 +221,32 @@ TEST(EngineSession, CommandsAfterQuitAreRefused) {
   const SessionReply r = s.call(session::Step{1});
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("ended"), std::string::npos);
+}
+
+// The thread that built the simulation has an OpenMP pool (its workers docked, alive);
+// with it alive as well as the engine thread's, more OpenMP threads than cores would make
+// libgomp sleep at every barrier. The session ends the building thread's workers.
+TEST(EngineSession, TheBuildingThreadsOpenMpWorkersEndWhenTheEngineThreadTakesOver) {
+  auto threads_alive = [] {
+    return std::distance(fs::directory_iterator("/proc/self/task"), fs::directory_iterator{});
+  };
+  std::thread builder([&] {
+    std::atomic<int> team{0};  // (OpenMP's barriers are not seen by ThreadSanitizer)
+#pragma omp parallel num_threads(2)
+    {
+#pragma omp single
+      team = omp_get_num_threads();
+    }
+    ASSERT_EQ(team.load(), 2);
+    const auto with_pool = threads_alive();
+    {
+      EngineSession s(make_simulation(scenes::paper_chain(3, 1.6, 0.5)));
+      EXPECT_EQ(threads_alive(), with_pool);  // the engine thread came, the pool's worker went
+      EXPECT_TRUE(s.call(session::Status{}).ok);
+    }
+    EXPECT_EQ(threads_alive(), with_pool - 1);
+  });
+  builder.join();
 }
 
 TEST(RenderWorker, RendersSnapshotsOfAnotherThreadWithChangingSettings) {
