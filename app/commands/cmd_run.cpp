@@ -44,6 +44,7 @@ int record_run(RunPlan& plan, RunRecorder& recorder) {
   SessionReply reply;
   {
     // The engine thread owns the simulation until the run ends; this thread waits for it.
+    end_openmp_workers_of_this_thread();
     EngineSession engine(
         std::move(plan.sim), std::move(plan.progress),
         [&recorder](const Simulation& sim, const ChainSample& sample, const ChainProgress& chain) {

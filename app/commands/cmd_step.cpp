@@ -63,6 +63,7 @@ class StepSession {
     breakup_gap_ = breakup_threshold(*start.sim);
     particles_ = start.sim->fluid_summary() ? start.sim->fluid_summary()->particles : 0;
     origin_ = start.origin;
+    end_openmp_workers_of_this_thread();
     engine_ = std::make_unique<EngineSession>(std::move(start.sim), std::move(start.progress));
   }
 

@@ -22,6 +22,10 @@ Overload(F...) -> Overload<F...>;
 std::string num(double x) { return fmt::format("{:.6g}", x); }
 }  // namespace
 
+void end_openmp_workers_of_this_thread() {
+  omp_pause_resource(omp_pause_soft, omp_get_initial_device());
+}
+
 EngineSession::EngineSession(std::unique_ptr<Simulation> sim, ChainProgress progress, SampleHook on_sample)
     : sim_(std::move(sim)),
       params_(sim_->params()),
@@ -29,13 +33,6 @@ EngineSession::EngineSession(std::unique_ptr<Simulation> sim, ChainProgress prog
       model_(sim_->model_name()),
       progress_(std::move(progress)),
       on_sample_(std::move(on_sample)) {
-  // The simulation was built on this thread, whose OpenMP pool would stay docked (its
-  // workers alive) while the engine thread steps with a pool of its own. With more
-  // OpenMP threads alive than cores, libgomp spins only briefly at a barrier before it
-  // sleeps (its throttled spin count), so the engine's threads would sleep and wake at
-  // the end of every pass. This thread's pool is freed here (a parallel region on this
-  // thread later makes one again).
-  omp_pause_resource(omp_pause_soft, omp_get_initial_device());
   thread_ = std::thread([this] { loop(); });
 }
 

@@ -83,6 +83,15 @@ struct SessionReply {
   std::vector<std::uint8_t> checkpoint;
 };
 
+// Ends the OpenMP workers of the calling thread (its pool, docked since its last parallel
+// region; a parallel region on it later makes one again). A simulation built on this thread
+// and handed to an EngineSession leaves that pool alive beside the engine thread's: with
+// more OpenMP threads alive than cores, libgomp spins only briefly at a barrier before it
+// sleeps, so the engine's threads sleep and wake at the end of every pass. `run` and `step`
+// end it (the engine has the cores to itself); `live` keeps it, since there the engine
+// shares the cores with the frames and often a browser (docs/performance.md).
+void end_openmp_workers_of_this_thread();
+
 class EngineSession {
  public:
   // At every sample step, on the engine thread, with the chain bookkeeping so far.

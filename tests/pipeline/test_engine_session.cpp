@@ -223,10 +223,9 @@ TEST(EngineSession, CommandsAfterQuitAreRefused) {
   EXPECT_NE(r.error.find("ended"), std::string::npos);
 }
 
-// The thread that built the simulation has an OpenMP pool (its workers docked, alive);
-// with it alive as well as the engine thread's, more OpenMP threads than cores would make
-// libgomp sleep at every barrier. The session ends the building thread's workers.
-TEST(EngineSession, TheBuildingThreadsOpenMpWorkersEndWhenTheEngineThreadTakesOver) {
+// The thread that built a simulation has an OpenMP pool (its workers docked, alive), which
+// `run` and `step` end before the engine thread takes over (end_openmp_workers_of_this_thread).
+TEST(EngineSession, TheBuildingThreadsOpenMpWorkersEndBeforeTheEngineThreadTakesOver) {
   auto threads_alive = [] {
     return std::distance(fs::directory_iterator("/proc/self/task"), fs::directory_iterator{});
   };
@@ -239,9 +238,11 @@ TEST(EngineSession, TheBuildingThreadsOpenMpWorkersEndWhenTheEngineThreadTakesOv
     }
     ASSERT_EQ(team.load(), 2);
     const auto with_pool = threads_alive();
+    end_openmp_workers_of_this_thread();
+    EXPECT_EQ(threads_alive(), with_pool - 1);
     {
       EngineSession s(make_simulation(scenes::paper_chain(3, 1.6, 0.5)));
-      EXPECT_EQ(threads_alive(), with_pool);  // the engine thread came, the pool's worker went
+      EXPECT_EQ(threads_alive(), with_pool);  // the engine thread
       EXPECT_TRUE(s.call(session::Status{}).ok);
     }
     EXPECT_EQ(threads_alive(), with_pool - 1);
