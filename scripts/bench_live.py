@@ -8,7 +8,10 @@ client (no frames made; the engine and its recording only), and with a client th
 downloads the frames (no page, no decoding: a browser on another machine, through ssh -L,
 costs this one no more).
 
-  /usr/bin/python3 scripts/bench_live.py [MAGCHAIN] [--seconds S]
+  /usr/bin/python3 scripts/bench_live.py [MAGCHAIN] [--seconds S] [--rounds R] [--sph STEPS:FPS...]
+
+The SPH engine's rate with the frames pulled is taken in R windows, each set against the
+mean of the windows with no client just before and just after it.
 
 Prints two Markdown tables (the second: the SPH engine threads' run and run-queue time and the
 other threads' CPU a frame, from /proc/PID/task/TID/schedstat). Wall-clock figures: on a
@@ -176,6 +179,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("magchain", nargs="?", default="build/app/magchain")
     ap.add_argument("--seconds", type=float, default=10, help="measuring time of each frame rate")
+    ap.add_argument("--rounds", type=int, default=3,
+                    help="SPH: windows with the frames pulled, each between two with no client")
     ap.add_argument("--sph", nargs="+", default=["2:30", "2:15", "10:4"],
                     help="SPH rows, each STEPS:FPS: the session's --frame-steps and --max-fps")
     a = ap.parse_args()
@@ -201,38 +206,58 @@ def main():
             proc, url = start_live(magchain, work, SPH + ["--frame-steps", str(frame_steps),
                                                         "--max-fps", "%g" % max_fps])
             time.sleep(3.0)
-            u0, t0, s0 = ui(url), time.time(), thread_times(proc)
-            time.sleep(a.seconds)
-            u1, t1, s1 = ui(url), time.time(), thread_times(proc)
-            alone = (u1["engine"]["step"] - u0["engine"]["step"]) / (t1 - t0)
+            # Windows with no client and with the frames pulled, in turn: the engine's rate
+            # drifts as the flow develops and varies by a few % from window to window, so
+            # each pulled window is set against the mean of the windows either side of it.
+            # alone: (steps/s, schedstat before, after, seconds); pulled: (steps/s, frames/s, ...)
+            alone_windows, pulled_windows = [], []
+
+            def alone_window():
+                u0, t0, s0 = ui(url), time.time(), thread_times(proc)
+                time.sleep(a.seconds)
+                u1, t1, s1 = ui(url), time.time(), thread_times(proc)
+                alone_windows.append(((u1["engine"]["step"] - u0["engine"]["step"]) / (t1 - t0), s0, s1, t1 - t0))
+
+            alone_window()
             # The engine's threads: the two that ran most with no client.
+            s0, s1 = alone_windows[0][1], alone_windows[0][2]
             engine = sorted(s1, key=lambda t: s1[t][0] - s0.get(t, (0, 0))[0])[-2:]
-            alone_run = cores(s0, s1, engine, t1 - t0, 0)
-            s0, t0 = thread_times(proc), time.time()
-            light_fps, light_rate = pulled_rate(url, a.seconds)
-            s1, t1 = thread_times(proc), time.time()
-            others = [t for t in s1 if t not in engine]
+            for _ in range(a.rounds):
+                s0, t0 = thread_times(proc), time.time()
+                f, rate = pulled_rate(url, a.seconds)
+                s1, t1 = thread_times(proc), time.time()
+                pulled_windows.append((rate, f, s0, s1, t1 - t0))
+                time.sleep(2.5)  # the benchmark's client's seat is given back
+                alone_window()
+            alone = statistics.mean(w[0] for w in alone_windows)
+            per_round = [100 * (1 - p[0] / (0.5 * (alone_windows[k][0] + alone_windows[k + 1][0])))
+                         for k, p in enumerate(pulled_windows)]
+            light_rate = statistics.mean(p[0] for p in pulled_windows)
+            light_fps = statistics.mean(p[1] for p in pulled_windows)
+            alone_run = statistics.mean(cores(w[1], w[2], engine, w[3], 0) for w in alone_windows)
+            pulled_run = statistics.mean(cores(p[2], p[3], engine, p[4], 0) for p in pulled_windows)
+            pulled_wait = statistics.mean(cores(p[2], p[3], engine, p[4], 1) for p in pulled_windows)
+            others_ms = statistics.mean(1e3 * cores(p[2], p[3], [t for t in p[3] if t not in engine], p[4], 0)
+                                        / max(p[1], 1e-9) for p in pulled_windows)
             threads.append("| %d steps/frame, --max-fps %g | %.2f | %.2f / %.2f | %.1f |"
-                           % (frame_steps, max_fps, alone_run, cores(s0, s1, engine, t1 - t0, 0),
-                              cores(s0, s1, engine, t1 - t0, 1),
-                              1e3 * cores(s0, s1, others, t1 - t0, 0) / max(light_fps, 1e-9)))
+                           % (frame_steps, max_fps, alone_run, pulled_run, pulled_wait, others_ms))
             fps, live_rate = page_rate(url, a.seconds)
             render = ui(url)["render_ms"]
             lat = latency(url, 5)
             stop(proc)
             n = json.load(open(os.path.join(work, "out", "summary.json")))["fluid"]["particles"]
             rows.append("| SPH chain (N = 7, %d particles), %d steps/frame, --max-fps %g | %.1f | %.0f / %.0f | %.0f "
-                        "| %.1f / %.1f | %.0f %% | %.1f frames/s, %.1f steps/s: %.0f %% |"
+                        "| %.1f / %.1f | %.0f %% | %.1f frames/s, %.1f steps/s: %.1f %% (%s) |"
                         % (n, frame_steps, max_fps, fps, med(lat),
                            max(lat), render, live_rate, alone, 100 * (1 - live_rate / alone), light_fps,
-                           light_rate, 100 * (1 - light_rate / alone)))
+                           light_rate, statistics.mean(per_round), ", ".join("%.1f" % x for x in per_round)))
     finally:
         for p in STARTED:  # none left running, whatever happened
             stop(p)
         shutil.rmtree(work, ignore_errors=True)
     print("| case (1280 x 720, one headless Chromium page) | frames/s delivered | latency median / max [ms] "
           "| render [ms/frame] | engine steps/s, page attached / no client | slowdown | frames only pulled "
-          "(a browser elsewhere): slowdown |")
+          "(a browser elsewhere): slowdown, mean (each round) |")
     print("|---|---|---|---|---|---|---|")
     for r in rows:
         print(r)
