@@ -11,6 +11,7 @@
 #include "app/resume/checkpoint_file.hpp"
 #include "app/run/run_plan.hpp"
 #include "engine/chain_run.hpp"
+#include "engine/core_loan.hpp"
 #include "engine/model_traits.hpp"
 
 namespace magchain {
@@ -163,11 +164,18 @@ void LiveSession::render_frame() {
   info.fragments = last_.geometry.fragments;
   info.steps_per_second = steps_per_second_;
   const auto t0 = Clock::now();
-  Image img = renderer_->render(last_.snapshot, info);
-  const auto t1 = Clock::now();
-  ++frames_rendered_;
+  Image img;
   std::vector<std::uint8_t> jpeg;
-  if (!config_.lossless) jpeg = encode_jpeg(img, config_.jpeg_quality);
+  Clock::time_point t1;
+  {
+    // The frame's CPU work takes a core from the engine's passes meanwhile (a render
+    // thread preempting one engine thread would stall the other at the pass's end).
+    CoreLoan loan;
+    img = renderer_->render(last_.snapshot, info);
+    t1 = Clock::now();
+    if (!config_.lossless) jpeg = encode_jpeg(img, config_.jpeg_quality);
+  }
+  ++frames_rendered_;
   render_ms_ = 1e3 * std::chrono::duration<double>(t1 - t0).count();
   encode_ms_ = 1e3 * std::chrono::duration<double>(Clock::now() - t1).count();
   if (recording_ && last_.snapshot.step != last_clip_step_) {

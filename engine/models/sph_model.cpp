@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/core_loan.hpp"
 #include "engine/bead_pairs.hpp"
 #include "engine/pair_sweep.hpp"
 #include "engine/param_schema.hpp"
@@ -318,12 +319,12 @@ void SphModel::compute_forces() {
   const std::int32_t* bead = q.bead.data();
   if (bf == "kolmogorov") {
     const double F = params_.flow.force, k = body_k_;
-#pragma omp parallel for schedule(static) num_threads(threads_)
+#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads_))
     for (std::int64_t i = 0; i < n; ++i)
       if (bead[i] < 0) q.ax[i] += F * std::sin(k * q.y[i]);
   } else if (bf == "constant") {
     const Vec3 g = params_.flow.force * params_.flow.force_direction.normalized();
-#pragma omp parallel for schedule(static) num_threads(threads_)
+#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads_))
     for (std::int64_t i = 0; i < n; ++i) {
       if (bead[i] >= 0) continue;
       q.ax[i] += g.x();
@@ -351,7 +352,7 @@ int SphModel::advance(double dt) {
   }
   if (!beads_.empty()) sph::place_bead_particles(q, box_, beads_, dispx_, dispy_, dispz_);
   double max_disp2 = 0;
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : max_disp2)
+#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads_)) reduction(max : max_disp2)
   for (std::int64_t i = 0; i < n; ++i) {
     if (bead[i] >= 0) {
       max_disp2 = std::max(max_disp2,
@@ -378,7 +379,7 @@ int SphModel::advance(double dt) {
   bead_forces(psi(dt));
   bead = q.bead.data();  // the rebuild may have reordered the arrays
   double vmax2 = 0;
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : vmax2)
+#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads_)) reduction(max : vmax2)
   for (std::int64_t i = 0; i < n; ++i) {
     if (bead[i] >= 0) continue;
     q.vx[i] += half * q.ax[i];

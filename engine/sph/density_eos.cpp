@@ -62,6 +62,7 @@ void DensityRows(const DensityJob& job, std::int64_t i0, std::int64_t i1) {
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
+#include "engine/core_loan.hpp"
 #include "engine/sph/simd_dispatch.hpp"
 
 namespace magchain::sph {
@@ -86,7 +87,7 @@ void compute_density(Particles& p, const NeighbourList& nl, const PeriodicBox& b
   // three arrays), and one record for the padding entries of the list rows: NaN, so
   // that the r < rcut test drops them.
   std::vector<double> pos(4 * (static_cast<std::size_t>(n) + 1));
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
   for (std::int64_t i = 0; i < n; ++i) {
     pos[4 * i] = p.x[i];
     pos[4 * i + 1] = p.y[i];
@@ -104,13 +105,13 @@ void compute_density(Particles& p, const NeighbourList& nl, const PeriodicBox& b
   // Blocks of rows; each row's sum is in list order whatever the block boundaries.
   constexpr std::int64_t kBlock = 64;
   const std::int64_t blocks = (n + kBlock - 1) / kBlock;
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
   for (std::int64_t b = 0; b < blocks; ++b) rows(job, b * kBlock, std::min(n, (b + 1) * kBlock));
 }
 
 void compute_pressure(Particles& p, double mass, const EquationOfState& eos, int threads) {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
   for (std::int64_t i = 0; i < n; ++i) p.p[i] = eos.pressure(mass * p.d[i]);
 }
 

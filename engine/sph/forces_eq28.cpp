@@ -139,6 +139,7 @@ void ForceRowsWithVelocity(const ForceJob& job, std::int64_t i0, std::int64_t i1
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
+#include "engine/core_loan.hpp"
 #include "engine/sph/simd_dispatch.hpp"
 
 namespace magchain::sph {
@@ -173,7 +174,7 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
   // cache line per neighbour). Record n is the one of the padding entries of the list
   // rows: NaN, so that the r < rcut test drops them.
   std::vector<double> rec(8 * (static_cast<std::size_t>(n) + 1));
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
   for (std::int64_t i = 0; i < n; ++i) {
     const double id2 = 1.0 / (p.d[i] * p.d[i]);
     double* r = &rec[8 * i];
@@ -209,7 +210,7 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
   // the result does not depend on the thread count.
   constexpr std::int64_t kBlock = 64;
   const std::int64_t blocks = (n + kBlock - 1) / kBlock;
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
   for (std::int64_t b = 0; b < blocks; ++b) rows(job, b * kBlock, std::min(n, (b + 1) * kBlock));
 }
 

@@ -60,6 +60,7 @@ int CompactWithin(double xi, double yi, double zi, std::int32_t i, const double*
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
+#include "engine/core_loan.hpp"
 #include "engine/sph/simd_dispatch.hpp"
 
 namespace magchain::sph {
@@ -183,7 +184,7 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
   for (;;) {
     neighbours_.resize(static_cast<std::size_t>(n) * stride_);
     int longest = 0;
-#pragma omp parallel num_threads(threads_) reduction(max : longest)
+#pragma omp parallel num_threads(threads_for_pass(threads_)) reduction(max : longest)
     {
       // The candidates of one cell: the particles of its stencil, each as the image
       // nearest to that cell, in a fixed order (cell by cell, in particle order), so

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/core_loan.hpp"
+
 namespace magchain::sph {
 
 std::vector<std::int32_t> no_slip_rows(const Particles& p, const NeighbourList& nl,
@@ -122,7 +124,7 @@ std::int64_t compute_no_slip_accelerations(Particles& p, const std::vector<std::
   std::vector<double> gamma(p.size(), 1.0);
   std::int64_t limited = 0;
   for (int pass = 0; pass < 2; ++pass) {
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : limited)
+#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads)) reduction(+ : limited)
     for (std::int64_t r = 0; r < nrows; ++r) {
       const std::int32_t i = rows[r];
       const int bi = p.bead[i];
