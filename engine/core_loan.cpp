@@ -1,6 +1,7 @@
 #include "engine/core_loan.hpp"
 
 #include <algorithm>
+#include <atomic>
 
 namespace magchain {
 namespace {

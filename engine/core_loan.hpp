@@ -5,7 +5,6 @@
 // pass. Every pass gives the same bits on any number of threads, so a loan changes the
 // engine's speed only, never its results.
 #pragma once
-#include <atomic>
 
 namespace magchain {
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "engine/core_loan.hpp"
 #include "engine/bead_pairs.hpp"
+#include "engine/core_loan.hpp"
 #include "engine/pair_sweep.hpp"
 #include "engine/param_schema.hpp"
 #include "engine/sph/forces_eq28.hpp"
