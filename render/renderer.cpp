@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <functional>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <cstdlib>
 #include <fstream>
@@ -318,8 +319,17 @@ Renderer::Renderer(RenderSettings settings, std::string dir)
   io.IniFilename = nullptr;
   io.LogFilename = nullptr;
   ImGui::StyleColorsDark();
-  if (!ImGui_ImplOpenGL3_Init("#version 330 core"))
+  if (!ImGui_ImplOpenGL3_Init("#version 330 core") || !ImGui_ImplOpenGL3_CreateDeviceObjects())
     throw std::runtime_error("Dear ImGui: the OpenGL3 backend does not start");
+  // The font atlas read without filtering. Glyphs and filled shapes are drawn at whole
+  // pixels, one texel a pixel, so their texels are read at their centres and the picture
+  // is the same; only a one-pixel line at a fractional height (a colour-bar tick) is drawn
+  // on its nearest row instead of shared between two. llvmpipe shades the overlay and the
+  // panel about a third faster (bench_render: the SPH chain's frame).
+  glBindTexture(GL_TEXTURE_2D,
+                static_cast<GLuint>(reinterpret_cast<std::intptr_t>(io.Fonts->TexID)));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
 }
 
 Renderer::~Renderer() {
