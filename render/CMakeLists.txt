@@ -28,14 +28,14 @@ target_link_libraries(magchain_imgui_gl3 PRIVATE PkgConfig::IMGUI)
 set_target_properties(magchain_imgui_gl3 PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(magchain_render STATIC
-  render_settings.cpp image.cpp colormap.cpp implied_flow.cpp sph_slice_field.cpp sph_slice_rows.cpp field_pixels.cpp axis_ticks.cpp flow_marks.cpp osmesa_context.cpp framebuffer.cpp renderer.cpp chart.cpp
+  render_settings.cpp image.cpp colormap.cpp implied_flow.cpp sph_slice_field.cpp sph_slice_rows.cpp field_pixels.cpp field_pixels_rows.cpp axis_ticks.cpp flow_marks.cpp osmesa_context.cpp framebuffer.cpp renderer.cpp chart.cpp
   data_dir.cpp
   $<TARGET_OBJECTS:magchain_imgui_gl3>)
 magchain_precompile(magchain_render)
-# sph_slice_rows.cpp compiles itself once per SIMD target (Highway's foreach_target), for
-# the same targets as the engine's pair passes (engine/CMakeLists.txt), whose run-time
-# choice it shares.
-set_source_files_properties(sph_slice_rows.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON
+# sph_slice_rows.cpp and field_pixels_rows.cpp compile themselves once per SIMD target
+# (Highway's foreach_target), for the same targets as the engine's pair passes
+# (engine/CMakeLists.txt), whose run-time choice they share.
+set_source_files_properties(sph_slice_rows.cpp field_pixels_rows.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON
   COMPILE_DEFINITIONS "HWY_COMPILE_ALL_ATTAINABLE;HWY_DISABLED_TARGETS=HWY_SSSE3")
 target_include_directories(magchain_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(magchain_render SYSTEM PRIVATE ${IMGUI_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIRS})

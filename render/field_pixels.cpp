@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstring>
 
+#include "render/field_pixels_rows.hpp"
 #include "render/row_bands.hpp"
 
 namespace magchain {
@@ -55,7 +56,7 @@ std::vector<std::uint32_t> fine_table(const ColorTable& colors) {
 
 void colour_field(const std::vector<float>& speed, int nx, int nz, double x0, double z0, double x1,
                   double z1, double vmax, const ColorTable& colors, double cx, double cz,
-                  double ppu, int w, int h, FieldPixels& out) {
+                  double ppu, int w, int h, FieldPixels& out, sph::SimdTarget simd) {
   out.x = out.y = out.width = out.height = 0;
   if (nx <= 0 || nz <= 0 || speed.size() < static_cast<std::size_t>(nx) * nz) {
     out.rgba.clear();
@@ -76,9 +77,24 @@ void colour_field(const std::vector<float>& speed, int nx, int nz, double x0, do
   out.width = px1 - px0;
   out.height = py1 - py0;
   out.rgba.resize(static_cast<std::size_t>(out.width) * out.height * 4);
-  std::vector<Tap> columns(static_cast<std::size_t>(out.width));
-  for (int p = px0; p < px1; ++p)
-    columns[static_cast<std::size_t>(p - px0)] = tap(p + 0.5, ex0, ex1, nx);
+  // Where each pixel centre falls among the samples, along each axis.
+  auto taps = [](int p0, int p1, double e0, double e1, int n) {
+    PixelTaps t;
+    t.n = p1 - p0;
+    const std::size_t padded = static_cast<std::size_t>((t.n + kPixelLanes - 1) / kPixelLanes * kPixelLanes);
+    t.a.assign(padded, 0);
+    t.b.assign(padded, 0);
+    t.f.assign(padded, 0.0f);
+    for (int p = p0; p < p1; ++p) {
+      const Tap k = tap(p + 0.5, e0, e1, n);
+      const auto i = static_cast<std::size_t>(p - p0);
+      t.a[i] = k.a;
+      t.b[i] = k.b;
+      t.f[i] = k.f;
+    }
+    return t;
+  };
+  const PixelTaps columns = taps(px0, px1, ex0, ex1, nx), rows = taps(py0, py1, ey0, ey1, nz);
   // The colour table, linearly interpolated between its 256 entries, tabulated at
   // kFineEntries points as packed RGBA: one load a pixel. Rounding the speed to the nearest
   // point moves t by at most 0.031 of an entry, so a channel by less than one level where
@@ -87,23 +103,8 @@ void colour_field(const std::vector<float>& speed, int nx, int nz, double x0, do
   const float top = static_cast<float>(kFineEntries - 1);
   const float scale = static_cast<float>(top / vmax);
   for_row_bands(out.height, [&](int lo, int hi) {
-    std::vector<float> row(static_cast<std::size_t>(nx));
-    for (int q = py0 + lo; q < py0 + hi; ++q) {
-      // The samples' rows interpolated to this pixel row, then each pixel along it.
-      const Tap r = tap(q + 0.5, ey0, ey1, nz);
-      const float* a = speed.data() + static_cast<std::size_t>(r.a) * nx;
-      const float* b = speed.data() + static_cast<std::size_t>(r.b) * nx;
-      for (int i = 0; i < nx; ++i) row[i] = a[i] + r.f * (b[i] - a[i]);
-      std::uint8_t* dst = out.rgba.data() + static_cast<std::size_t>(q - py0) * out.width * 4;
-      for (const Tap& c : columns) {
-        const float v = row[c.a] + c.f * (row[c.b] - row[c.a]);
-        // Clamped to [0, top]; a NaN takes 0 (a cast of NaN to an index would be undefined).
-        float x = v * scale;
-        x = x > 0 ? (x < top ? x : top) : 0.0f;
-        std::memcpy(dst, &fine[static_cast<std::size_t>(x + 0.5f)], 4);
-        dst += 4;
-      }
-    }
+    colour_pixel_rows(speed.data(), nx, rows, columns, fine.data(), scale, top, out.rgba.data(),
+                      lo, hi, simd);
   });
 }
 

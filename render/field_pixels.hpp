@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/sph/simd_target.hpp"
 #include "render/colormap.hpp"
 
 namespace magchain {
@@ -26,6 +27,7 @@ struct FieldPixels {
 // the rectangle is outside the frame).
 void colour_field(const std::vector<float>& speed, int nx, int nz, double x0, double z0, double x1,
                   double z1, double vmax, const ColorTable& colors, double cx, double cz,
-                  double ppu, int w, int h, FieldPixels& out);
+                  double ppu, int w, int h, FieldPixels& out,
+                  sph::SimdTarget simd = sph::kSimdAuto);
 
 }  // namespace magchain
