@@ -16,7 +16,10 @@
 #include "app/pipeline/frame_pipeline.hpp"
 #include "app/scenario/scenario_loader.hpp"
 #include "engine/chain_run.hpp"
+#include "engine/sph/simd_target.hpp"
 #include "engine/simulation.hpp"
+#include "render/colormap.hpp"
+#include "render/field_pixels.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
 #include "render/sph_slice_field.hpp"
@@ -133,6 +136,26 @@ void field_cost(const RenderSettings& s, const Snapshot& snap, const FrameInfo& 
       worst = std::max(worst, std::abs(fields[1].u[c].norm() - fields[0].u[c].norm()));
     }
   fmt::print("    refined against summed: max |speed difference| = {:.2g} of the largest speed\n", worst / umax);
+  // The colouring of those speeds into the frame's pixels (field_pixels.hpp), on each SIMD target.
+  std::vector<float> speed(fields[1].u.size());
+  for (std::size_t c = 0; c < speed.size(); ++c) speed[c] = static_cast<float>(fields[1].u[c].norm());
+  const double vmax = umax > 0 ? umax : 1.0;
+  std::string line;
+  for (const sph::SimdTarget t : sph::available_simd_targets()) {
+    FieldPixels px;
+    timespec c0{}, c1{}, w0{}, w1{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+    clock_gettime(CLOCK_MONOTONIC, &w0);
+    for (int k = 0; k < reps; ++k)
+      colour_field(speed, grid.nx, grid.nz, grid.x0, grid.z0, grid.x0 + grid.nx * grid.spacing,
+                   grid.z0 + grid.nz * grid.spacing, vmax, color_table(s.colormap), g.cx, g.cz, g.ppu, s.width,
+                   s.height, px, t);
+    clock_gettime(CLOCK_MONOTONIC, &w1);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+    line += fmt::format("{}{} {:.2f} ms ({:.2f} CPU)", line.empty() ? "" : ", ", sph::simd_target_name(t), ms(w0, w1),
+                        ms(c0, c1));
+  }
+  fmt::print("    of which the colouring ({} x {} px): {}\n", s.width, s.height, line);
 }
 
 }  // namespace

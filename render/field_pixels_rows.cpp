@@ -1,5 +1,6 @@
 #include "render/field_pixels_rows.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstring>
 
@@ -16,6 +17,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 void ColourPixelRows(const float* HWY_RESTRICT speed, int nx, const PixelTaps& rows,
                      const PixelTaps& columns, const std::uint32_t* HWY_RESTRICT fine,
                      float scale, float top, std::uint8_t* HWY_RESTRICT dst, int lo, int hi) {
+  if (lo >= hi) return;
   const hn::CappedTag<float, kPixelLanes> d;
   const hn::RebindToSigned<decltype(d)> di;
   const hn::RebindToUnsigned<decltype(d)> du;
@@ -23,28 +25,28 @@ void ColourPixelRows(const float* HWY_RESTRICT speed, int nx, const PixelTaps& r
   const auto vscale = hn::Set(d, scale), vtop = hn::Set(d, top), half = hn::Set(d, 0.5f);
   const auto zero = hn::Zero(d);
   const int width = columns.n;
-  const std::int32_t* HWY_RESTRICT ia = columns.a.data();
-  const std::int32_t* HWY_RESTRICT ib = columns.b.data();
-  const float* HWY_RESTRICT fw = columns.f.data();
-  // The samples' row at a pixel row's height, padded to whole blocks of lanes.
-  std::vector<float> mixed(static_cast<std::size_t>(nx) + kPixelLanes);
-  float* HWY_RESTRICT r = mixed.data();
+  const std::size_t padded = columns.a.size();  // width, up to whole blocks of lanes
+  // The sample rows these pixel rows mix (the taps rise with the row).
+  const int k0 = std::min(rows.a[lo], rows.b[lo]), k1 = std::max(rows.a[hi - 1], rows.b[hi - 1]);
+  // Each of them mixed along x at every pixel column first (the same bilinear mix).
+  std::vector<float> across(static_cast<std::size_t>(k1 - k0 + 1) * padded);
+  for (int k = k0; k <= k1; ++k) {
+    const float* HWY_RESTRICT s = speed + static_cast<std::size_t>(k) * nx;
+    float* HWY_RESTRICT out = across.data() + static_cast<std::size_t>(k - k0) * padded;
+    for (std::size_t i = 0; i < padded; ++i) {
+      const float a = s[columns.a[i]], b = s[columns.b[i]];
+      out[i] = a + columns.f[i] * (b - a);
+    }
+  }
   HWY_ALIGN std::uint32_t last[kPixelLanes];
   for (int q = lo; q < hi; ++q) {
-    const float* HWY_RESTRICT a = speed + static_cast<std::size_t>(rows.a[q]) * nx;
-    const float* HWY_RESTRICT b = speed + static_cast<std::size_t>(rows.b[q]) * nx;
+    const float* HWY_RESTRICT a = across.data() + static_cast<std::size_t>(rows.a[q] - k0) * padded;
+    const float* HWY_RESTRICT b = across.data() + static_cast<std::size_t>(rows.b[q] - k0) * padded;
     const auto fz = hn::Set(d, rows.f[q]);
-    int i = 0;
-    for (; i + lanes <= nx; i += lanes) {
-      const auto va = hn::LoadU(d, a + i);
-      hn::StoreU(hn::Add(va, hn::Mul(fz, hn::Sub(hn::LoadU(d, b + i), va))), d, r + i);
-    }
-    for (; i < nx; ++i) r[i] = a[i] + rows.f[q] * (b[i] - a[i]);
     std::uint8_t* HWY_RESTRICT out = dst + static_cast<std::size_t>(q) * width * 4;
     auto pixels = [&](int p) {
-      const auto ra = hn::GatherIndex(d, r, hn::LoadU(di, ia + p));
-      const auto rb = hn::GatherIndex(d, r, hn::LoadU(di, ib + p));
-      const auto v = hn::Add(ra, hn::Mul(hn::LoadU(d, fw + p), hn::Sub(rb, ra)));
+      const auto va = hn::LoadU(d, a + p);
+      const auto v = hn::Add(va, hn::Mul(fz, hn::Sub(hn::LoadU(d, b + p), va)));
       const auto x = hn::Mul(v, vscale);
       // Clamped to [0, top]; NaN (it compares greater than nothing) takes 0.
       const auto c = hn::IfThenElseZero(hn::Gt(x, zero), hn::Min(x, vtop));

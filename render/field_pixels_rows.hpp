@@ -1,8 +1,10 @@
 // The inner loops of the Fig. 2 view's CPU colouring (field_pixels.hpp), in the vector
 // lanes of the best SIMD target this CPU has (Google Highway, chosen at run time as the
-// SPH pair passes choose theirs: engine/sph/simd_dispatch.hpp): for each pixel row, the
-// two sample rows either side mixed to its height, then each pixel the mix of the two
-// samples either side of it, scaled, clamped and looked up in the fine colour table.
+// SPH pair passes choose theirs: engine/sph/simd_dispatch.hpp): each sample row the band
+// needs is mixed along x at every pixel column first; then each pixel is the mix of the
+// two such rows either side of its height, scaled, clamped and looked up in the fine
+// colour table. The pixel loop reads contiguous rows (a gather per pixel and sample was
+// slower than the scalar code on AVX-512: bench_render, "of which the colouring").
 // Every target does the same operations in the same order as the portable one; they can
 // differ by a rounding of the last bit, so by one step of the fine table (at most one
 // colour level) where a speed falls on a step's boundary.
@@ -26,7 +28,7 @@ inline constexpr int kPixelLanes = 16;
 
 // Pixel rows [lo, hi) of a block columns.n pixels wide, 4 bytes a pixel (row q at
 // dst + 4 q columns.n): pixel (i, q) = fine[round(clamp(s scale, 0, top))] (NaN counts
-// as 0), s the samples of `speed` (rows of nx) mixed by row tap q, then by column tap i.
+// as 0), s the samples of `speed` (rows of nx) mixed by column tap i, then by row tap q.
 // fine has top + 1 entries.
 void colour_pixel_rows(const float* speed, int nx, const PixelTaps& rows,
                        const PixelTaps& columns, const std::uint32_t* fine, float scale,
