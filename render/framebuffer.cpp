@@ -48,10 +48,18 @@ void Framebuffer::write(int x, int y, int w, int h, const unsigned char* rgba) c
 }
 
 Image Framebuffer::read() const {
+  Image img;
+  read_into(img);
+  return img;
+}
+
+void Framebuffer::read_into(Image& img) const {
   bind();
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  Image img(w_, h_);
   const std::size_t row = static_cast<std::size_t>(w_) * 4;
+  img.width = w_;
+  img.height = h_;
+  img.rgba.resize(row * static_cast<std::size_t>(h_));  // every byte is written below
   // GL's rows are bottom first, an image's top first: Mesa turns them over as it reads
   // (GL_MESA_pack_invert), otherwise the rows are read into a buffer and copied over.
   if (pack_invert()) {
@@ -68,15 +76,19 @@ Image Framebuffer::read() const {
   if (const GLenum err = glGetError(); err != GL_NO_ERROR)
     throw std::runtime_error(fmt::format("OpenGL error 0x{:x} while rendering", err));
   // Opaque: the alpha byte (the fourth: the word's highest on the little-endian machines
-  // this builds for) set.
+  // this builds for) set, 16 pixels at a time through a local block (vectorised).
   static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__);
-  for (std::size_t i = 0; i < img.rgba.size(); i += 4) {
-    std::uint32_t px;
-    std::memcpy(&px, img.rgba.data() + i, 4);
-    px |= 0xff000000u;
-    std::memcpy(img.rgba.data() + i, &px, 4);
+  constexpr std::size_t kBlock = 16;
+  std::uint8_t* p = img.rgba.data();
+  const std::size_t pixels = img.rgba.size() / 4;
+  std::size_t i = 0;
+  for (; i + kBlock <= pixels; i += kBlock) {
+    std::uint32_t px[kBlock];
+    std::memcpy(px, p + 4 * i, sizeof px);
+    for (std::uint32_t& v : px) v |= 0xff000000u;
+    std::memcpy(p + 4 * i, px, sizeof px);
   }
-  return img;
+  for (; i < pixels; ++i) p[4 * i + 3] = 0xff;
 }
 
 bool Framebuffer::pack_invert() const {

@@ -23,6 +23,9 @@ class Framebuffer {
   void write(int x, int y, int w, int h, const unsigned char* rgba) const;
   // The whole framebuffer; throws std::runtime_error naming a pending GL error.
   Image read() const;
+  // The same into `img`, whose buffer is reused when it is already this size (a frame
+  // loop then allocates and clears no 3.7 MB image a frame).
+  void read_into(Image& img) const;
 
  private:
   // Whether GL_MESA_pack_invert is there (-1: not asked yet).

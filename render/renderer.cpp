@@ -389,6 +389,13 @@ ViewGeometry Renderer::view_geometry(const Snapshot& s, const FrameInfo& info) c
 }
 
 Image Renderer::render(const Snapshot& s, const FrameInfo& info, const ViewGeometry* view) {
+  Image img;
+  render_into(img, s, info, view);
+  return img;
+}
+
+void Renderer::render_into(Image& out, const Snapshot& s, const FrameInfo& info,
+                           const ViewGeometry* view) {
   Gl& gl = *gl_;
   gl.context->make_current();
   const int w = settings_.width, h = settings_.height;
@@ -412,7 +419,7 @@ Image Renderer::render(const Snapshot& s, const FrameInfo& info, const ViewGeome
   else
     draw_fig2(s, info, g);
   if (settings_.overlay.enabled || panel_.widgets) draw_imgui(s, info, g);
-  return gl.target.read();
+  gl.target.read_into(out);
 }
 
 namespace {

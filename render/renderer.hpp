@@ -83,6 +83,9 @@ class Renderer {
   }
   // view: where to look (default: view_geometry(), which follows the chain's mean).
   Image render(const Snapshot& snapshot, const FrameInfo& info, const ViewGeometry* view = nullptr);
+  // The same into `out`, its buffer reused when it is already the frame's size.
+  void render_into(Image& out, const Snapshot& snapshot, const FrameInfo& info,
+                   const ViewGeometry* view = nullptr);
   // The view render() uses for this snapshot (for tests: a pixel in world units).
   ViewGeometry view_geometry(const Snapshot& snapshot, const FrameInfo& info) const;
 

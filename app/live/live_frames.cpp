@@ -2,13 +2,17 @@
 
 namespace magchain {
 
-void LiveFrames::publish(std::vector<std::uint8_t> jpeg, Image image, std::int64_t step, double t,
-                         nlohmann::json ui) {
+Image LiveFrames::publish(std::vector<std::uint8_t> jpeg, Image image, std::int64_t step,
+                          double t, nlohmann::json ui) {
+  Image recycled;
   {
     std::lock_guard<std::mutex> lock(m_);
+    // Readers copy frame_ under this lock only: held once, it is this object's alone.
+    if (frame_.image && frame_.image.use_count() == 1)
+      recycled = std::move(const_cast<Image&>(*frame_.image));  // made as a non-const Image
     frame_.seq += 1;
     frame_.jpeg = std::make_shared<const std::vector<std::uint8_t>>(std::move(jpeg));
-    frame_.image = std::make_shared<const Image>(std::move(image));
+    frame_.image = std::make_shared<Image>(std::move(image));
     frame_.step = step;
     frame_.t = t;
     frame_.paused = ui.contains("engine") && ui["engine"].value("paused", false);
@@ -20,6 +24,7 @@ void LiveFrames::publish(std::vector<std::uint8_t> jpeg, Image image, std::int64
     ui_ = std::move(ui);
   }
   cv_.notify_all();
+  return recycled;
 }
 
 PublishedFrame LiveFrames::wait_newer(std::int64_t after, std::chrono::milliseconds timeout) {

@@ -29,8 +29,10 @@ struct PublishedFrame {
 
 class LiveFrames {
  public:
-  void publish(std::vector<std::uint8_t> jpeg, Image image, std::int64_t step, double t,
-               nlohmann::json ui);
+  // Returns the frame it replaces when no reader holds it any more (its buffer for the
+  // next frame: no 3.7 MB allocated and cleared a frame), else an empty image.
+  Image publish(std::vector<std::uint8_t> jpeg, Image image, std::int64_t step, double t,
+                nlohmann::json ui);
   // The newest frame once it is newer than `after`, or (seq <= after) after `timeout`.
   PublishedFrame wait_newer(std::int64_t after, std::chrono::milliseconds timeout);
   PublishedFrame newest() const;

@@ -164,16 +164,16 @@ void LiveSession::render_frame() {
   info.fragments = last_.geometry.fragments;
   info.steps_per_second = steps_per_second_;
   const auto t0 = Clock::now();
-  Image img;
+  Image img = std::move(spare_);  // the last frame no reader holds, its buffer reused
   std::vector<std::uint8_t> jpeg;
   Clock::time_point t1;
   {
     // The frame's CPU work takes a core from the engine's passes meanwhile (a render
     // thread preempting one engine thread would stall the other at the pass's end).
     CoreLoan loan;
-    img = renderer_->render(last_.snapshot, info);
+    renderer_->render_into(img, last_.snapshot, info);
     t1 = Clock::now();
-    if (!config_.lossless) jpeg = encode_jpeg(img, config_.jpeg_quality);
+    if (!config_.lossless) jpeg = jpeg_.encode(img, config_.jpeg_quality);
   }
   ++frames_rendered_;
   render_ms_ = 1e3 * std::chrono::duration<double>(t1 - t0).count();
@@ -186,8 +186,8 @@ void LiveSession::render_frame() {
     else
       ++clip_dropped_;
   }
-  frames_.publish(std::move(jpeg), std::move(img), last_.snapshot.step, last_.snapshot.t,
-                  ui_json());
+  spare_ = frames_.publish(std::move(jpeg), std::move(img), last_.snapshot.step,
+                           last_.snapshot.t, ui_json());
 }
 
 void LiveSession::take_actions(const PanelActions& a) {

@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/live/jpeg_frame.hpp"
 #include "app/live/live_frames.hpp"
 #include "app/live/live_input.hpp"
 #include "app/live/live_panel.hpp"
@@ -105,6 +106,8 @@ class LiveSession {
   LiveConfig config_;
   std::unique_ptr<EngineSession> engine_;
   std::unique_ptr<Renderer> renderer_;
+  Image spare_;        // a published frame's buffer, back for the next one
+  JpegEncoder jpeg_;  // the frames' compressor, kept
   std::unique_ptr<LivePanel> panel_;
   FrameInfo base_;
   SessionReply last_;  // the newest snapshot and its status

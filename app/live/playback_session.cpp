@@ -139,12 +139,14 @@ void PlaybackSession::render_frame() {
   info.central_angle = geometry_.central_angle;
   info.fragments = geometry_.fragments;
   const auto t0 = Clock::now();
-  Image img = renderer_->render(snapshot_, info);
+  Image img = std::move(spare_);  // the last frame no reader holds, its buffer reused
+  renderer_->render_into(img, snapshot_, info);
   render_ms_ = 1e3 * std::chrono::duration<double>(Clock::now() - t0).count();
   ++frames_rendered_;
   std::vector<std::uint8_t> jpeg;
-  if (!config_.lossless) jpeg = encode_jpeg(img, config_.jpeg_quality);
-  frames_.publish(std::move(jpeg), std::move(img), snapshot_.step, snapshot_.t, ui_json());
+  if (!config_.lossless) jpeg = jpeg_.encode(img, config_.jpeg_quality);
+  spare_ = frames_.publish(std::move(jpeg), std::move(img), snapshot_.step, snapshot_.t,
+                           ui_json());
 }
 
 void PlaybackSession::take_actions(const PlaybackActions& a) {

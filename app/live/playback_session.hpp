@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/live/jpeg_frame.hpp"
 #include "app/live/live_frames.hpp"
 #include "app/live/live_input.hpp"
 #include "app/live/playback_panel.hpp"
@@ -68,6 +69,8 @@ class PlaybackSession {
   Doorbell& bell_;
   PlaybackConfig config_;
   std::unique_ptr<Renderer> renderer_;
+  Image spare_;        // a published frame's buffer, back for the next one
+  JpegEncoder jpeg_;  // the frames' compressor, kept
   std::unique_ptr<PlaybackPanel> panel_;
   // (t, theta) of frames 0, 1, ...: the theta(t) plot's points, read once.
   std::vector<std::pair<double, double>> theta_;
