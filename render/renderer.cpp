@@ -412,7 +412,8 @@ void Renderer::render_into(Image& out, const Snapshot& s, const FrameInfo& info,
     glClearColor(1, 1, 1, 1);
   else
     glClearColor(0.08f, 0.08f, 0.10f, 1);
-  glClear(GL_COLOR_BUFFER_BIT);
+  // Fig. 2 clears only where its speed field does not cover the whole frame (draw_fig2).
+  if (fig4) glClear(GL_COLOR_BUFFER_BIT);
   const ViewGeometry g = view ? *view : view_geometry(s, info);
   if (fig4)
     draw_fig4(s, info, g);
@@ -580,6 +581,12 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
     fieldp = &slice_field(s, info, grid, hk, dx);
   }
   const SliceField& field = *fieldp;
+  // The frame's background, unless the field's pixels below replace every one of them
+  // (llvmpipe would clear 3.7 MB at 1280 x 720 only to have it written over).
+  auto clear_unless_covered = [&] {
+    const FieldPixels& f = field_pixels_;
+    if (f.x > 0 || f.y > 0 || f.width < w || f.height < h) glClear(GL_COLOR_BUFFER_BIT);
+  };
   if (particles && settings_.fluid == "field") {
     // Coloured with bilinear interpolation between the samples (field_pixels.hpp).
     const double spacing = grid.spacing;
@@ -594,8 +601,10 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
     colour_field(speed, grid.nx, grid.nz, grid.x0, grid.z0, grid.x0 + grid.nx * spacing,
                  grid.z0 + grid.nz * spacing, vmax_, color_table(settings_.colormap), g.cx, g.cz,
                  g.ppu, w, h, field_pixels_);
+    clear_unless_covered();
     gl.draw_field_pixels(field_pixels_);
   } else if (particles) {
+    glClear(GL_COLOR_BUFFER_BIT);
     draw_slab_points(s, info, g);
   } else if (s.beads.size()) {
     // Bead-level model: the flow it implies, sampled every `grid` pixels.
@@ -612,7 +621,10 @@ void Renderer::draw_fig2(const Snapshot& s, const FrameInfo& info, const ViewGeo
     vmax_ = settings_.color_max > 0 ? settings_.color_max : (vmax > 0 ? vmax : 1.0);
     colour_field(speed, nx, nz, x0, z0, x0 + nx * spacing, z0 + nz * spacing, vmax_,
                  color_table(settings_.colormap), g.cx, g.cz, g.ppu, w, h, field_pixels_);
+    clear_unless_covered();
     gl.draw_field_pixels(field_pixels_);
+  } else {
+    glClear(GL_COLOR_BUFFER_BIT);
   }
   if (marks && (particles || s.beads.size())) {
     PlaneVelocity u;
