@@ -143,13 +143,16 @@ void field_cost(const RenderSettings& s, const Snapshot& snap, const FrameInfo& 
   std::string line;
   for (const sph::SimdTarget t : sph::available_simd_targets()) {
     FieldPixels px;
-    timespec c0{}, c1{}, w0{}, w1{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
-    clock_gettime(CLOCK_MONOTONIC, &w0);
-    for (int k = 0; k < reps; ++k)
+    auto colour = [&] {
       colour_field(speed, grid.nx, grid.nz, grid.x0, grid.z0, grid.x0 + grid.nx * grid.spacing,
                    grid.z0 + grid.nz * grid.spacing, vmax, color_table(s.colormap), g.cx, g.cz, g.ppu, s.width,
                    s.height, px, t);
+    };
+    colour();  // untimed: the block's buffer allocated, as the renderer keeps it
+    timespec c0{}, c1{}, w0{}, w1{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+    clock_gettime(CLOCK_MONOTONIC, &w0);
+    for (int k = 0; k < reps; ++k) colour();
     clock_gettime(CLOCK_MONOTONIC, &w1);
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
     line += fmt::format("{}{} {:.2f} ms ({:.2f} CPU)", line.empty() ? "" : ", ", sph::simd_target_name(t), ms(w0, w1),
