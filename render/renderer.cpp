@@ -324,8 +324,8 @@ Renderer::Renderer(RenderSettings settings, std::string dir)
   // The font atlas read without filtering. Glyphs and filled shapes are drawn at whole
   // pixels, one texel a pixel, so their texels are read at their centres and the picture
   // is the same; only a one-pixel line at a fractional height (a colour-bar tick) is drawn
-  // on its nearest row instead of shared between two. llvmpipe shades the overlay and the
-  // panel about a third faster (bench_render: the SPH chain's frame).
+  // on its nearest row instead of shared between two. llvmpipe's unfiltered reads make
+  // the overlay and the panel cheaper to shade.
   glBindTexture(GL_TEXTURE_2D,
                 static_cast<GLuint>(reinterpret_cast<std::intptr_t>(io.Fonts->TexID)));
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);

@@ -38,27 +38,29 @@ void ScatterSliceStamps(const std::vector<SliceStamp>& stamps, const SliceRowGri
         std::max(row0, static_cast<int>(std::ceil((p.pz - reach - g.z0) * inv_s - 0.5)));
     const int k1 =
         std::min(row1 - 1, static_cast<int>(std::floor((p.pz + reach - g.z0) * inv_s - 0.5)));
+    // The stamp's square of samples: every row takes the same whole blocks across it (a
+    // sample beyond the cut-off has weight exactly zero and adds nothing), so a row costs
+    // no square root and no span of its own.
+    const int i0 = std::max(0, static_cast<int>(std::ceil((p.px - reach - g.x0) * inv_s - 0.5)));
+    const int i1 =
+        std::min(g.nx - 1, static_cast<int>(std::floor((p.px + reach - g.x0) * inv_s - 0.5)));
+    if (i0 > i1 || k0 > k1) continue;
+    const int end = i0 + ((i1 - i0) / kSliceLanes + 1) * kSliceLanes;  // whole blocks
     const auto vx = hn::Set(d, static_cast<float>(p.vx));
     const auto vy = hn::Set(d, static_cast<float>(p.vy));
     const auto vz = hn::Set(d, static_cast<float>(p.vz));
+    // ex of the first block's samples.
+    const auto ex0 = hn::Add(hn::Set(d, static_cast<float>(g.x0 + (i0 + 0.5) * s - p.px)), offsets);
     for (int k = k0; k <= k1; ++k) {
       const double ez = g.z0 + (k + 0.5) * s - p.pz;
-      const double rem = r2_plane - ez * ez;  // the row's half-chord, squared
-      if (rem <= 0) continue;
-      const double half = std::sqrt(rem);
-      const int i0 = std::max(0, static_cast<int>(std::ceil((p.px - half - g.x0) * inv_s - 0.5)));
-      const int i1 =
-          std::min(g.nx - 1, static_cast<int>(std::floor((p.px + half - g.x0) * inv_s - 0.5)));
-      if (i0 > i1) continue;
+      if (ez * ez >= r2_plane) continue;  // the row is out of reach
       const auto rz2 = hn::Set(d, static_cast<float>(ez * ez + p.dy2));
       const std::size_t row = static_cast<std::size_t>(k) * sums.stride;
       float* HWY_RESTRICT w = sums.w + row;
       float* HWY_RESTRICT ux = sums.ux + row;
       float* HWY_RESTRICT uy = sums.uy + row;
       float* HWY_RESTRICT uz = sums.uz + row;
-      // ex of the block's samples: the first block starts at sample i0.
-      auto ex = hn::Add(hn::Set(d, static_cast<float>(g.x0 + (i0 + 0.5) * s - p.px)), offsets);
-      const int end = i0 + ((i1 - i0) / kSliceLanes + 1) * kSliceLanes;  // whole blocks
+      auto ex = ex0;
       for (int i = i0; i < end; i += lanes, ex = hn::Add(ex, block_step)) {
         const auto q = hn::Mul(hn::Sqrt(hn::MulAdd(ex, ex, rz2)), inv_h);
         hn::Vec<decltype(d)> a, b, c;

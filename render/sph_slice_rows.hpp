@@ -1,11 +1,13 @@
 // The inner loop of the SPH slice field (sph_slice_field.hpp): every particle image within
 // 3h of the plane adds V W(r) and V W(r) v to the samples of each grid row within its
-// reach, a row's span run in whole blocks of kSliceLanes samples in the vector lanes of
-// the best SIMD target this CPU has (Google Highway, chosen at run time as the SPH pair
-// passes choose theirs: engine/sph/simd_dispatch.hpp). Past a span the weight is exactly
-// zero, so the blocks' extra samples (the rows' padding) change nothing. The lanes and the
-// sums are single precision: the field is for the picture (8-bit colour), and twice the
-// lanes halve the blocks of a row (a row's span is 10-30 samples).
+// reach, each row across the same whole blocks of kSliceLanes samples (the square of
+// samples around the particle) in the vector lanes of the best SIMD target this CPU has
+// (Google Highway, chosen at run time as the SPH pair passes choose theirs:
+// engine/sph/simd_dispatch.hpp). Beyond the cut-off the weight is exactly zero, so the
+// samples of the square outside the particle's circle, and the blocks' extra samples (the
+// rows' padding), change nothing; a row then costs no square root or span of its own. The
+// lanes and the sums are single precision: the field is for the picture (8-bit colour),
+// and twice the lanes halve the blocks of a row (a square is 10-30 samples wide).
 #pragma once
 #include <cstddef>
 #include <vector>
