@@ -5,8 +5,8 @@ chain), input-to-picture latency (a click on Run/Pause sent as the page sends it
 first frame received that shows the button's new state), and the SPH engine's step rate
 in a `magchain live` session with the page attached against the same session with no
 client (no frames made; the engine and its recording only), and with a client that only
-downloads the frames (no page, no decoding: a browser on another machine, through ssh -L,
-costs this one no more).
+downloads the frames over one kept-alive connection, as the page's fetch() does (no page,
+no decoding: a browser on another machine, through ssh -L, costs this one no more).
 
   /usr/bin/python3 scripts/bench_live.py [MAGCHAIN] [--seconds S] [--rounds R] [--sph STEPS:FPS...]
 
@@ -19,6 +19,7 @@ shared machine, say so.
 Goals: >= 15 frames/s, <= 150 ms latency, <= 10 % SPH slowdown.
 """
 import argparse
+import http.client
 import json
 import os
 import re
@@ -119,25 +120,59 @@ def cores(t0, t1, tids, seconds, k):
     return sum(t1[t][k] - t0.get(t, (0, 0))[k] for t in tids if t in t1) / 1e9 / seconds
 
 
+class KeptConnection:
+    """GET requests over one kept-alive HTTP/1.1 connection, as a browser's fetch() makes
+    them (opened again when the server closes it)."""
+
+    def __init__(self, url):
+        u = urllib.parse.urlsplit(url)
+        self.host, self.port, self.conn = u.hostname, u.port, None
+
+    def get(self, path):
+        for attempt in range(2):
+            try:
+                if self.conn is None:
+                    self.conn = http.client.HTTPConnection(self.host, self.port, timeout=10)
+                self.conn.request("GET", path)
+                r = self.conn.getresponse()
+                body = r.read()
+                if r.getheader("Connection", "").lower() == "close":
+                    self.close()
+                return r.status, dict(r.getheaders()), body
+            except (http.client.HTTPException, OSError):
+                self.close()
+                if attempt:
+                    raise
+
+    def close(self):
+        if self.conn is not None:
+            self.conn.close()
+        self.conn = None
+
+
 def pulled_rate(url, seconds):
-    """Frames/s taken and the engine's steps/s meanwhile, for a client that only downloads the
-    frames (no decoding, no page): what a browser on another machine (ssh -L) costs this one."""
+    """Frames/s taken, the engine's steps/s meanwhile and this client's own CPU ms a frame,
+    for a client that only downloads the frames over one kept-alive connection (no
+    decoding, no page): what a browser on another machine (ssh -L) costs this one."""
     token = None
     end = time.time() + 10
     while token is None and time.time() < end:
         token = json.loads(get(url + "hello")[2])["token"]
         if token is None:
             time.sleep(0.5)
+    conn = KeptConnection(url)
     seq, frames = -1, 0
-    u0, t0 = ui(url), time.time()
+    u0, t0, c0 = ui(url), time.time(), time.process_time()
     while time.time() - t0 < seconds:
-        status, headers, _ = get("%sframe.jpg?after=%d&token=%s" % (url, seq, token or ""))
+        status, headers, _ = conn.get("/frame.jpg?after=%d&token=%s" % (seq, token or ""))
         if status == 200:
             seq, frames = int(headers["X-Frame"]), frames + 1
-    u1, t1 = ui(url), time.time()
+    u1, t1, c1 = ui(url), time.time(), time.process_time()
+    conn.close()
     if token:
         get(url + "bye?token=" + token)
-    return frames / (t1 - t0), (u1["engine"]["step"] - u0["engine"]["step"]) / (t1 - t0)
+    return (frames / (t1 - t0), (u1["engine"]["step"] - u0["engine"]["step"]) / (t1 - t0),
+            1e3 * (c1 - c0) / max(frames, 1))
 
 
 def latency(url, clicks):
@@ -224,9 +259,9 @@ def main():
             engine = sorted(s1, key=lambda t: s1[t][0] - s0.get(t, (0, 0))[0])[-2:]
             for _ in range(a.rounds):
                 s0, t0 = thread_times(proc), time.time()
-                f, rate = pulled_rate(url, a.seconds)
+                f, rate, client_ms = pulled_rate(url, a.seconds)
                 s1, t1 = thread_times(proc), time.time()
-                pulled_windows.append((rate, f, s0, s1, t1 - t0))
+                pulled_windows.append((rate, f, s0, s1, t1 - t0, client_ms))
                 time.sleep(2.5)  # the benchmark's client's seat is given back
                 alone_window()
             alone = statistics.mean(w[0] for w in alone_windows)
@@ -239,8 +274,9 @@ def main():
             pulled_wait = statistics.mean(cores(p[2], p[3], engine, p[4], 1) for p in pulled_windows)
             others_ms = statistics.mean(1e3 * cores(p[2], p[3], [t for t in p[3] if t not in engine], p[4], 0)
                                         / max(p[1], 1e-9) for p in pulled_windows)
-            threads.append("| %d steps/frame, --max-fps %g | %.2f | %.2f / %.2f | %.1f |"
-                           % (frame_steps, max_fps, alone_run, pulled_run, pulled_wait, others_ms))
+            client_ms = statistics.mean(p[5] for p in pulled_windows)
+            threads.append("| %d steps/frame, --max-fps %g | %.2f | %.2f / %.2f | %.1f | %.2f |"
+                           % (frame_steps, max_fps, alone_run, pulled_run, pulled_wait, others_ms, client_ms))
             fps, live_rate = page_rate(url, a.seconds)
             render = ui(url)["render_ms"]
             lat = latency(url, 5)
@@ -262,10 +298,11 @@ def main():
     for r in rows:
         print(r)
     print("\nSPH engine threads with no client and with frames only pulled (cores' worth of "
-          "/proc/PID/task/TID/schedstat time), and the other threads' CPU a frame pulled:\n")
+          "/proc/PID/task/TID/schedstat time), the other threads' CPU a frame pulled, and the "
+          "benchmark's client's own CPU a frame (it runs on the same cores):\n")
     print("| SPH case | engine run, no client [cores] | engine run / run-queue wait, frames pulled "
-          "[cores] | other threads [ms CPU/frame] |")
-    print("|---|---|---|---|")
+          "[cores] | other threads [ms CPU/frame] | client [ms CPU/frame] |")
+    print("|---|---|---|---|---|")
     for r in threads:
         print(r)
 
