@@ -216,7 +216,7 @@ def main():
     ap.add_argument("--seconds", type=float, default=10, help="measuring time of each frame rate")
     ap.add_argument("--rounds", type=int, default=3,
                     help="SPH: windows with the frames pulled, each between two with no client")
-    ap.add_argument("--sph", nargs="+", default=["2:30", "2:15", "10:4"],
+    ap.add_argument("--sph", nargs="+", default=["2:30", "2:16", "2:15", "10:4"],
                     help="SPH rows, each STEPS:FPS: the session's --frame-steps and --max-fps")
     a = ap.parse_args()
     magchain = os.path.abspath(a.magchain)
