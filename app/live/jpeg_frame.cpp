@@ -2,6 +2,7 @@
 
 #include <turbojpeg.h>
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -20,7 +21,9 @@ std::vector<std::uint8_t> JpegEncoder::encode(const Image& image, int quality) {
   constexpr int kSubsampling = TJSAMP_420;
   // The worst case of this size (TurboJPEG's bound), so it never reallocates.
   const unsigned long need = tjBufSize(image.width, image.height, kSubsampling);
-  if (need == static_cast<unsigned long>(-1)) throw std::runtime_error("JPEG: bad frame size");
+  if (need == static_cast<unsigned long>(-1) ||
+      need > static_cast<unsigned long>(std::numeric_limits<int>::max()))
+    throw std::runtime_error("JPEG: bad frame size");
   if (need > capacity_) {
     tjFree(buffer_);
     capacity_ = 0;
