@@ -1,8 +1,6 @@
 // Work split into bands of rows, one a thread, for the two costly CPU parts of a Fig. 2
-// field frame (the SPH slice field's sums and their colouring). On the 2-core machines
-// this is run on, a live session's frame then takes both engine threads off their cores
-// together, for half as long, instead of one of them for the whole frame while the other
-// waits for it at the step's next barrier. Each row is done by one thread in the same
+// field frame (the SPH slice field's sums and their colouring), so that they take a
+// fraction of the time on several cores. Each row is done by one thread in the same
 // order whatever the count, so the result is the same bits with any.
 #pragma once
 #include <algorithm>

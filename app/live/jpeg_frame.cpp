@@ -40,9 +40,4 @@ std::vector<std::uint8_t> JpegEncoder::encode(const Image& image, int quality) {
   return std::vector<std::uint8_t>(buffer_, buffer_ + size);
 }
 
-std::vector<std::uint8_t> encode_jpeg(const Image& image, int quality) {
-  JpegEncoder encoder;
-  return encoder.encode(image, quality);
-}
-
 }  // namespace magchain

@@ -26,7 +26,4 @@ class JpegEncoder {
   unsigned long capacity_ = 0;
 };
 
-// One frame, with a compressor of its own.
-std::vector<std::uint8_t> encode_jpeg(const Image& image, int quality = 85);
-
 }  // namespace magchain

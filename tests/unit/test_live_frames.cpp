@@ -61,7 +61,7 @@ TEST(JpegEncoder, AKeptCompressorGivesTheBytesOfAFreshOneAtEverySize) {
     EXPECT_EQ(got[1], 0xD8);
     EXPECT_EQ(got[got.size() - 2], 0xFF);  // EOI
     EXPECT_EQ(got[got.size() - 1], 0xD9);
-    EXPECT_EQ(got, encode_jpeg(img, f.quality));
+    EXPECT_EQ(got, JpegEncoder().encode(img, f.quality));
   }
 }
 
