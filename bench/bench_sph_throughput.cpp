@@ -80,6 +80,8 @@ Result measure(int nx, int threads, int timed, const std::string& simd) {
   const double n = static_cast<double>(m.particles().size());
   for (int k = 0; k < 5; ++k) sim->step();
   double entries = 0;
+  const SphModel::Timings t_before = m.timings();
+  const std::int64_t builds_before = m.list_builds();
   const double c0 = cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < timed; ++k) {
@@ -100,6 +102,19 @@ Result measure(int nx, int threads, int timed, const std::string& simd) {
       nx, n, threads, sph::simd_target_name(m.simd()), r.pps / 1e6, entries / wall / 1e6,
       cpu / (n * timed), peak_rss_bytes() / n, entries / (2 * timed * n), 100 * guard,
       r.guard ? "ok" : "GUARD FAILED");
+  // Where the wall time of a step goes (ms a step), and how often the list was rebuilt.
+  const SphModel::Timings& t_after = m.timings();
+  const double ms = 1e3 / timed;
+  const double list = (t_after.list - t_before.list) * ms,
+               density = (t_after.density - t_before.density) * ms,
+               forces = (t_after.forces - t_before.forces) * ms,
+               total = (t_after.total - t_before.total) * ms;
+  fmt::print(
+      "{:>22} ms a step: list {:.2f} ({} builds in {} steps, {:.2f} ms each), density "
+      "{:.2f}, forces {:.2f}, rest {:.2f}\n",
+      "", list, m.list_builds() - builds_before, timed,
+      list / std::max<double>(1.0, static_cast<double>(m.list_builds() - builds_before)) * timed,
+      density, forces, total - list - density - forces);
   std::fflush(stdout);
   return r;
 }

@@ -29,7 +29,9 @@ HWY_INLINE double DensityRowSum(D d, const PairLanes<D>& pl, const double* HWY_R
   const auto xi = hn::Set(d, X[4 * i]), yi = hn::Set(d, X[4 * i + 1]),
              zi = hn::Set(d, X[4 * i + 2]);
   auto acc = zero;
-  const std::int64_t kb = pl.list->begin(i), ke = pl.list->padded_end(i);
+  // Pairs in the skin (rcut <= r) give w = 0 (the brackets are clamped); the padding
+  // entries past end(i) (i itself) are left out of the row's last vector.
+  const std::int64_t kb = pl.list->begin(i), e = pl.list->end(i), ke = RowLanesEnd(pl, i);
   for (std::int64_t k = kb; k < ke; k += pl.lanes) {
     hn::Vec<D> xj[4], r[3];  // the neighbours' positions; minimum-image r_ij
     const auto r2 = LoadNeighbours<4, kImage>(d, pl, X, k, xi, yi, zi, xj, r);
@@ -40,8 +42,9 @@ HWY_INLINE double DensityRowSum(D d, const PairLanes<D>& pl, const double* HWY_R
     const auto w =
         hn::MulAdd(p15, hn::Mul(hn::Mul(cc, cc), c),
                    hn::MulAdd(m6, hn::Mul(hn::Mul(b2, b2), b), hn::Mul(hn::Mul(a2, a2), a)));
-    // Entries in the skin and padding entries (NaN) add nothing.
-    acc = hn::Add(acc, hn::IfThenElseZero(hn::Lt(r2, pl.rc2), w));
+    acc = k + pl.lanes <= e
+              ? hn::Add(acc, w)
+              : hn::Add(acc, hn::IfThenElseZero(hn::FirstN(d, static_cast<std::size_t>(e - k)), w));
   }
   return hn::GetLane(hn::SumOfLanes(d, acc));
 }
@@ -84,9 +87,8 @@ void compute_density(Particles& p, const NeighbourList& nl, const PeriodicBox& b
                      const QuinticKernel& kernel, int threads, SimdTarget simd) {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
   // Positions packed per particle (one 32-byte record a neighbour instead of loads from
-  // three arrays), and one record for the padding entries of the list rows: NaN, so
-  // that the r < rcut test drops them.
-  std::vector<double> pos(4 * (static_cast<std::size_t>(n) + 1));
+  // three arrays).
+  std::vector<double> pos(4 * static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
   for (std::int64_t i = 0; i < n; ++i) {
     pos[4 * i] = p.x[i];
@@ -94,9 +96,6 @@ void compute_density(Particles& p, const NeighbourList& nl, const PeriodicBox& b
     pos[4 * i + 2] = p.z[i];
     pos[4 * i + 3] = 0.0;
   }
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const std::int64_t pad = nl.pad_index();
-  for (int k = 0; k < 4; ++k) pos[4 * pad + k] = nan;
   const DensityJob job{pos.data(), pair_geometry(nl, box, kernel), kernel.sigma, kernel.w0(),
                        p.d.data()};
   static const SimdEntry<decltype(HWY_STATIC_DISPATCH(DensityRows))> table[] =

@@ -49,7 +49,7 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
   const auto vxi = hn::Set(d, ri[3]), vyi = hn::Set(d, ri[4]), vzi = hn::Set(d, ri[5]);
   const auto Pi = hn::Set(d, ri[6]), Ii = hn::Set(d, ri[7]);
   auto sx = c.zero, sy = c.zero, sz = c.zero;
-  const std::int64_t kb = pl.list->begin(i), ke = pl.list->padded_end(i);
+  const std::int64_t kb = pl.list->begin(i), ke = RowLanesEnd(pl, i);
   // With up to four lanes (AVX2, SSE4) a record is transposed in two halves, the second
   // (vy, vz, P/d^2, 1/d^2) after the kernel's terms: fewer vectors live at once, where
   // there are 16 registers (the AVX-512 transpose takes the whole record at once).
@@ -91,20 +91,20 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
     // P_j/d_j^2)) W'/r.
     const auto coef =
         hn::Mul(hn::MulSub(hn::Mul(c.central, Iij), ev_over_r, hn::Add(Pi, Pj)), dw_over_r);
-    // Pairs in the skin (rcut <= r) and padding entries (NaN) contribute nothing.
-    const auto in = hn::Lt(r2, pl.rc2);
+    // Pairs in the skin (rcut <= r) give W' = 0 (the brackets are clamped), as do the
+    // padding entries (i itself, at r = 0): they add exact zeros.
     if constexpr (kVelocityTerm) {
       // B (1/d_i^2 + 1/d_j^2) W'/r, times r^2/(r^2 + e h^2) (1 without a regulariser).
       const auto rr = hn::Max(r2, c.tiny);
       const auto cv =
           hn::Mul(hn::Mul(hn::Mul(c.velocity, Iij), dw_over_r), hn::Div(rr, hn::Add(rr, c.eps2)));
-      sx = hn::Add(sx, hn::IfThenElseZero(in, hn::MulAdd(cv, dvx, hn::Mul(coef, dx))));
-      sy = hn::Add(sy, hn::IfThenElseZero(in, hn::MulAdd(cv, dvy, hn::Mul(coef, dy))));
-      sz = hn::Add(sz, hn::IfThenElseZero(in, hn::MulAdd(cv, dvz, hn::Mul(coef, dz))));
+      sx = hn::MulAdd(cv, dvx, hn::MulAdd(coef, dx, sx));
+      sy = hn::MulAdd(cv, dvy, hn::MulAdd(coef, dy, sy));
+      sz = hn::MulAdd(cv, dvz, hn::MulAdd(coef, dz, sz));
     } else {
-      sx = hn::Add(sx, hn::IfThenElseZero(in, hn::Mul(coef, dx)));
-      sy = hn::Add(sy, hn::IfThenElseZero(in, hn::Mul(coef, dy)));
-      sz = hn::Add(sz, hn::IfThenElseZero(in, hn::Mul(coef, dz)));
+      sx = hn::MulAdd(coef, dx, sx);
+      sy = hn::MulAdd(coef, dy, sy);
+      sz = hn::MulAdd(coef, dz, sz);
     }
   }
   job.ax[i] = hn::GetLane(hn::SumOfLanes(d, sx)) * job.inv_m;
@@ -171,9 +171,8 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
                            const std::uint8_t* skip, SimdTarget simd, ViscousOperator op) {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
   // Everything a neighbour contributes, packed in one 64-byte record per particle (one
-  // cache line per neighbour). Record n is the one of the padding entries of the list
-  // rows: NaN, so that the r < rcut test drops them.
-  std::vector<double> rec(8 * (static_cast<std::size_t>(n) + 1));
+  // cache line per neighbour).
+  std::vector<double> rec(8 * static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
   for (std::int64_t i = 0; i < n; ++i) {
     const double id2 = 1.0 / (p.d[i] * p.d[i]);
@@ -187,8 +186,6 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
     r[6] = p.p[i] * id2;
     r[7] = id2;
   }
-  const std::int64_t pad = nl.pad_index();
-  for (int k = 0; k < 8; ++k) rec[8 * pad + k] = std::numeric_limits<double>::quiet_NaN();
   const ViscousCoefficients vc = viscous_coefficients(op, eta);
   const ForceJob job{rec.data(),
                      pair_geometry(nl, box, kernel),

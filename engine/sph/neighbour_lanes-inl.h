@@ -145,7 +145,7 @@ HWY_INLINE V RowDifference(const BoxLanes<D>& box, V xi, V yi, V zi, V xj, V yj,
 }
 
 // A row range's view of the pairs (pair_pass_jobs.hpp's PairGeometry) in lanes: the list,
-// its rows that need no image, the box and the cut-off and 1/h broadcast.
+// its rows that need no image, the box and 1/h broadcast.
 template <class D>
 struct PairLanes {
   std::int64_t lanes;
@@ -153,16 +153,23 @@ struct PairLanes {
   const std::int32_t* nb;
   const std::uint8_t* interior;
   BoxLanes<D> box;
-  hn::Vec<D> rc2, inv_h;
+  hn::Vec<D> inv_h;
   PairLanes(D d, const PairGeometry& g)
       : lanes(static_cast<std::int64_t>(hn::Lanes(d))),
         list(g.list),
         nb(g.list->neighbours().data()),
         interior(g.list->interior()),
         box(d, g.L, g.inv_L),
-        rc2(hn::Set(d, g.rc2)),
         inv_h(hn::Set(d, g.inv_h)) {}
 };
+
+// The end of row i's entries rounded up to whole vectors: the vectors a pass runs over
+// (up to padded_end(i), a multiple of kRowPad = 8; fewer lanes stop sooner).
+template <class P>
+HWY_INLINE std::int64_t RowLanesEnd(const P& pl, std::int64_t i) {
+  const std::int64_t count = pl.list->count(i);
+  return pl.list->begin(i) + (count + pl.lanes - 1) / pl.lanes * pl.lanes;
+}
 
 // The records of the neighbours at list entries [k, k + lanes) (rec[f], as
 // LoadRecordsTransposed) and their minimum-image differences r to the row's particle at

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -18,40 +19,54 @@ HWY_BEFORE_NAMESPACE();
 namespace magchain::sph::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+#if HWY_TARGET != HWY_SCALAR && HWY_TARGET > HWY_AVX3
+// With up to four lanes: for each mask of kept lanes, the lanes in the order that moves the
+// kept ones first (then the others), for TableLookupLanes. A namespace-scope table: a local
+// one (as Highway's own Compress tables) may be copied onto the stack at every call.
+constexpr std::int32_t kKeptFirst[16][4] = {{0, 1, 2, 3}, {0, 1, 2, 3}, {1, 0, 2, 3}, {0, 1, 2, 3},
+                                            {2, 0, 1, 3}, {0, 2, 1, 3}, {1, 2, 0, 3}, {0, 1, 2, 3},
+                                            {3, 0, 1, 2}, {0, 3, 1, 2}, {1, 3, 0, 2}, {0, 1, 3, 2},
+                                            {2, 3, 0, 1}, {0, 2, 3, 1}, {1, 2, 3, 0}, {0, 1, 2, 3}};
+#endif
+
 // Writes the candidates j of i (j != i) with squared distance below r2 to out, in
-// candidate order; returns how many. out has room for m + kRowPad entries. The squared
-// distance is (dx^2 + dy^2) + dz^2 without fused multiply-adds on every target, so all
-// targets keep the same candidates.
+// candidate order; returns how many. The arrays hold m candidates and are padded with NaN
+// coordinates up to a whole vector; out has room for m + kRowPad entries. The squared
+// distance is (dx^2 + dy^2) + dz^2 without fused multiply-adds on every target (this file
+// is compiled with -ffp-contract=off), so all targets keep the same candidates.
 int CompactWithin(double xi, double yi, double zi, std::int32_t i, const double* cx,
                   const double* cy, const double* cz, const std::int32_t* cj, int m, double r2,
                   std::int32_t* out) {
   const hn::CappedTag<double, NeighbourList::kRowPad> d;
+  const hn::Rebind<std::int32_t, decltype(d)> di;
   const int lanes = static_cast<int>(hn::Lanes(d));
   const auto vx = hn::Set(d, xi), vy = hn::Set(d, yi), vz = hn::Set(d, zi), vr2 = hn::Set(d, r2);
-  int cnt = 0, k = 0;
-  std::uint8_t bits[8] = {};
-  for (; k + lanes <= m; k += lanes) {
+  const auto self = hn::Set(di, i);
+  int cnt = 0;
+  for (int k = 0; k < m; k += lanes) {
     const auto dx = hn::Sub(vx, hn::LoadU(d, cx + k));
     const auto dy = hn::Sub(vy, hn::LoadU(d, cy + k));
     const auto dz = hn::Sub(vz, hn::LoadU(d, cz + k));
     const auto d2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
-    hn::StoreMaskBits(d, hn::Lt(d2, vr2), bits);
-    unsigned keep = bits[0];
-    // Each kept lane's candidate is written; the count advances when it is not i.
-    while (keep != 0) {
-      const int l = __builtin_ctz(keep);
-      keep &= keep - 1;
-      const std::int32_t j = cj[k + l];
-      out[cnt] = j;
-      cnt += j != i;
-    }
-  }
-  // The same test, one candidate at a time.
-  for (; k < m; ++k) {
-    const double dx = xi - cx[k], dy = yi - cy[k], dz = zi - cz[k];
-    const double d2 = (dx * dx + dy * dy) + dz * dz;
-    out[cnt] = cj[k];
-    cnt += (d2 < r2) & (cj[k] != i);
+    const auto j = hn::LoadU(di, cj + k);
+    std::uint8_t near[8] = {}, other[8] = {};
+    hn::StoreMaskBits(d, hn::Lt(d2, vr2), near);
+    hn::StoreMaskBits(di, hn::Ne(j, self), other);
+    const unsigned keep = near[0] & other[0];
+    // The kept indices moved to the front of the vector, which is stored whole (the
+    // lanes past the kept ones are overwritten next or left past the count).
+#if HWY_TARGET == HWY_SCALAR
+    const auto front = j;
+#elif HWY_TARGET <= HWY_AVX3
+    // vpcompressd in a register (Highway's CompressStore stores through memory, which is
+    // slow on some CPUs).
+    std::uint8_t keep_bits[8] = {static_cast<std::uint8_t>(keep)};
+    const auto front = hn::Compress(j, hn::LoadMaskBits(di, keep_bits));
+#else
+    const auto front = hn::TableLookupLanes(j, hn::SetTableIndices(di, kKeptFirst[keep]));
+#endif
+    hn::StoreU(front, di, out + cnt);
+    cnt += __builtin_popcount(keep);
   }
   return cnt;
 }
@@ -137,7 +152,6 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
     for (std::int64_t i = 0; i < n; ++i)
       cell_particles_[fill[cell[i]]++] = static_cast<std::int32_t>(i);
   }
-  pad_index_ = static_cast<std::int32_t>(n);
   const double r2 = radius_ * radius_;
   const double L[3] = {box_.L[0], box_.L[1], box_.L[2]};
   // The rows that need no periodic image (interior()): at least radius + skin from every
@@ -196,17 +210,28 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
         const int first = cell_start_[c], last = cell_start_[c + 1];
         if (first == last) continue;
         const int ix = c / (n_[1] * n_[2]), iy = (c / n_[2]) % n_[1], iz = c % n_[2];
-        cx.clear();
-        cy.clear();
-        cz.clear();
-        cj.clear();
+        int m = 0;  // candidates so far
+        // Particles [from, to) of the cell order, moved by (ox, oy, oz).
         auto take = [&](int from, int to, double ox, double oy, double oz) {
-          for (int k = from; k < to; ++k) {
-            cx.push_back(sx[k] + ox);
-            cy.push_back(sy[k] + oy);
-            cz.push_back(sz[k] + oz);
-            cj.push_back(cell_particles_[k]);
+          const int len = to - from;
+          if (static_cast<int>(cx.size()) < m + len + kRowPad) {
+            const std::size_t grown = 2 * static_cast<std::size_t>(m + len + kRowPad);
+            cx.resize(grown);
+            cy.resize(grown);
+            cz.resize(grown);
+            cj.resize(grown);
           }
+          double *X = cx.data() + m, *Y = cy.data() + m, *Z = cz.data() + m;
+          std::int32_t* J = cj.data() + m;
+          const double *x0 = sx.data() + from, *y0 = sy.data() + from, *z0 = sz.data() + from;
+          const std::int32_t* j0 = cell_particles_.data() + from;
+          for (int k = 0; k < len; ++k) {
+            X[k] = x0[k] + ox;
+            Y[k] = y0[k] + oy;
+            Z[k] = z0[k] + oz;
+            J[k] = j0[k];
+          }
+          m += len;
         };
         for (int ox = -reach_; ox <= reach_; ++ox)
           for (int oy = -reach_; oy <= reach_; ++oy) {
@@ -225,7 +250,11 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
               oz += len;
             }
           }
-        const int m = static_cast<int>(cj.size());
+        // NaN coordinates up to a whole vector: no distance test keeps them.
+        for (int k = m; k < m + kRowPad; ++k) {
+          cx[k] = cy[k] = cz[k] = std::numeric_limits<double>::quiet_NaN();
+          cj[k] = -1;
+        }
         found.resize(static_cast<std::size_t>(m) + kRowPad);
         for (int s = first; s < last; ++s) {
           const std::int32_t i = cell_particles_[s];
@@ -235,7 +264,7 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
           const int padded = std::min((cnt + kRowPad - 1) / kRowPad * kRowPad, stride_);
           std::copy(found.begin(), found.begin() + kept, neighbours_.begin() + i * stride_);
           std::fill(neighbours_.begin() + i * stride_ + kept,
-                    neighbours_.begin() + i * stride_ + padded, pad_index_);
+                    neighbours_.begin() + i * stride_ + padded, i);
           count_[i] = cnt;
           longest = std::max(longest, cnt);
         }

@@ -6,9 +6,10 @@
 // particles of a cell's stencil are gathered once, as the images nearest to that cell,
 // and every particle of the cell scans them. The list is stored in rows of a fixed
 // stride (row i at i * stride, count[i] entries), filled in one pass; after its
-// entries, each row is padded up to a multiple of kRowPad with pad_index() (the
-// particle count), so vectorised passes run whole vectors: they give index
-// pad_index() a record that contributes nothing. The list is rebuilt when a particle
+// entries, each row is padded up to a multiple of kRowPad with the row's own index, so
+// vectorised passes run whole vectors: a particle paired with itself is at r = 0, where
+// W'(0) = 0 gives the force passes an exact zero (the density pass leaves those lanes
+// out). The list is rebuilt when a particle
 // has moved more than skin/2 since the last build.
 // Particles can be reordered along the cells for memory locality.
 #pragma once
@@ -39,13 +40,12 @@ class NeighbourList {
 
   static constexpr int kRowPad = 8;
   // Neighbours of i: neighbours()[begin(i) .. end(i)); up to padded_end(i) the row holds
-  // pad_index() entries.
+  // i itself.
   std::int64_t begin(std::int64_t i) const { return i * stride_; }
   std::int64_t end(std::int64_t i) const { return i * stride_ + count_[i]; }
   std::int64_t padded_end(std::int64_t i) const {
     return i * stride_ + (count_[i] + kRowPad - 1) / kRowPad * kRowPad;
   }
-  std::int32_t pad_index() const { return pad_index_; }
   int count(std::int64_t i) const { return count_[i]; }
   const std::vector<std::int32_t>& neighbours() const { return neighbours_; }
   // interior()[i] is 1 when row i needs no periodic image for as long as the list is used:
@@ -76,7 +76,6 @@ class NeighbourList {
   SimdTarget simd_ = kSimdAuto;
   double cell_size_[3];
   int stride_ = 0;
-  std::int32_t pad_index_ = 0;
   std::vector<std::int32_t> count_;
   std::vector<std::int32_t> neighbours_;
   std::vector<std::uint8_t> interior_;

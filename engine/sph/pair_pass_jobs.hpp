@@ -9,25 +9,22 @@
 
 namespace magchain::sph {
 
-// What both passes need to walk the pairs: the list, the periodic box and the cut-off.
+// What both passes need to walk the pairs: the list, the periodic box and 1/h (the
+// kernel's clamped brackets end it at the cut-off).
 struct PairGeometry {
   const NeighbourList* list;
   double L[3], inv_L[3];
-  double rc2, inv_h;
+  double inv_h;
 };
 
 inline PairGeometry pair_geometry(const NeighbourList& nl, const PeriodicBox& box,
                                   const QuinticKernel& kernel) {
-  return {&nl,
-          {box.L[0], box.L[1], box.L[2]},
-          {box.inv[0], box.inv[1], box.inv[2]},
-          kernel.rcut * kernel.rcut,
-          kernel.inv_h};
+  return {&nl, {box.L[0], box.L[1], box.L[2]}, {box.inv[0], box.inv[1], box.inv[2]}, kernel.inv_h};
 }
 
 // Number density: d_i = w0 + sigma sum_j w(q_ij) over the list row of i.
 struct DensityJob {
-  const double* pos;  // 4 doubles a particle: x, y, z, unused; record pad_index() is NaN
+  const double* pos;  // 4 doubles a particle: x, y, z, unused
   PairGeometry pairs;
   double sigma, w0;
   double* d;  // out
@@ -35,7 +32,7 @@ struct DensityJob {
 
 // Pair forces of Eq. 28 (and the other viscous operators of fluid.viscous_operator).
 struct ForceJob {
-  // 8 doubles a particle: x, y, z, vx, vy, vz, P/d^2, 1/d^2; record pad_index() is NaN.
+  // 8 doubles a particle: x, y, z, vx, vy, vz, P/d^2, 1/d^2.
   const double* rec;
   PairGeometry pairs;
   const std::uint8_t* skip;  // rows left alone, or null
