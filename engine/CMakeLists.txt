@@ -21,8 +21,9 @@ target_link_libraries(magchain_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
 target_compile_definitions(magchain_engine PRIVATE HWY_COMPILE_ALL_ATTAINABLE
   HWY_DISABLED_TARGETS=HWY_SSSE3)
 # The list's distance filter keeps the same candidates on every target only if no
-# target fuses its multiply-adds (engine/sph/neighbour_list.cpp, CompactWithin).
+# target fuses its multiply-adds (engine/sph/neighbour_list.cpp, CompactWithin). Without
+# the precompiled header, whose Highway code would keep the contraction of its build.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/sph/neighbour_list.cpp PROPERTIES
-  COMPILE_OPTIONS -ffp-contract=off)
+  COMPILE_OPTIONS -ffp-contract=off SKIP_PRECOMPILE_HEADERS ON)
 # The exact and brute-force solutions the tests and benchmarks check the engine against.
 add_subdirectory(reference)
