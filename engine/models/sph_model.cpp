@@ -297,7 +297,7 @@ void SphModel::compute_forces() {
   auto& q = particles_;
   {
     PhaseTimer timer(timings_.density);
-    sph::compute_density(q, *list_, box_, kernel_, threads_, simd_);
+    sph::compute_density(q, *list_, box_, kernel_, threads_, simd_, &buffers_);
     sph::compute_pressure(q, mass_, eos_, threads_);
   }
   const bool with_beads = !beads_.empty();
@@ -305,12 +305,12 @@ void SphModel::compute_forces() {
     PhaseTimer timer(timings_.forces);
     sph::compute_accelerations(q, q.vx, q.vy, q.vz, *list_, box_, kernel_, params_.fluid.viscosity,
                                mass_, threads_, with_beads ? row_mask_.data() : nullptr, simd_,
-                               viscous_);
+                               viscous_, &buffers_);
   }
   if (with_beads) {
     PhaseTimer timer(timings_.no_slip);
     last_no_slip_limited_ = sph::compute_no_slip_accelerations(
-        q, rows_, beads_, *list_, box_, kernel_, no_slip_settings_, threads_);
+        q, rows_, beads_, *list_, box_, kernel_, no_slip_settings_, threads_, &buffers_);
     no_slip_limited_ += last_no_slip_limited_;
   }
   // The body force drives the fluid only (a bead's particles carry its SPH load).

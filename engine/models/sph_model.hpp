@@ -37,6 +37,7 @@
 #include "engine/sph/neighbour_list.hpp"
 #include "engine/sph/no_slip_forces.hpp"
 #include "engine/sph/particles.hpp"
+#include "engine/sph/pass_buffers.hpp"
 #include "engine/sph/rigid_beads.hpp"
 
 namespace magchain {
@@ -127,6 +128,7 @@ class SphModel final : public Simulation {
   std::vector<sph::RigidBead> beads_;
   std::vector<std::uint8_t> row_mask_;  // 1: a no-slip row
   std::vector<std::int32_t> rows_;
+  sph::PassBuffers buffers_;  // the passes' arrays, kept from step to step
   sph::NoSlipSettings no_slip_settings_;
   int threads_;
   sph::SimdTarget simd_;

@@ -84,11 +84,14 @@ double EquationOfState::pressure(double rho) const {
 }
 
 void compute_density(Particles& p, const NeighbourList& nl, const PeriodicBox& box,
-                     const QuinticKernel& kernel, int threads, SimdTarget simd) {
+                     const QuinticKernel& kernel, int threads, SimdTarget simd,
+                     PassBuffers* buffers) {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
   // Positions packed per particle (one 32-byte record a neighbour instead of loads from
   // three arrays).
-  std::vector<double> pos(4 * static_cast<std::size_t>(n));
+  std::vector<double> own;
+  std::vector<double>& pos = buffers ? buffers->positions : own;
+  pos.resize(4 * static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
   for (std::int64_t i = 0; i < n; ++i) {
     pos[4 * i] = p.x[i];

@@ -5,6 +5,7 @@
 #include "engine/sph/kernel_quintic.hpp"
 #include "engine/sph/neighbour_list.hpp"
 #include "engine/sph/particles.hpp"
+#include "engine/sph/pass_buffers.hpp"
 #include "engine/sph/simd_target.hpp"
 
 namespace magchain::sph {
@@ -15,9 +16,11 @@ struct EquationOfState {
   double pressure(double rho) const;
 };
 
-// simd: the instruction set of the pass (engine/sph/simd_target.hpp; auto = the best).
+// simd: the instruction set of the pass (engine/sph/simd_target.hpp; auto = the best);
+// buffers: kept arrays for the pass (engine/sph/pass_buffers.hpp), or null.
 void compute_density(Particles& p, const NeighbourList& nl, const PeriodicBox& box,
-                     const QuinticKernel& kernel, int threads, SimdTarget simd = kSimdAuto);
+                     const QuinticKernel& kernel, int threads, SimdTarget simd = kSimdAuto,
+                     PassBuffers* buffers = nullptr);
 
 void compute_pressure(Particles& p, double mass, const EquationOfState& eos, int threads);
 

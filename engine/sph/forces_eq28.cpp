@@ -173,11 +173,14 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
                            const std::vector<double>& vys, const std::vector<double>& vzs,
                            const NeighbourList& nl, const PeriodicBox& box,
                            const QuinticKernel& kernel, double eta, double mass, int threads,
-                           const std::uint8_t* skip, SimdTarget simd, ViscousOperator op) {
+                           const std::uint8_t* skip, SimdTarget simd, ViscousOperator op,
+                           PassBuffers* buffers) {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
   // Everything a neighbour contributes, packed in one 64-byte record per particle (one
   // cache line per neighbour).
-  std::vector<double> rec(8 * static_cast<std::size_t>(n));
+  std::vector<double> own;
+  std::vector<double>& rec = buffers ? buffers->records : own;
+  rec.resize(8 * static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
   for (std::int64_t i = 0; i < n; ++i) {
     const double id2 = 1.0 / (p.d[i] * p.d[i]);

@@ -22,6 +22,7 @@
 #include "engine/sph/kernel_quintic.hpp"
 #include "engine/sph/neighbour_list.hpp"
 #include "engine/sph/particles.hpp"
+#include "engine/sph/pass_buffers.hpp"
 #include "engine/sph/simd_target.hpp"
 
 namespace magchain::sph {
@@ -41,12 +42,14 @@ ViscousCoefficients viscous_coefficients(ViscousOperator op, double eta);
 // (vx, vy, vz) (the predicted velocities of the integrator) and p.d, p.p. Rows with
 // skip[i] != 0 are left alone (the particles next to beads, which no_slip_forces.hpp
 // computes); skip may be null. simd: the instruction set of the pass
-// (engine/sph/simd_target.hpp; auto = the best).
+// (engine/sph/simd_target.hpp; auto = the best); buffers: kept arrays for the pass
+// (engine/sph/pass_buffers.hpp), or null.
 void compute_accelerations(Particles& p, const std::vector<double>& vx,
                            const std::vector<double>& vy, const std::vector<double>& vz,
                            const NeighbourList& nl, const PeriodicBox& box,
                            const QuinticKernel& kernel, double eta, double mass, int threads,
                            const std::uint8_t* skip = nullptr, SimdTarget simd = kSimdAuto,
-                           ViscousOperator op = ViscousOperator::Paper);
+                           ViscousOperator op = ViscousOperator::Paper,
+                           PassBuffers* buffers = nullptr);
 
 }  // namespace magchain::sph

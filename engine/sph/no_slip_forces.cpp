@@ -103,7 +103,7 @@ std::int64_t compute_no_slip_accelerations(Particles& p, const std::vector<std::
                                            const std::vector<RigidBead>& beads,
                                            const NeighbourList& nl, const PeriodicBox& box,
                                            const QuinticKernel& kernel, const NoSlipSettings& s,
-                                           int threads) {
+                                           int threads, PassBuffers* buffers) {
   std::vector<Kinematics> kin(beads.size());
   for (std::size_t b = 0; b < beads.size(); ++b) {
     const RigidBead& B = beads[b];
@@ -120,8 +120,11 @@ std::int64_t compute_no_slip_accelerations(Particles& p, const std::vector<std::
   const bool limit = s.stiffness_max > 0 && s.dt > 0;
   const double rate_max = limit ? s.stiffness_max / s.dt * s.mass : 0;  // on A (force/velocity)
   // The limiter's factor of each fluid particle, set by its own row (first loop) and read
-  // by the bead particles' rows (second loop), so both sides of a pair use the same.
-  std::vector<double> gamma(p.size(), 1.0);
+  // by the bead particles' rows (second loop), so both sides of a pair use the same. Only
+  // rows set it, and they put it back to 1 at the end: a kept buffer is all 1 between calls.
+  std::vector<double> own;
+  std::vector<double>& gamma = buffers ? buffers->gamma : own;
+  gamma.resize(p.size(), 1.0);
   std::int64_t limited = 0;
   for (int pass = 0; pass < 2; ++pass) {
 #pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads)) reduction(+ : limited)
@@ -196,6 +199,7 @@ std::int64_t compute_no_slip_accelerations(Particles& p, const std::vector<std::
       p.az[i] = f.z() * inv_m;
     }
   }
+  for (const std::int32_t i : rows) gamma[i] = 1.0;
   return limited;
 }
 

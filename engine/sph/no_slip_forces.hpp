@@ -57,6 +57,7 @@
 #include "engine/sph/kernel_quintic.hpp"
 #include "engine/sph/neighbour_list.hpp"
 #include "engine/sph/particles.hpp"
+#include "engine/sph/pass_buffers.hpp"
 #include "engine/sph/rigid_beads.hpp"
 
 namespace magchain::sph {
@@ -89,11 +90,12 @@ struct NoSlipSettings {
 
 // Accelerations (Eq. 28, /m) of the given rows into p.ax/ay/az, with the no-slip pairs.
 // Returns how many fluid particles the stability limiter scaled (0 when it is off).
+// buffers: kept arrays for the pass (engine/sph/pass_buffers.hpp), or null.
 std::int64_t compute_no_slip_accelerations(Particles& p, const std::vector<std::int32_t>& rows,
                                            const std::vector<RigidBead>& beads,
                                            const NeighbourList& nl, const PeriodicBox& box,
                                            const QuinticKernel& kernel, const NoSlipSettings& s,
-                                           int threads);
+                                           int threads, PassBuffers* buffers = nullptr);
 
 // Eq. 29: F_B = sum_{c in B} m a_c and T_B = sum (x_c - X_com) x m a_c, in creation order
 // (the same bits for any thread count), into each bead's hydro_force and hydro_torque.
