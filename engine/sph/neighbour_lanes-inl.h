@@ -77,6 +77,27 @@ HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
       out[f + 2] = hn::ConcatUpperUpper(d, t2, t0);
       out[f + 3] = hn::ConcatUpperUpper(d, t3, t1);
     }
+#if HWY_TARGET <= HWY_AVX3
+  } else if constexpr (N == 8) {  // AVX-512: four 4 x 4 transposes, two in each half
+    // Each group of four fields: v[k] = that group of record k (lower half) and of record
+    // k + 4 (upper half), one 256-bit load each; pairs interleaved within the 128-bit
+    // blocks; then the blocks of two of them blended, one with its blocks swapped: an
+    // in-block shuffle, a block swap and a blend per field, where the rounds take three
+    // two-source permutes.
+    const hn::Half<D> dh;
+    for (std::size_t f = 0; f < F; f += 4) {
+      hn::Vec<D> v[4];
+      for (std::size_t k = 0; k < 4; ++k)
+        v[k] = hn::Combine(d, hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[k + 4]) + f),
+                           hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[k]) + f));
+      const auto t0 = hn::InterleaveLower(d, v[0], v[1]), t1 = hn::InterleaveUpper(d, v[0], v[1]);
+      const auto t2 = hn::InterleaveLower(d, v[2], v[3]), t3 = hn::InterleaveUpper(d, v[2], v[3]);
+      out[f] = hn::OddEvenBlocks(hn::SwapAdjacentBlocks(t2), t0);
+      out[f + 1] = hn::OddEvenBlocks(hn::SwapAdjacentBlocks(t3), t1);
+      out[f + 2] = hn::OddEvenBlocks(t2, hn::SwapAdjacentBlocks(t0));
+      out[f + 3] = hn::OddEvenBlocks(t3, hn::SwapAdjacentBlocks(t1));
+    }
+#endif
   } else if constexpr (N == 2 * F) {
     const hn::Half<D> dh;
     for (std::size_t m = 0; m < F; ++m)
@@ -88,7 +109,7 @@ HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
       out[m] = hn::LoadU(d, R + F * static_cast<std::int64_t>(idx[e / F]) + e % F);
     }
   }
-  if constexpr (N != 2 && N != 4) {  // the rounds
+  if constexpr (N != 2 && N != 4 && !(N == 8 && HWY_TARGET <= HWY_AVX3)) {  // the rounds
     for (std::size_t round = 1; round < F; round *= 2) {
       hn::Vec<D> w[F];
       for (std::size_t p = 0; p < F / 2; ++p) {
