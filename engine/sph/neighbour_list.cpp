@@ -20,7 +20,8 @@ namespace magchain::sph::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 #if HWY_TARGET != HWY_SCALAR && HWY_TARGET > HWY_AVX3
-// With up to four lanes: for each mask of kept lanes, the lanes in the order that moves the
+// With up to four lanes (AVX2, SSE4, the portable target, NEON; SVE and RVV at up to 256
+// bits): for each mask of kept lanes, the lanes in the order that moves the
 // kept ones first (then the others), for TableLookupLanes. A namespace-scope table: a local
 // one (as Highway's own Compress tables) may be copied onto the stack at every call.
 constexpr std::int32_t kKeptFirst[16][4] = {{0, 1, 2, 3}, {0, 1, 2, 3}, {1, 0, 2, 3}, {0, 1, 2, 3},
@@ -63,6 +64,11 @@ int CompactWithin(double xi, double yi, double zi, std::int32_t i, const double*
     std::uint8_t keep_bits[8] = {static_cast<std::uint8_t>(keep)};
     const auto front = hn::Compress(j, hn::LoadMaskBits(di, keep_bits));
 #else
+    if (lanes > 4) {  // scalable vectors wider than the table (SVE at 512 bits): one by one
+      for (unsigned left = keep; left != 0; left &= left - 1)
+        out[cnt++] = cj[k + __builtin_ctz(left)];
+      continue;
+    }
     const auto front = hn::TableLookupLanes(j, hn::SetTableIndices(di, kKeptFirst[keep]));
 #endif
     hn::StoreU(front, di, out + cnt);
