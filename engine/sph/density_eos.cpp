@@ -30,7 +30,8 @@ HWY_INLINE double DensityRowSum(D d, const PairLanes<D>& pl, const double* HWY_R
   auto acc = zero;
   // Pairs in the skin (rcut <= r) give w = 0 (the brackets are clamped); the padding
   // entries past end(i) (i itself) are left out of the row's last vector.
-  const std::int64_t kb = pl.list->begin(i), e = pl.list->end(i), ke = RowLanesEnd(pl, i);
+  const std::int64_t kb = pl.list->begin(i), e = pl.list->end(i),
+                     ke = pl.list->padded_end(i, pl.lanes);
   for (std::int64_t k = kb; k < ke; k += pl.lanes) {
     hn::Vec<D> xj[4], r[3];  // the neighbours' positions; minimum-image r_ij
     const auto r2 = LoadNeighbours<4, kImage>(d, pl, X, k, xi, yi, zi, xj, r);

@@ -48,7 +48,7 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
   const auto vxi = hn::Set(d, ri[3]), vyi = hn::Set(d, ri[4]), vzi = hn::Set(d, ri[5]);
   const auto Pi = hn::Set(d, ri[6]), Ii = hn::Set(d, ri[7]);
   auto sx = c.zero, sy = c.zero, sz = c.zero;
-  const std::int64_t kb = pl.list->begin(i), ke = RowLanesEnd(pl, i);
+  const std::int64_t kb = pl.list->begin(i), ke = pl.list->padded_end(i, pl.lanes);
   // With up to four lanes (AVX2, SSE4) a record is transposed in two halves, the second
   // (vy, vz, P/d^2, 1/d^2) after the kernel's terms: fewer vectors live at once, where
   // there are 16 registers (the AVX-512 transpose takes the whole record at once).

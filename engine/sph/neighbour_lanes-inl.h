@@ -184,14 +184,6 @@ struct PairLanes {
         inv_h(hn::Set(d, g.inv_h)) {}
 };
 
-// The end of row i's entries rounded up to whole vectors: the vectors a pass runs over
-// (up to padded_end(i), a multiple of kRowPad = 8; fewer lanes stop sooner).
-template <class P>
-HWY_INLINE std::int64_t RowLanesEnd(const P& pl, std::int64_t i) {
-  const std::int64_t count = pl.list->count(i);
-  return pl.list->begin(i) + (count + pl.lanes - 1) / pl.lanes * pl.lanes;
-}
-
 // The records of the neighbours at list entries [k, k + lanes) (rec[f], as
 // LoadRecordsTransposed) and their minimum-image differences r to the row's particle at
 // (xi, yi, zi), through the box (kImage) or plain for an interior row; returns |r|^2.

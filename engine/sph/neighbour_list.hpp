@@ -40,11 +40,12 @@ class NeighbourList {
 
   static constexpr int kRowPad = 8;
   // Neighbours of i: neighbours()[begin(i) .. end(i)); up to padded_end(i) the row holds
-  // i itself.
+  // i itself. padded_end(i, lanes): end(i) rounded up to whole vectors of `lanes` (a
+  // divisor of kRowPad), the entries a vectorised pass runs over.
   std::int64_t begin(std::int64_t i) const { return i * stride_; }
   std::int64_t end(std::int64_t i) const { return i * stride_ + count_[i]; }
-  std::int64_t padded_end(std::int64_t i) const {
-    return i * stride_ + (count_[i] + kRowPad - 1) / kRowPad * kRowPad;
+  std::int64_t padded_end(std::int64_t i, std::int64_t lanes = kRowPad) const {
+    return i * stride_ + (count_[i] + lanes - 1) / lanes * lanes;
   }
   int count(std::int64_t i) const { return count_[i]; }
   const std::vector<std::int32_t>& neighbours() const { return neighbours_; }
