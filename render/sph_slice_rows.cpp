@@ -62,9 +62,8 @@ void ScatterSliceStamps(const std::vector<SliceStamp>& stamps, const SliceRowGri
       float* HWY_RESTRICT uz = sums.uz + row;
       auto ex = ex0;
       for (int i = i0; i < end; i += lanes, ex = hn::Add(ex, block_step)) {
-        const auto q = hn::Mul(hn::Sqrt(hn::MulAdd(ex, ex, rz2)), inv_h);
         hn::Vec<decltype(d)> a, b, c;
-        sph::HWY_NAMESPACE::QuinticBrackets(d, q, a, b, c);
+        sph::HWY_NAMESPACE::QuinticBrackets(d, hn::Sqrt(hn::MulAdd(ex, ex, rz2)), inv_h, a, b, c);
         const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), c2 = hn::Mul(c, c);
         const auto wv = hn::Mul(scale, hn::MulAdd(p15, hn::Mul(hn::Mul(c2, c2), c),
                                                   hn::MulAdd(m6, hn::Mul(hn::Mul(b2, b2), b),

@@ -35,9 +35,8 @@ HWY_INLINE double DensityRowSum(D d, const PairLanes<D>& pl, const double* HWY_R
   for (std::int64_t k = kb; k < ke; k += pl.lanes) {
     hn::Vec<D> xj[4], r[3];  // the neighbours' positions; minimum-image r_ij
     const auto r2 = LoadNeighbours<4, kImage>(d, pl, X, k, xi, yi, zi, xj, r);
-    const auto q = hn::Mul(hn::Sqrt(r2), pl.inv_h);
     hn::Vec<D> a, b, c;
-    QuinticBrackets(d, q, a, b, c);
+    QuinticBrackets(d, hn::Sqrt(r2), pl.inv_h, a, b, c);
     const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(c, c);
     const auto w =
         hn::MulAdd(p15, hn::Mul(hn::Mul(cc, cc), c),

@@ -21,24 +21,26 @@ namespace hn = hwy::HWY_NAMESPACE;
 // The force pass's constants in lanes.
 template <class D>
 struct ForceLanes {
-  hn::Vec<D> dw_scale, central, velocity, eps2, zero, one, tiny, m5, p30, m75;
+  hn::Vec<D> central, velocity, eps2, one, tiny, m6, p15;
   ForceLanes(D d, const ForceJob& job)
-      : dw_scale(hn::Set(d, job.dw_scale)),
-        central(hn::Set(d, job.central)),
+      : central(hn::Set(d, job.central)),
         velocity(hn::Set(d, job.velocity)),
         eps2(hn::Set(d, job.eps2)),
-        zero(hn::Zero(d)),
         one(hn::Set(d, 1.0)),
         tiny(hn::Set(d, 1e-300)),
-        m5(hn::Set(d, -5.0)),
-        p30(hn::Set(d, 30.0)),
-        m75(hn::Set(d, -75.0)) {}
+        m6(hn::Set(d, -6.0)),
+        p15(hn::Set(d, 15.0)) {}
 };
 
 // Row i of the force pass, lanes of up to 8 neighbours (rows are padded to
 // NeighbourList::kRowPad = 8). kVelocityTerm: the viscous operator has a term along v_ij
 // (Espanol-Revenga, Morris) besides the central one; kImage: the differences through the
 // periodic box (a row that is not interior()).
+//
+// The constant factors are taken out of the pair sum and applied once a row (job.scale):
+// W'(r) = sigma/h (-5) s(q) with s(q) = a^4 - 6 b^4 + 15 c^4, and 1/m. Without the velocity
+// term, the records' last field is A/d^2 (job.id2_scale = A), so the central coefficient
+// is no multiplication either.
 template <bool kVelocityTerm, bool kImage, class D>
 HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, const ForceJob& job,
                          std::int64_t i) {
@@ -47,10 +49,10 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
   const auto xi = hn::Set(d, ri[0]), yi = hn::Set(d, ri[1]), zi = hn::Set(d, ri[2]);
   const auto vxi = hn::Set(d, ri[3]), vyi = hn::Set(d, ri[4]), vzi = hn::Set(d, ri[5]);
   const auto Pi = hn::Set(d, ri[6]), Ii = hn::Set(d, ri[7]);
-  auto sx = c.zero, sy = c.zero, sz = c.zero;
+  auto sx = hn::Zero(d), sy = hn::Zero(d), sz = hn::Zero(d);
   const std::int64_t kb = pl.list->begin(i), ke = pl.list->padded_end(i, pl.lanes);
   // With up to four lanes (AVX2, SSE4) a record is transposed in two halves, the second
-  // (vy, vz, P/d^2, 1/d^2) after the kernel's terms: fewer vectors live at once, where
+  // (vy, vz, P/d^2, A/d^2) after the kernel's terms: fewer vectors live at once, where
   // there are 16 registers (the AVX-512 transpose takes the whole record at once).
   constexpr bool kHalves = hn::MaxLanes(D()) <= 4;
   for (std::int64_t k = kb; k < ke; k += pl.lanes) {
@@ -70,15 +72,15 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
       r2 = LoadNeighbours<8, kImage>(d, pl, R, k, xi, yi, zi, rj, r);
     }
     const auto dx = r[0], dy = r[1], dz = r[2];
-    // 1/r (coincident particles, r2 = 0, give W'(0) = 0 and so zero, not a NaN).
-    const auto inv_r = hn::Div(c.one, hn::Sqrt(hn::Max(r2, c.tiny)));
-    const auto q = hn::Mul(hn::Mul(r2, inv_r), pl.inv_h);
+    // r and 1/r (coincident particles, r2 = 0, give s(0) = 0 and so zero, not a NaN).
+    const auto rr = hn::Max(r2, c.tiny);
+    const auto dist = hn::Sqrt(rr);
+    const auto inv_r = hn::Div(c.one, dist);
     hn::Vec<D> a, b, cb;
-    QuinticBrackets(d, q, a, b, cb);
+    QuinticBrackets(d, dist, pl.inv_h, a, b, cb);
     const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(cb, cb);
-    const auto poly = hn::MulAdd(
-        c.m75, hn::Mul(cc, cc), hn::MulAdd(c.p30, hn::Mul(b2, b2), hn::Mul(c.m5, hn::Mul(a2, a2))));
-    const auto dw_over_r = hn::Mul(hn::Mul(c.dw_scale, poly), inv_r);  // W'(r)/r
+    const auto s = hn::MulAdd(c.p15, hn::Mul(cc, cc), hn::MulAdd(c.m6, hn::Mul(b2, b2), hn::Mul(a2, a2)));
+    const auto s_over_r = hn::Mul(s, inv_r);  // W'(r)/r without its constant factor
     if constexpr (kHalves) {
       hn::Vec<D> second[4];
       LoadRecordsTransposed<4, D, 8, 4>(d, R, pl.nb + k, second);
@@ -88,20 +90,19 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
     const auto dvy = hn::Sub(vyi, rj[4]);
     const auto dvz = hn::Sub(vzi, rj[5]);
     const auto Pj = rj[6], Ij = rj[7];
-    const auto ev_over_r =
-        hn::Mul(hn::MulAdd(dz, dvz, hn::MulAdd(dy, dvy, hn::Mul(dx, dvx))), hn::Mul(inv_r, inv_r));
+    const auto rv = hn::MulAdd(dz, dvz, hn::MulAdd(dy, dvy, hn::Mul(dx, dvx)));  // r_ij . v_ij
     const auto Iij = hn::Add(Ii, Ij);
-    // Along r_ij = (dx, dy, dz): (central (1/d_i^2 + 1/d_j^2) (e.v)/r - (P_i/d_i^2 +
+    const auto AIij = kVelocityTerm ? hn::Mul(c.central, Iij) : Iij;
+    // Along r_ij = (dx, dy, dz): (A (1/d_i^2 + 1/d_j^2) (r.v)/r^2 - (P_i/d_i^2 +
     // P_j/d_j^2)) W'/r.
     const auto coef =
-        hn::Mul(hn::MulSub(hn::Mul(c.central, Iij), ev_over_r, hn::Add(Pi, Pj)), dw_over_r);
-    // Pairs in the skin (rcut <= r) give W' = 0 (the brackets are clamped), as do the
+        hn::Mul(hn::MulSub(hn::Mul(AIij, rv), hn::Mul(inv_r, inv_r), hn::Add(Pi, Pj)), s_over_r);
+    // Pairs in the skin (rcut <= r) give s = 0 (the brackets are clamped), as do the
     // padding entries (i itself, at r = 0): they add exact zeros.
     if constexpr (kVelocityTerm) {
       // B (1/d_i^2 + 1/d_j^2) W'/r, times r^2/(r^2 + e h^2) (1 without a regulariser).
-      const auto rr = hn::Max(r2, c.tiny);
       const auto cv =
-          hn::Mul(hn::Mul(hn::Mul(c.velocity, Iij), dw_over_r), hn::Div(rr, hn::Add(rr, c.eps2)));
+          hn::Mul(hn::Mul(hn::Mul(c.velocity, Iij), s_over_r), hn::Div(rr, hn::Add(rr, c.eps2)));
       sx = hn::MulAdd(cv, dvx, hn::MulAdd(coef, dx, sx));
       sy = hn::MulAdd(cv, dvy, hn::MulAdd(coef, dy, sy));
       sz = hn::MulAdd(cv, dvz, hn::MulAdd(coef, dz, sz));
@@ -111,9 +112,9 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
       sz = hn::MulAdd(coef, dz, sz);
     }
   }
-  job.ax[i] = hn::GetLane(hn::SumOfLanes(d, sx)) * job.inv_m;
-  job.ay[i] = hn::GetLane(hn::SumOfLanes(d, sy)) * job.inv_m;
-  job.az[i] = hn::GetLane(hn::SumOfLanes(d, sz)) * job.inv_m;
+  job.ax[i] = hn::GetLane(hn::SumOfLanes(d, sx)) * job.scale;
+  job.ay[i] = hn::GetLane(hn::SumOfLanes(d, sy)) * job.scale;
+  job.az[i] = hn::GetLane(hn::SumOfLanes(d, sz)) * job.scale;
 }
 
 // Rows [i0, i1) of the force pass (rows in job.skip left alone).
@@ -180,6 +181,9 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
   std::vector<double> own;
   std::vector<double>& rec = buffers ? buffers->records : own;
   rec.resize(8 * static_cast<std::size_t>(n));
+  const ViscousCoefficients vc = viscous_coefficients(op, eta);
+  // Without a velocity term the central coefficient A goes into the records (A/d^2).
+  const double id2_scale = vc.velocity != 0 ? 1.0 : vc.central;
 #pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
   for (std::int64_t i = 0; i < n; ++i) {
     const double id2 = 1.0 / (p.d[i] * p.d[i]);
@@ -191,17 +195,15 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
     r[4] = vys[i];
     r[5] = vzs[i];
     r[6] = p.p[i] * id2;
-    r[7] = id2;
+    r[7] = id2_scale * id2;
   }
-  const ViscousCoefficients vc = viscous_coefficients(op, eta);
   const ForceJob job{rec.data(),
                      pair_geometry(nl, box, kernel),
                      skip,
-                     kernel.sigma * kernel.inv_h,  // W'(r) = dw_scale * s(q)
                      vc.central,
                      vc.velocity,
                      vc.regulariser * kernel.h * kernel.h,
-                     1.0 / mass,
+                     -5.0 * kernel.sigma * kernel.inv_h / mass,  // W'(r) = -5 sigma/h s(q)
                      p.ax.data(),
                      p.ay.data(),
                      p.az.data()};

@@ -79,23 +79,27 @@ HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
     }
 #if HWY_TARGET <= HWY_AVX3
   } else if constexpr (N == 8) {  // AVX-512: four 4 x 4 transposes, two in each half
-    // Each group of four fields: v[k] = that group of record k (lower half) and of record
-    // k + 4 (upper half), one 256-bit load each; pairs interleaved within the 128-bit
-    // blocks; then the blocks of two of them blended, one with its blocks swapped: an
-    // in-block shuffle, a block swap and a blend per field, where the rounds take three
-    // two-source permutes.
+    // Each group of four fields: v[0] = that group of records 0 (lower half) and 2 (upper
+    // half), v[1] of records 1 and 3, v[2] of 4 and 6, v[3] of 5 and 7, one 256-bit load
+    // each; pairs interleaved within the 128-bit blocks, which leaves field f of records
+    // (0, 1) in block 0 of t0, (2, 3) in its block 2, (4, 5) and (6, 7) in blocks 0 and 2
+    // of t2; one two-source block shuffle (vshuff64x2) per field gathers them. Two shuffles
+    // a field, where three rounds of two-source permutes take three.
     const hn::Half<D> dh;
+    constexpr std::size_t kRec[4][2] = {{0, 2}, {1, 3}, {4, 6}, {5, 7}};  // (lower, upper)
     for (std::size_t f = 0; f < F; f += 4) {
       hn::Vec<D> v[4];
       for (std::size_t k = 0; k < 4; ++k)
-        v[k] = hn::Combine(d, hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[k + 4]) + f),
-                           hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[k]) + f));
+        v[k] = hn::Combine(d,
+                           hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[kRec[k][1]]) + f),
+                           hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[kRec[k][0]]) + f));
       const auto t0 = hn::InterleaveLower(d, v[0], v[1]), t1 = hn::InterleaveUpper(d, v[0], v[1]);
       const auto t2 = hn::InterleaveLower(d, v[2], v[3]), t3 = hn::InterleaveUpper(d, v[2], v[3]);
-      out[f] = hn::OddEvenBlocks(hn::SwapAdjacentBlocks(t2), t0);
-      out[f + 1] = hn::OddEvenBlocks(hn::SwapAdjacentBlocks(t3), t1);
-      out[f + 2] = hn::OddEvenBlocks(t2, hn::SwapAdjacentBlocks(t0));
-      out[f + 3] = hn::OddEvenBlocks(t3, hn::SwapAdjacentBlocks(t1));
+      // Blocks (0, 2) of the first source, then of the second; blocks (1, 3) the same.
+      out[f] = hn::detail::Shuffle128<_MM_PERM_CACA>(t0, t2);
+      out[f + 1] = hn::detail::Shuffle128<_MM_PERM_CACA>(t1, t3);
+      out[f + 2] = hn::detail::Shuffle128<_MM_PERM_DBDB>(t0, t2);
+      out[f + 3] = hn::detail::Shuffle128<_MM_PERM_DBDB>(t1, t3);
     }
 #endif
   } else if constexpr (N == 2 * F) {
@@ -195,13 +199,14 @@ HWY_INLINE V LoadNeighbours(D d, const P& pl, const double* HWY_RESTRICT R, std:
 }
 
 // The quintic kernel's brackets at q = r/h (engine/sph/kernel_quintic.hpp), each clamped at
-// zero so that the polynomial needs no branch: a = (3 - q)+, b = (2 - q)+, c = (1 - q)+.
+// zero so that the polynomial needs no branch: a = (3 - q)+, b = (2 - q)+, c = (1 - q)+,
+// each bracket k - r/h one fused multiply-add.
 template <class D, class V>
-HWY_INLINE void QuinticBrackets(D d, V q, V& a, V& b, V& c) {
+HWY_INLINE void QuinticBrackets(D d, V r, V inv_h, V& a, V& b, V& c) {
   const V zero = hn::Zero(d);
-  a = hn::Max(hn::Sub(hn::Set(d, 3.0), q), zero);
-  b = hn::Max(hn::Sub(hn::Set(d, 2.0), q), zero);
-  c = hn::Max(hn::Sub(hn::Set(d, 1.0), q), zero);
+  a = hn::Max(hn::NegMulAdd(r, inv_h, hn::Set(d, 3.0)), zero);
+  b = hn::Max(hn::NegMulAdd(r, inv_h, hn::Set(d, 2.0)), zero);
+  c = hn::Max(hn::NegMulAdd(r, inv_h, hn::Set(d, 1.0)), zero);
 }
 
 }  // namespace magchain::sph::HWY_NAMESPACE

@@ -32,15 +32,16 @@ struct DensityJob {
 
 // Pair forces of Eq. 28 (and the other viscous operators of fluid.viscous_operator).
 struct ForceJob {
-  // 8 doubles a particle: x, y, z, vx, vy, vz, P/d^2, 1/d^2.
+  // 8 doubles a particle: x, y, z, vx, vy, vz, P/d^2, A'/d^2 with A' = central when
+  // velocity = 0 (the pass then takes the central coefficient from the records), else 1.
   const double* rec;
   PairGeometry pairs;
   const std::uint8_t* skip;  // rows left alone, or null
-  double dw_scale;
-  double central;   // coefficient of (e.v_ij) e_ij W'/r (1/d_i^2 + 1/d_j^2)
-  double velocity;  // coefficient of v_ij W'/r (1/d_i^2 + 1/d_j^2)
+  double central;   // A, coefficient of (e.v_ij) e_ij W'/r (1/d_i^2 + 1/d_j^2)
+  double velocity;  // B, coefficient of v_ij W'/r (1/d_i^2 + 1/d_j^2)
   double eps2;      // that term's W'/r is r W'/(r^2 + eps2) (Morris's regulariser)
-  double inv_m;
+  double scale;     // -5 sigma/(h m): W'(r) = -5 sigma/h s(q) with s the brackets' polynomial,
+                    // so the row sums of s times it are accelerations
   double *ax, *ay, *az;  // out
 };
 
