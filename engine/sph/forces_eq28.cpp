@@ -75,7 +75,9 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
     // r and 1/r (coincident particles, r2 = 0, give s(0) = 0 and so zero, not a NaN).
     const auto rr = hn::Max(r2, c.tiny);
     const auto dist = hn::Sqrt(rr);
-    const auto inv_r = hn::Div(c.one, dist);
+    // 1/r^2 by a division that runs beside the square root (not after it), 1/r from both.
+    const auto inv_r2 = hn::Div(c.one, rr);
+    const auto inv_r = hn::Mul(dist, inv_r2);
     hn::Vec<D> a, b, cb;
     QuinticBrackets(d, dist, pl.inv_h, a, b, cb);
     const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(cb, cb);
@@ -96,7 +98,7 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
     // Along r_ij = (dx, dy, dz): (A (1/d_i^2 + 1/d_j^2) (r.v)/r^2 - (P_i/d_i^2 +
     // P_j/d_j^2)) W'/r.
     const auto coef =
-        hn::Mul(hn::MulSub(hn::Mul(AIij, rv), hn::Mul(inv_r, inv_r), hn::Add(Pi, Pj)), s_over_r);
+        hn::Mul(hn::MulSub(hn::Mul(AIij, rv), inv_r2, hn::Add(Pi, Pj)), s_over_r);
     // Pairs in the skin (rcut <= r) give s = 0 (the brackets are clamped), as do the
     // padding entries (i itself, at r = 0): they add exact zeros.
     if constexpr (kVelocityTerm) {
