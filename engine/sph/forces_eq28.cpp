@@ -56,11 +56,6 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
   // there are 16 registers (the AVX-512 transpose takes the whole record at once).
   constexpr bool kHalves = hn::MaxLanes(D()) <= 4;
   for (std::int64_t k = kb; k < ke; k += pl.lanes) {
-    // The records two vectors ahead are asked for now: a record is a cache line, often
-    // not in L1, and the loads of one vector wait on eight of them.
-    if (k + 3 * pl.lanes <= ke)
-      for (std::int64_t l = 0; l < pl.lanes; ++l)
-        __builtin_prefetch(R + 8 * static_cast<std::int64_t>(pl.nb[k + 2 * pl.lanes + l]));
     hn::Vec<D> rj[8], r[3];  // the neighbours' records, field by field; r_ij
     hn::Vec<D> r2;
     if constexpr (kHalves) {
