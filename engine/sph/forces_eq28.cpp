@@ -39,8 +39,8 @@ struct ForceLanes {
 //
 // The constant factors are taken out of the pair sum and applied once a row (job.scale):
 // W'(r) = sigma/h (-5) s(q) with s(q) = a^4 - 6 b^4 + 15 c^4, and 1/m. Without the velocity
-// term, the records' last field is A/d^2 (job.id2_scale = A), so the central coefficient
-// is no multiplication either.
+// term, the records' last field is A/d^2 (ForceJob::rec), so the central coefficient is no
+// multiplication either.
 template <bool kVelocityTerm, bool kImage, class D>
 HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, const ForceJob& job,
                          std::int64_t i) {
@@ -76,7 +76,8 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
     hn::Vec<D> a, b, cb;
     QuinticBrackets(d, dist, pl.inv_h, a, b, cb);
     const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(cb, cb);
-    const auto s = hn::MulAdd(c.p15, hn::Mul(cc, cc), hn::MulAdd(c.m6, hn::Mul(b2, b2), hn::Mul(a2, a2)));
+    const auto s =
+        hn::MulAdd(c.p15, hn::Mul(cc, cc), hn::MulAdd(c.m6, hn::Mul(b2, b2), hn::Mul(a2, a2)));
     const auto s_over_r = hn::Mul(s, inv_r);  // W'(r)/r without its constant factor
     if constexpr (kHalves) {
       hn::Vec<D> second[4];
@@ -92,8 +93,7 @@ HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, co
     const auto AIij = kVelocityTerm ? hn::Mul(c.central, Iij) : Iij;
     // Along r_ij = (dx, dy, dz): (A (1/d_i^2 + 1/d_j^2) (r.v)/r^2 - (P_i/d_i^2 +
     // P_j/d_j^2)) W'/r.
-    const auto coef =
-        hn::Mul(hn::MulSub(hn::Mul(AIij, rv), inv_r2, hn::Add(Pi, Pj)), s_over_r);
+    const auto coef = hn::Mul(hn::MulSub(hn::Mul(AIij, rv), inv_r2, hn::Add(Pi, Pj)), s_over_r);
     // Pairs in the skin (rcut <= r) give s = 0 (the brackets are clamped), as do the
     // padding entries (i itself, at r = 0): they add exact zeros.
     if constexpr (kVelocityTerm) {

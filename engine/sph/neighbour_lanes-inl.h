@@ -90,8 +90,7 @@ HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
     for (std::size_t f = 0; f < F; f += 4) {
       hn::Vec<D> v[4];
       for (std::size_t k = 0; k < 4; ++k)
-        v[k] = hn::Combine(d,
-                           hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[kRec[k][1]]) + f),
+        v[k] = hn::Combine(d, hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[kRec[k][1]]) + f),
                            hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[kRec[k][0]]) + f));
       const auto t0 = hn::InterleaveLower(d, v[0], v[1]), t1 = hn::InterleaveUpper(d, v[0], v[1]);
       const auto t2 = hn::InterleaveLower(d, v[2], v[3]), t3 = hn::InterleaveUpper(d, v[2], v[3]);
