@@ -6,6 +6,13 @@ add_executable(bench_sph_throughput bench_sph_throughput.cpp)
 target_compile_definitions(bench_sph_throughput PRIVATE MAGCHAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_sph_throughput PRIVATE magchain_engine fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11 magchain_warnings)
 
+add_executable(bench_fp_bound bench_fp_bound.cpp)
+# The engine's set of Highway targets (engine/CMakeLists.txt), so its dispatch table fits.
+target_compile_definitions(bench_fp_bound PRIVATE HWY_COMPILE_ALL_ATTAINABLE
+  HWY_DISABLED_TARGETS=HWY_SSSE3)
+target_link_libraries(bench_fp_bound PRIVATE magchain_engine hwy::hwy fmt::fmt CLI11::CLI11
+  magchain_warnings)
+
 add_executable(sph_validation sph_validation.cpp)
 target_link_libraries(sph_validation PRIVATE magchain_engine fmt::fmt CLI11::CLI11 magchain_warnings)
 
