@@ -179,8 +179,9 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
   std::vector<double>& rec = buffers ? buffers->records : own;
   rec.resize(8 * static_cast<std::size_t>(n));
   const ViscousCoefficients vc = viscous_coefficients(op, eta);
+  const bool velocity_term = vc.velocity != 0;
   // Without a velocity term the central coefficient A goes into the records (A/d^2).
-  const double id2_scale = vc.velocity != 0 ? 1.0 : vc.central;
+  const double id2_scale = velocity_term ? 1.0 : vc.central;
 #pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
   for (std::int64_t i = 0; i < n; ++i) {
     const double id2 = 1.0 / (p.d[i] * p.d[i]);
@@ -208,7 +209,7 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
   static const SimdEntry<Fn> central_table[] = MAGCHAIN_SIMD_TABLE(ForceRowsCentral);
   static const SimdEntry<Fn> velocity_table[] = MAGCHAIN_SIMD_TABLE(ForceRowsWithVelocity);
   const auto rows =
-      vc.velocity != 0 ? pick_simd(simd, velocity_table) : pick_simd(simd, central_table);
+      velocity_term ? pick_simd(simd, velocity_table) : pick_simd(simd, central_table);
   // Blocks of rows; each row's sum is in list order whatever the block boundaries, so
   // the result does not depend on the thread count.
   constexpr std::int64_t kBlock = 64;

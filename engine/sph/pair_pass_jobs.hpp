@@ -40,8 +40,9 @@ struct ForceJob {
   double central;            // A, coefficient of (e.v_ij) e_ij W'/r (1/d_i^2 + 1/d_j^2)
   double velocity;           // B, coefficient of v_ij W'/r (1/d_i^2 + 1/d_j^2)
   double eps2;               // that term's W'/r is r W'/(r^2 + eps2) (Morris's regulariser)
-  double scale;          // -5 sigma/(h m): W'(r) = -5 sigma/h s(q) with s the brackets' polynomial,
-                         // so the row sums of s times it are accelerations
+  // -5 sigma/(h m): W'(r) = -5 sigma/h s(q), s the brackets' polynomial, so the row sums
+  // of s times it are accelerations.
+  double scale;
   double *ax, *ay, *az;  // out
 };
 
