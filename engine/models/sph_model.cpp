@@ -379,14 +379,23 @@ int SphModel::advance(double dt) {
   compute_forces();
   bead_forces(psi(dt));
   bead = q.bead.data();  // the rebuild may have reordered the arrays
+  // The finiteness check of every particle rides along: each thread reads its own rows,
+  // which a serial scan would pull into one core's cache just before the other thread
+  // writes them again.
   double vmax2 = 0;
-#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads_)) reduction(max : vmax2)
+  int nonfinite = 0;
+#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads_)) \
+    reduction(max : vmax2) reduction(| : nonfinite)
   for (std::int64_t i = 0; i < n; ++i) {
-    if (bead[i] >= 0) continue;
+    if (bead[i] >= 0) {
+      nonfinite |= !std::isfinite(q.d[i]);
+      continue;
+    }
     q.vx[i] += half * q.ax[i];
     q.vy[i] += half * q.ay[i];
     q.vz[i] += half * q.az[i];
     vmax2 = std::max(vmax2, q.vx[i] * q.vx[i] + q.vy[i] * q.vy[i] + q.vz[i] * q.vz[i]);
+    nonfinite |= !std::isfinite(q.vx[i] + q.vy[i] + q.vz[i] + q.d[i]);
   }
   kick_beads(half);
   lubricate_beads(dt);
@@ -397,6 +406,7 @@ int SphModel::advance(double dt) {
       const Mat3 R = B.q.toRotationMatrix();
       for (std::int32_t i : B.members) {
         const Vec3 v = B.velocity_at(R * Vec3(q.bx[i], q.by[i], q.bz[i]));
+        nonfinite |= !v.allFinite();
         q.vx[i] = v.x();
         q.vy[i] = v.y();
         q.vz[i] = v.z();
@@ -404,7 +414,7 @@ int SphModel::advance(double dt) {
     }
     mirror_bead_state();
   }
-  check_finite();
+  check_finite(nonfinite != 0);
   // Weak compressibility needs Mach << 1; a fluid speed of half the speed of sound means
   // the run has gone unstable (a silent wrong run otherwise).
   const double cs = params_.fluid.sound_speed;
@@ -419,9 +429,9 @@ int SphModel::advance(double dt) {
   return 1;
 }
 
-void SphModel::check_finite() const {
+void SphModel::check_finite(bool scan_particles) const {
   const auto& q = particles_;
-  for (std::size_t i = 0; i < q.size(); ++i)
+  for (std::size_t i = 0; scan_particles && i < q.size(); ++i)
     if (!std::isfinite(q.vx[i] + q.vy[i] + q.vz[i] + q.d[i])) {
       std::ostringstream os;
       os << "step " << state_.step << " (t = " << state_.t << "): fluid particle " << q.id[i]

@@ -110,7 +110,9 @@ class SphModel final : public Simulation {
 
   void rebuild_list();
   void compute_forces();  // density, pressure, accelerations (+ body force) at the current v
-  void check_finite() const;
+  // Throws naming the first fluid particle with a non-finite velocity or density (when
+  // scan_particles: a step's own pass found one) or the first non-finite bead.
+  void check_finite(bool scan_particles) const;
   void bead_forces(double psi);  // bead-bead terms + Eq. 29 into each bead's force/torque
   void kick_beads(double half);
   void lubricate_beads(double dt);
