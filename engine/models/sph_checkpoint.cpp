@@ -162,7 +162,7 @@ void SphModel::read_state(CheckpointReader& r) {
   list_->build(lx, ly, lz);
   if (!beads_.empty()) {
     sph::index_bead_members(particles_, beads_);
-    rows_ = sph::no_slip_rows(particles_, *list_, row_mask_);
+    rows_ = sph::no_slip_rows(particles_, *list_, row_mask_, threads_);
   }
 }
 

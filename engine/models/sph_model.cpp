@@ -287,11 +287,11 @@ void SphModel::rebuild_list() {
   ++builds_;
   if (!beads_.empty()) {
     sph::index_bead_members(q, beads_);
-    rows_ = sph::no_slip_rows(q, *list_, row_mask_);
+    rows_ = sph::no_slip_rows(q, *list_, row_mask_, threads_);
   }
-  std::fill(dispx_.begin(), dispx_.end(), 0.0);
-  std::fill(dispy_.begin(), dispy_.end(), 0.0);
-  std::fill(dispz_.begin(), dispz_.end(), 0.0);
+  const std::int64_t n = static_cast<std::int64_t>(q.size());
+#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads_))
+  for (std::int64_t i = 0; i < n; ++i) dispx_[i] = dispy_[i] = dispz_[i] = 0.0;
 }
 
 void SphModel::compute_forces() {

@@ -145,13 +145,15 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
                           const std::vector<double>& z) {
   const std::int64_t n = static_cast<std::int64_t>(x.size());
   const int ncell = n_[0] * n_[1] * n_[2];
-  // Counting sort of the particles into cells (stable: particle order within a cell).
+  // The O(n) loops run on the build's threads, each over its own rows, as the passes do
+  // (a serial loop would pull every row into one core's cache).
+  const int team = threads_for_pass(threads_);
   std::vector<std::int32_t> cell(n);
+#pragma omp parallel for schedule(static) num_threads(team)
+  for (std::int64_t i = 0; i < n; ++i) cell[i] = cell_of(x[i], y[i], z[i]);
+  // Counting sort of the particles into cells (stable: particle order within a cell).
   cell_start_.assign(ncell + 1, 0);
-  for (std::int64_t i = 0; i < n; ++i) {
-    cell[i] = cell_of(x[i], y[i], z[i]);
-    ++cell_start_[cell[i] + 1];
-  }
+  for (std::int64_t i = 0; i < n; ++i) ++cell_start_[cell[i] + 1];
   for (int c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_particles_.resize(n);
   {
@@ -167,6 +169,7 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
   {
     const double m = radius_ + skin_;
     const std::vector<double>* c[3] = {&x, &y, &z};
+#pragma omp parallel for schedule(static) num_threads(team)
     for (std::int64_t i = 0; i < n; ++i) {
       bool inside = true;
       for (int k = 0; k < 3; ++k)
@@ -182,6 +185,7 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
   sx_.resize(static_cast<std::size_t>(n));
   sy_.resize(static_cast<std::size_t>(n));
   sz_.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static) num_threads(team)
   for (std::int64_t k = 0; k < n; ++k) {
     const std::int32_t j = cell_particles_[k];
     sx_[k] = x[j];
@@ -213,7 +217,7 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
       neighbours_.resize(entries);
     }
     int longest = 0;
-#pragma omp parallel num_threads(threads_for_pass(threads_)) reduction(max : longest)
+#pragma omp parallel num_threads(team) reduction(max : longest)
     {
       // The candidates of a column of cells (ix, iy), slab by slab along z: slab s holds
       // the particles of the (2 reach + 1)^2 cells at z index s - reach around the column,

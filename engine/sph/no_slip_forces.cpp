@@ -10,20 +10,22 @@
 namespace magchain::sph {
 
 std::vector<std::int32_t> no_slip_rows(const Particles& p, const NeighbourList& nl,
-                                       std::vector<std::uint8_t>& mask) {
+                                       std::vector<std::uint8_t>& mask, int threads) {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
-  mask.assign(static_cast<std::size_t>(n), 0);
+  mask.resize(static_cast<std::size_t>(n));
   const std::int32_t* nb = nl.neighbours().data();
   const std::int32_t* bead = p.bead.data();
-  std::vector<std::int32_t> rows;
+  std::uint8_t* near = mask.data();
+  // Each row on the thread the passes give it (static split), then the rows in order.
+#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
   for (std::int64_t i = 0; i < n; ++i) {
-    bool near = bead[i] >= 0;
-    for (std::int64_t k = nl.begin(i), e = nl.end(i); k < e && !near; ++k) near = bead[nb[k]] >= 0;
-    if (near) {
-      mask[i] = 1;
-      rows.push_back(static_cast<std::int32_t>(i));
-    }
+    bool b = bead[i] >= 0;
+    for (std::int64_t k = nl.begin(i), e = nl.end(i); k < e && !b; ++k) b = bead[nb[k]] >= 0;
+    near[i] = b;
   }
+  std::vector<std::int32_t> rows;
+  for (std::int64_t i = 0; i < n; ++i)
+    if (near[i]) rows.push_back(static_cast<std::int32_t>(i));
   return rows;
 }
 

@@ -65,8 +65,9 @@ namespace magchain::sph {
 
 // Rows that need this treatment: every bead particle, and every fluid particle with a
 // bead particle in its list. mask[i] = 1 for them; returns their indices (ascending).
+// threads: OpenMP threads of the scan; the result is the same for any.
 std::vector<std::int32_t> no_slip_rows(const Particles& p, const NeighbourList& nl,
-                                       std::vector<std::uint8_t>& mask);
+                                       std::vector<std::uint8_t>& mask, int threads = 1);
 
 struct NoSlipSettings {
   double eta = 0;
