@@ -32,18 +32,33 @@ HWY_INLINE double DensityRowSum(D d, const PairLanes<D>& pl, const double* HWY_R
   // entries past end(i) (i itself) are left out of the row's last vector.
   const std::int64_t kb = pl.list->begin(i), e = pl.list->end(i),
                      ke = pl.list->padded_end(i, pl.lanes);
-  for (std::int64_t k = kb; k < ke; k += pl.lanes) {
-    hn::Vec<D> xj[4], r[3];  // the neighbours' positions; minimum-image r_ij
-    const auto r2 = LoadNeighbours<4, kImage>(d, pl, X, k, xi, yi, zi, xj, r);
-    hn::Vec<D> a, b, c;
-    QuinticBrackets(d, hn::Sqrt(r2), pl.inv_h, a, b, c);
-    const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(c, c);
-    const auto w =
-        hn::MulAdd(p15, hn::Mul(hn::Mul(cc, cc), c),
-                   hn::MulAdd(m6, hn::Mul(hn::Mul(b2, b2), b), hn::Mul(hn::Mul(a2, a2), a)));
-    acc = k + pl.lanes <= e
-              ? hn::Add(acc, w)
-              : hn::Add(acc, hn::IfThenElseZero(hn::FirstN(d, static_cast<std::size_t>(e - k)), w));
+  // Each chunk of the row in two loops: the distances r_ij (loads, transpose, square root)
+  // into a buffer, then the kernel and the sum. Each loop's chain of dependent operations a
+  // vector is then short enough that the core overlaps many vectors of it; in one loop the
+  // square root sat in the middle of a chain from the loads to the sum, which left the core
+  // waiting (docs/simd.md). The same operations in the same order: the same bits.
+  constexpr std::int64_t kChunk = 128;
+  HWY_ALIGN double dist[kChunk];
+  for (std::int64_t k0 = kb; k0 < ke; k0 += kChunk) {
+    const std::int64_t m = std::min(ke - k0, kChunk);
+    for (std::int64_t k = 0; k < m; k += pl.lanes) {
+      hn::Vec<D> xj[4], r[3];  // the neighbours' positions; minimum-image r_ij
+      hn::Store(hn::Sqrt(LoadNeighbours<4, kImage>(d, pl, X, k0 + k, xi, yi, zi, xj, r)), d,
+                dist + k);
+    }
+    for (std::int64_t k = 0; k < m; k += pl.lanes) {
+      hn::Vec<D> a, b, c;
+      QuinticBrackets(d, hn::Load(d, dist + k), pl.inv_h, a, b, c);
+      const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(c, c);
+      const auto w =
+          hn::MulAdd(p15, hn::Mul(hn::Mul(cc, cc), c),
+                     hn::MulAdd(m6, hn::Mul(hn::Mul(b2, b2), b), hn::Mul(hn::Mul(a2, a2), a)));
+      const std::int64_t at = k0 + k;
+      acc = at + pl.lanes <= e
+                ? hn::Add(acc, w)
+                : hn::Add(acc,
+                          hn::IfThenElseZero(hn::FirstN(d, static_cast<std::size_t>(e - at)), w));
+    }
   }
   return hn::GetLane(hn::SumOfLanes(d, acc));
 }

@@ -52,6 +52,10 @@ struct ForceSums {
   double limiter[7];
 };
 
+// With up to four lanes (AVX2, SSE4, the portable target) a row's entries go through
+// ForceRowSums in chunks of this many (whole vectors), each in two loops (below).
+constexpr std::int64_t kPairChunk = 128;
+
 template <bool kVelocityTerm, bool kImage, bool kLimiter, class D>
 HWY_INLINE ForceSums ForceRowSums(D d, const PairLanes<D>& pl, const ForceLanes<D>& c,
                                   const double* HWY_RESTRICT R, std::int64_t i,
@@ -63,59 +67,59 @@ HWY_INLINE ForceSums ForceRowSums(D d, const PairLanes<D>& pl, const ForceLanes<
   auto sx = hn::Zero(d), sy = hn::Zero(d), sz = hn::Zero(d);
   hn::Vec<D> lim[7];
   for (auto& v : lim) v = hn::Zero(d);
-  // With up to four lanes (AVX2, SSE4) a record is transposed in two halves, the second
-  // (vy, vz, P/d^2, A/d^2) after the kernel's terms: fewer vectors live at once, where
-  // there are 16 registers (the AVX-512 transpose takes the whole record at once).
-  constexpr bool kHalves = hn::MaxLanes(D()) <= 4;
-  for (std::int64_t k = 0; k < count; k += pl.lanes) {
+  // What a vector of pairs needs of its neighbours' records: r_ij, r_ij . v_ij,
+  // P_i/d_i^2 + P_j/d_j^2, 1/d_i^2 + 1/d_j^2 (times A without a velocity term), r and
+  // 1/r^2; v_ij and max(r^2, tiny) with the velocity term.
+  enum Term { kDx, kDy, kDz, kRv, kP, kI, kDist, kInvR2, kDvx, kDvy, kDvz, kRr };
+  constexpr int kTerms = kVelocityTerm ? 12 : 8;
+  using Terms = hn::Vec<D>[kTerms];
+  auto pair_terms = [&](std::int64_t k, Terms& t) HWY_ATTR {
     hn::Vec<D> rj[8], r[3];  // the neighbours' records, field by field; r_ij
-    hn::Vec<D> r2;
-    if constexpr (kHalves) {
-      hn::Vec<D> first[4];
-      LoadRecordsTransposed<4, D, 8, 0>(d, R, nb + k, first);
-      for (int f = 0; f < 4; ++f) rj[f] = first[f];
-      r2 = RowDifference<kImage>(pl.box, xi, yi, zi, rj[0], rj[1], rj[2], r);
-    } else {
-      LoadRecordsTransposed<8>(d, R, nb + k, rj);
-      r2 = RowDifference<kImage>(pl.box, xi, yi, zi, rj[0], rj[1], rj[2], r);
-    }
-    const auto dx = r[0], dy = r[1], dz = r[2];
-    // r and 1/r (coincident particles, r2 = 0, give s(0) = 0 and so zero, not a NaN).
+    LoadRecordsTransposed<8>(d, R, nb + k, rj);
+    const auto r2 = RowDifference<kImage>(pl.box, xi, yi, zi, rj[0], rj[1], rj[2], r);
+    const auto dvx = hn::Sub(vxi, rj[3]);
+    const auto dvy = hn::Sub(vyi, rj[4]);
+    const auto dvz = hn::Sub(vzi, rj[5]);
+    t[kDx] = r[0];
+    t[kDy] = r[1];
+    t[kDz] = r[2];
+    t[kRv] = hn::MulAdd(r[2], dvz, hn::MulAdd(r[1], dvy, hn::Mul(r[0], dvx)));
+    t[kP] = hn::Add(Pi, rj[6]);
+    t[kI] = hn::Add(Ii, rj[7]);
+    // r and 1/r^2 (coincident particles, r2 = 0, give s(0) = 0 and so zero, not a NaN);
+    // 1/r^2 by a division that runs beside the square root (not after it).
     const auto rr = hn::Max(r2, c.tiny);
-    const auto dist = hn::Sqrt(rr);
-    // 1/r^2 by a division that runs beside the square root (not after it), 1/r from both.
-    const auto inv_r2 = hn::Div(c.one, rr);
-    const auto inv_r = hn::Mul(dist, inv_r2);
+    t[kDist] = hn::Sqrt(rr);
+    t[kInvR2] = hn::Div(c.one, rr);
+    if constexpr (kVelocityTerm) {
+      t[kDvx] = dvx;
+      t[kDvy] = dvy;
+      t[kDvz] = dvz;
+      t[kRr] = rr;
+    }
+  };
+  auto add_pairs = [&](const Terms& t) HWY_ATTR {
+    const auto dx = t[kDx], dy = t[kDy], dz = t[kDz], inv_r2 = t[kInvR2], Iij = t[kI];
+    const auto inv_r = hn::Mul(t[kDist], inv_r2);
     hn::Vec<D> a, b, cb;
-    QuinticBrackets(d, dist, pl.inv_h, a, b, cb);
+    QuinticBrackets(d, t[kDist], pl.inv_h, a, b, cb);
     const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(cb, cb);
     const auto s =
         hn::MulAdd(c.p15, hn::Mul(cc, cc), hn::MulAdd(c.m6, hn::Mul(b2, b2), hn::Mul(a2, a2)));
     const auto s_over_r = hn::Mul(s, inv_r);  // W'(r)/r without its constant factor
-    if constexpr (kHalves) {
-      hn::Vec<D> second[4];
-      LoadRecordsTransposed<4, D, 8, 4>(d, R, nb + k, second);
-      for (int f = 0; f < 4; ++f) rj[4 + f] = second[f];
-    }
-    const auto dvx = hn::Sub(vxi, rj[3]);
-    const auto dvy = hn::Sub(vyi, rj[4]);
-    const auto dvz = hn::Sub(vzi, rj[5]);
-    const auto Pj = rj[6], Ij = rj[7];
-    const auto rv = hn::MulAdd(dz, dvz, hn::MulAdd(dy, dvy, hn::Mul(dx, dvx)));  // r_ij . v_ij
-    const auto Iij = hn::Add(Ii, Ij);
     const auto AIij = kVelocityTerm ? hn::Mul(c.central, Iij) : Iij;
     // Along r_ij = (dx, dy, dz): (A (1/d_i^2 + 1/d_j^2) (r.v)/r^2 - (P_i/d_i^2 +
     // P_j/d_j^2)) W'/r.
-    const auto coef = hn::Mul(hn::MulSub(hn::Mul(AIij, rv), inv_r2, hn::Add(Pi, Pj)), s_over_r);
+    const auto coef = hn::Mul(hn::MulSub(hn::Mul(AIij, t[kRv]), inv_r2, t[kP]), s_over_r);
     // Pairs in the skin (rcut <= r) give s = 0 (the brackets are clamped), as do the
     // padding entries (i itself, at r = 0): they add exact zeros.
     if constexpr (kVelocityTerm) {
       // B (1/d_i^2 + 1/d_j^2) W'/r, times r^2/(r^2 + e h^2) (1 without a regulariser).
-      const auto cv =
-          hn::Mul(hn::Mul(hn::Mul(c.velocity, Iij), s_over_r), hn::Div(rr, hn::Add(rr, c.eps2)));
-      sx = hn::MulAdd(cv, dvx, hn::MulAdd(coef, dx, sx));
-      sy = hn::MulAdd(cv, dvy, hn::MulAdd(coef, dy, sy));
-      sz = hn::MulAdd(cv, dvz, hn::MulAdd(coef, dz, sz));
+      const auto cv = hn::Mul(hn::Mul(hn::Mul(c.velocity, Iij), s_over_r),
+                              hn::Div(t[kRr], hn::Add(t[kRr], c.eps2)));
+      sx = hn::MulAdd(cv, t[kDvx], hn::MulAdd(coef, dx, sx));
+      sy = hn::MulAdd(cv, t[kDvy], hn::MulAdd(coef, dy, sy));
+      sz = hn::MulAdd(cv, t[kDvz], hn::MulAdd(coef, dz, sz));
       if constexpr (kLimiter) lim[6] = hn::Add(lim[6], cv);
     } else {
       sx = hn::MulAdd(coef, dx, sx);
@@ -131,6 +135,33 @@ HWY_INLINE ForceSums ForceRowSums(D d, const PairLanes<D>& pl, const ForceLanes<
       lim[3] = hn::MulAdd(kx, dy, lim[3]);
       lim[4] = hn::MulAdd(kx, dz, lim[4]);
       lim[5] = hn::MulAdd(ky, dz, lim[5]);
+    }
+  };
+  if constexpr (hn::MaxLanes(D()) <= 4) {
+    // Each chunk in two loops, the pair terms into a buffer and then the kernel and the
+    // sums: each loop's chain of dependent operations a vector is short enough that the
+    // core overlaps more vectors of it (with 16 registers, one loop also spills). On
+    // AVX-512 one loop is faster (docs/simd.md). The same operations in the same order:
+    // the same bits either way.
+    HWY_ALIGN double buffer[kTerms * kPairChunk];
+    for (std::int64_t k0 = 0; k0 < count; k0 += kPairChunk) {
+      const std::int64_t m = std::min(count - k0, kPairChunk);
+      for (std::int64_t k = 0; k < m; k += pl.lanes) {
+        Terms t;
+        pair_terms(k0 + k, t);
+        for (int e = 0; e < kTerms; ++e) hn::Store(t[e], d, buffer + e * kPairChunk + k);
+      }
+      for (std::int64_t k = 0; k < m; k += pl.lanes) {
+        Terms t;
+        for (int e = 0; e < kTerms; ++e) t[e] = hn::Load(d, buffer + e * kPairChunk + k);
+        add_pairs(t);
+      }
+    }
+  } else {
+    for (std::int64_t k = 0; k < count; k += pl.lanes) {
+      Terms t;
+      pair_terms(k, t);
+      add_pairs(t);
     }
   }
   ForceSums out{};

@@ -41,26 +41,22 @@ HWY_BEFORE_NAMESPACE();
 namespace magchain::sph::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// out[f] = field O + f of records R + S idx[r], r = 0..Lanes(d)-1: F fields (4 or 8) of
-// records of S doubles (S = F, or S = 8 and F = 4 with up to four lanes: half a record,
-// O = 0 or 4).
-template <std::size_t F, class D, std::size_t S = F, std::size_t O = 0>
+// out[f] = field f of records R + F idx[r], r = 0..Lanes(d)-1: records of F doubles (4 or 8).
+template <std::size_t F, class D>
 HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
                                       const std::int32_t* HWY_RESTRICT idx, hn::Vec<D> (&out)[F]) {
   static_assert(F == 4 || F == 8, "records of 4 or 8 doubles");
   constexpr std::size_t N = hn::MaxLanes(D());
   static_assert(N <= 2 * F && (F % N == 0 || N == 2 * F), "lanes divide the record or hold two");
-  static_assert((S == F && O == 0) || (S == 8 && F == 4 && O % 4 == 0 && O < S && N <= 4),
-                "part of a record only in whole groups of four fields, with up to four lanes");
 #if HWY_TARGET == HWY_SCALAR  // one lane: the record's fields one by one
   (void)d;
   for (std::size_t f = 0; f < F; ++f)
-    out[f] = hn::Set(d, R[S * static_cast<std::int64_t>(idx[0]) + O + f]);
+    out[f] = hn::Set(d, R[F * static_cast<std::int64_t>(idx[0]) + f]);
 #else
   if constexpr (N == 2) {  // SSE4, EMU128: each pair of fields is a 2 x 2 transpose
     for (std::size_t f = 0; f < F; f += 2) {
-      const auto a = hn::LoadU(d, R + S * static_cast<std::int64_t>(idx[0]) + O + f);
-      const auto b = hn::LoadU(d, R + S * static_cast<std::int64_t>(idx[1]) + O + f);
+      const auto a = hn::LoadU(d, R + F * static_cast<std::int64_t>(idx[0]) + f);
+      const auto b = hn::LoadU(d, R + F * static_cast<std::int64_t>(idx[1]) + f);
       out[f] = hn::InterleaveLower(d, a, b);
       out[f + 1] = hn::InterleaveUpper(d, a, b);
     }
@@ -68,7 +64,7 @@ HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
     for (std::size_t f = 0; f < F; f += 4) {
       hn::Vec<D> r[4];
       for (std::size_t k = 0; k < 4; ++k)
-        r[k] = hn::LoadU(d, R + S * static_cast<std::int64_t>(idx[k]) + O + f);
+        r[k] = hn::LoadU(d, R + F * static_cast<std::int64_t>(idx[k]) + f);
       // Within each 128-bit half: (r0, r1) and (r2, r3) interleaved; then the halves.
       const auto t0 = hn::InterleaveLower(d, r[0], r[1]), t1 = hn::InterleaveUpper(d, r[0], r[1]);
       const auto t2 = hn::InterleaveLower(d, r[2], r[3]), t3 = hn::InterleaveUpper(d, r[2], r[3]);
