@@ -158,13 +158,21 @@ std::int64_t compute_no_slip_accelerations(Particles& p, const std::vector<std::
         const std::int32_t* entries = nb + nl.begin(i);
         std::int64_t count = nl.count(i);
         if (bi < 0) {
-          fluid_nb.clear();
-          bead_nb.clear();
-          for (std::int64_t k = 0; k < count; ++k)
-            (bead[entries[k]] < 0 ? fluid_nb : bead_nb).push_back(entries[k]);
-          while (fluid_nb.size() % NeighbourList::kRowPad != 0) fluid_nb.push_back(i);
-          const PlainPairSums sum = plain.row(i, !interior[i], fluid_nb.data(),
-                                              static_cast<std::int64_t>(fluid_nb.size()), limit);
+          // Without a branch (fluid and bead particles alternate unpredictably): each entry
+          // is written to both, and only the right count moves on.
+          fluid_nb.resize(static_cast<std::size_t>(count) + NeighbourList::kRowPad);
+          bead_nb.resize(static_cast<std::size_t>(count));
+          std::int64_t nf = 0, nbd = 0;
+          for (std::int64_t k = 0; k < count; ++k) {
+            const std::int32_t j = entries[k];
+            const bool is_bead = bead[j] >= 0;
+            fluid_nb[nf] = j;
+            bead_nb[nbd] = j;
+            nf += !is_bead;
+            nbd += is_bead;
+          }
+          while (nf % NeighbourList::kRowPad != 0) fluid_nb[nf++] = i;
+          const PlainPairSums sum = plain.row(i, !interior[i], fluid_nb.data(), nf, limit);
           f = Vec3(sum.f[0], sum.f[1], sum.f[2]);
           if (limit) {
             A_base << sum.rrT[0] + sum.velocity, sum.rrT[3], sum.rrT[4],  //
@@ -172,7 +180,7 @@ std::int64_t compute_no_slip_accelerations(Particles& p, const std::vector<std::
                 sum.rrT[4], sum.rrT[5], sum.rrT[2] + sum.velocity;
           }
           entries = bead_nb.data();
-          count = static_cast<std::int64_t>(bead_nb.size());
+          count = nbd;
         }
         for (std::int64_t k = 0; k < count; ++k) {
           const std::int32_t j = entries[k];
