@@ -118,11 +118,12 @@ void compute_density(Particles& p, const NeighbourList& nl, const PeriodicBox& b
   static const SimdEntry<decltype(HWY_STATIC_DISPATCH(DensityRows))> table[] =
       MAGCHAIN_SIMD_TABLE(DensityRows);
   const auto rows = pick_simd(simd, table);
-  // Blocks of rows; each row's sum is in list order whatever the block boundaries.
-  constexpr std::int64_t kBlock = 64;
-  const std::int64_t blocks = (n + kBlock - 1) / kBlock;
-#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
-  for (std::int64_t b = 0; b < blocks; ++b) rows(job, b * kBlock, std::min(n, (b + 1) * kBlock));
+  // Blocks of rows; each row's sum is in list order whatever the block boundaries and
+  // whichever thread takes it.
+  BalancedRows own_split;
+  BalancedRows& split = buffers ? buffers->density_rows : own_split;
+  split.run(n, threads_for_pass(threads),
+            [&](std::int64_t i0, std::int64_t i1) { rows(job, i0, i1); });
 }
 
 void compute_pressure(Particles& p, double mass, const EquationOfState& eos, int threads) {

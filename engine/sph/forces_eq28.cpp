@@ -313,12 +313,12 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
   static const SimdEntry<Fn> velocity_table[] = MAGCHAIN_SIMD_TABLE(ForceRowsWithVelocity);
   const auto rows =
       velocity_term ? pick_simd(simd, velocity_table) : pick_simd(simd, central_table);
-  // Blocks of rows; each row's sum is in list order whatever the block boundaries, so
-  // the result does not depend on the thread count.
-  constexpr std::int64_t kBlock = 64;
-  const std::int64_t blocks = (n + kBlock - 1) / kBlock;
-#pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
-  for (std::int64_t b = 0; b < blocks; ++b) rows(job, b * kBlock, std::min(n, (b + 1) * kBlock));
+  // Blocks of rows; each row's sum is in list order whatever the block boundaries and
+  // whichever thread takes it, so the result does not depend on the thread count.
+  BalancedRows own_split;
+  BalancedRows& split = buffers ? buffers->force_rows : own_split;
+  split.run(n, threads_for_pass(threads),
+            [&](std::int64_t i0, std::int64_t i1) { rows(job, i0, i1); });
 }
 
 PlainPairs::PlainPairs(const std::vector<double>& records, const NeighbourList& nl,
