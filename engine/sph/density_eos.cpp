@@ -103,8 +103,8 @@ void compute_density(Particles& p, const NeighbourList& nl, const PeriodicBox& b
   const std::int64_t n = static_cast<std::int64_t>(p.size());
   // Positions packed per particle (one 32-byte record a neighbour instead of loads from
   // three arrays).
-  std::vector<double> own;
-  std::vector<double>& pos = buffers ? buffers->positions : own;
+  RecordVector own;
+  RecordVector& pos = buffers ? buffers->positions : own;
   pos.resize(4 * static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
   for (std::int64_t i = 0; i < n; ++i) {

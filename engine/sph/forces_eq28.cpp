@@ -264,7 +264,7 @@ ViscousCoefficients viscous_coefficients(ViscousOperator op, double eta) {
 
 void fill_force_records(const Particles& p, const std::vector<double>& vxs,
                         const std::vector<double>& vys, const std::vector<double>& vzs,
-                        double central, double velocity, int threads, std::vector<double>& rec) {
+                        double central, double velocity, int threads, RecordVector& rec) {
   const std::int64_t n = static_cast<std::int64_t>(p.size());
   rec.resize(8 * static_cast<std::size_t>(n));
   // Without a velocity term the central coefficient A goes into the records (A/d^2).
@@ -293,8 +293,8 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
   const std::int64_t n = static_cast<std::int64_t>(p.size());
   // Everything a neighbour contributes, packed in one 64-byte record per particle (one
   // cache line per neighbour).
-  std::vector<double> own;
-  std::vector<double>& rec = buffers ? buffers->records : own;
+  RecordVector own;
+  RecordVector& rec = buffers ? buffers->records : own;
   const ViscousCoefficients vc = viscous_coefficients(op, eta);
   const bool velocity_term = vc.velocity != 0;
   fill_force_records(p, vxs, vys, vzs, vc.central, vc.velocity, threads, rec);
@@ -321,7 +321,7 @@ void compute_accelerations(Particles& p, const std::vector<double>& vxs,
             [&](std::int64_t i0, std::int64_t i1) { rows(job, i0, i1); });
 }
 
-PlainPairs::PlainPairs(const std::vector<double>& records, const NeighbourList& nl,
+PlainPairs::PlainPairs(const RecordVector& records, const NeighbourList& nl,
                        const PeriodicBox& box, const QuinticKernel& kernel, double central,
                        double velocity, double eps2, SimdTarget simd)
     : job_{records.data(),

@@ -57,7 +57,7 @@ void compute_accelerations(Particles& p, const std::vector<double>& vx,
 // velocities (vx, vy, vz), for the viscous coefficients A = central, B = velocity.
 void fill_force_records(const Particles& p, const std::vector<double>& vx,
                         const std::vector<double>& vy, const std::vector<double>& vz,
-                        double central, double velocity, int threads, std::vector<double>& rec);
+                        double central, double velocity, int threads, RecordVector& rec);
 
 // The pairs of one no-slip row with fluid particles, vectorised as the force pass, from
 // its records (fill_force_records with the same coefficients): for the rows that
@@ -65,7 +65,7 @@ void fill_force_records(const Particles& p, const std::vector<double>& vx,
 class PlainPairs {
  public:
   // eps2: the v_ij term's regulariser e h^2 (absolute).
-  PlainPairs(const std::vector<double>& records, const NeighbourList& nl, const PeriodicBox& box,
+  PlainPairs(const RecordVector& records, const NeighbourList& nl, const PeriodicBox& box,
              const QuinticKernel& kernel, double central, double velocity, double eps2,
              SimdTarget simd);
   // Row i's pairs with nb[0, count), count a multiple of NeighbourList::kRowPad (padded with

@@ -129,8 +129,8 @@ std::int64_t compute_no_slip_accelerations(Particles& p, const std::vector<std::
   std::vector<double>& gamma = buffers ? buffers->gamma : own;
   gamma.resize(p.size(), 1.0);
   // A fluid row's pairs with fluid particles: the force pass's, vectorised, from its records.
-  std::vector<double> own_records;
-  const std::vector<double>* records = buffers ? &buffers->records : &own_records;
+  RecordVector own_records;
+  const RecordVector* records = buffers ? &buffers->records : &own_records;
   if (records->size() != 8 * p.size()) {
     fill_force_records(p, p.vx, p.vy, p.vz, visc, visc_v, threads, own_records);
     records = &own_records;
