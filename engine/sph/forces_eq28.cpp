@@ -140,9 +140,8 @@ HWY_INLINE ForceSums ForceRowSums(D d, const PairLanes<D>& pl, const ForceLanes<
   if constexpr (hn::MaxLanes(D()) <= 4) {
     // Each chunk in two loops, the pair terms into a buffer and then the kernel and the
     // sums: each loop's chain of dependent operations a vector is short enough that the
-    // core overlaps more vectors of it (with 16 registers, one loop also spills). On
-    // AVX-512 one loop is faster (docs/simd.md). The same operations in the same order:
-    // the same bits either way.
+    // core overlaps more vectors of it. On AVX-512 one loop is faster (docs/simd.md). The
+    // same operations in the same order: the same bits either way.
     HWY_ALIGN double buffer[kTerms * kPairChunk];
     for (std::int64_t k0 = 0; k0 < count; k0 += kPairChunk) {
       const std::int64_t m = std::min(count - k0, kPairChunk);

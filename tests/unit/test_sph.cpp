@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -458,6 +459,28 @@ TEST(SphFluid, BadSetUpsAreRefusedNamingTheKey) {
   EXPECT_NE(check_value(*find_param("fluid.viscosity"), ParamValue(-0.1)), "");
   EXPECT_NE(check_value(*find_param("fluid.density"), ParamValue(0.0)), "");
   EXPECT_NE(check_value(*find_param("fluid.dx"), ParamValue(-1.0)), "");
+}
+
+// A non-finite velocity (here planted in one particle; its neighbours catch it in the
+// force pass) stops the step naming a particle; the check rides along the step's parallel
+// kick on every thread count.
+TEST(SphFlow, ANonFiniteParticleStopsTheRunNamingIt) {
+  for (const int threads : {1, 2}) {
+    Params p = scenes::sph_box(3, 3, 3, 1.0 / 3.0, 1.0);
+    p.fluid.threads = threads;
+    auto sim = make_simulation(p);
+    auto& q = const_cast<sph::Particles&>(as_sph(*sim).particles());
+    const std::size_t k = q.size() - 3;  // in the second thread's rows
+    q.vx[k] = std::numeric_limits<double>::quiet_NaN();
+    try {
+      sim->step();
+      FAIL() << "stepped on with a NaN velocity, " << threads << " threads";
+    } catch (const SimulationError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("step 0 (t = 0): fluid particle "), std::string::npos) << what;
+      EXPECT_NE(what.find(" has a non-finite velocity or density"), std::string::npos) << what;
+    }
+  }
 }
 
 // A time step far beyond the acoustic limit (CFL 1 instead of 0.25) blows the fluid up;
