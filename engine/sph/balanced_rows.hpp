@@ -45,9 +45,6 @@ class BalancedRows {
     share_ = next_shares(share_, bounds, seconds);
   }
 
-  // The share of the blocks each thread takes next (empty before the first parallel run).
-  const std::vector<double>& shares() const { return share_; }
-
   // Block boundaries for shares of `blocks` blocks (one more than shares; each thread takes
   // at least one block, given at least as many blocks as shares).
   static std::vector<std::int64_t> boundaries(const std::vector<double>& share,
