@@ -4,9 +4,21 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
+
+#ifndef MAGCHAIN_SPH_CANDIDATE_RUN
+#define MAGCHAIN_SPH_CANDIDATE_RUN
+namespace magchain::sph {
+// A run of m candidates for the distance filter (positions and indices), readable up to
+// a whole vector past m.
+struct CandidateRun {
+  const double *x, *y, *z;
+  const std::int32_t* j;
+  int m;
+};
+}  // namespace magchain::sph
+#endif
 
 // The distance filter of the build, compiled once per SIMD target
 // (engine/sph/simd_target.hpp).
@@ -30,52 +42,90 @@ constexpr std::int32_t kKeptFirst[16][4] = {{0, 1, 2, 3}, {0, 1, 2, 3}, {1, 0, 2
                                             {2, 3, 0, 1}, {0, 2, 3, 1}, {1, 2, 3, 0}, {0, 1, 2, 3}};
 #endif
 
-// Writes the candidates j of i (j != i) with squared distance below r2 to out, in
-// candidate order; returns how many. The arrays hold m candidates and are readable up to a
-// whole vector past them (those lanes are left out); out has room for m + kRowPad entries.
+// Writes the candidates j of i (j != i) with squared distance below r2 to out, run after
+// run, in candidate order; returns how many. Lanes past a run's end are left out; out has
+// room for the runs' candidates and kRowPad entries more.
 // The squared distance is (dx^2 + dy^2) + dz^2 without fused multiply-adds on every target
 // (this file is compiled with -ffp-contract=off), so all targets keep the same candidates.
-int CompactWithin(double xi, double yi, double zi, std::int32_t i, const double* cx,
-                  const double* cy, const double* cz, const std::int32_t* cj, int m, double r2,
-                  std::int32_t* out) {
+int CompactWithin(double xi, double yi, double zi, std::int32_t i, const CandidateRun* runs,
+                  int nruns, double r2, std::int32_t* out) {
   const hn::CappedTag<double, NeighbourList::kRowPad> d;
   const hn::Rebind<std::int32_t, decltype(d)> di;
   const int lanes = static_cast<int>(hn::Lanes(d));
   const auto vx = hn::Set(d, xi), vy = hn::Set(d, yi), vz = hn::Set(d, zi), vr2 = hn::Set(d, r2);
   const auto self = hn::Set(di, i);
   int cnt = 0;
-  for (int k = 0; k < m; k += lanes) {
+  const double *cx = nullptr, *cy = nullptr, *cz = nullptr;
+  const std::int32_t* cj = nullptr;
+  // One vector of candidates from k on; `in`: the lanes that are candidates (all but in the
+  // last vector).
+  const auto one = [&](int k, unsigned in) HWY_ATTR {
     const auto dx = hn::Sub(vx, hn::LoadU(d, cx + k));
     const auto dy = hn::Sub(vy, hn::LoadU(d, cy + k));
     const auto dz = hn::Sub(vz, hn::LoadU(d, cz + k));
     const auto d2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
     const auto j = hn::LoadU(di, cj + k);
+    // The kept indices moved to the front of the vector, which is stored whole (the
+    // lanes past the kept ones are overwritten next or left past the count).
+#if HWY_TARGET <= HWY_AVX3
+    // The masks combined in mask registers, and vpcompressd in a register (Highway's
+    // CompressStore stores through memory, which is slow on some CPUs).
+    const unsigned keep =
+        _cvtmask8_u32(hn::Lt(d2, vr2).raw) & _cvtmask8_u32(hn::Ne(j, self).raw) & in;
+    hn::StoreU(hn::VFromD<decltype(di)>{_mm256_maskz_compress_epi32(_cvtu32_mask8(keep), j.raw)},
+               di, out + cnt);
+    cnt += __builtin_popcount(keep);
+#else
     std::uint8_t near[8] = {}, other[8] = {};
     hn::StoreMaskBits(d, hn::Lt(d2, vr2), near);
     hn::StoreMaskBits(di, hn::Ne(j, self), other);
-    const unsigned lanes_in = m - k < lanes ? (1u << (m - k)) - 1 : 0xFFu;
-    const unsigned keep = near[0] & other[0] & lanes_in;
-    // The kept indices moved to the front of the vector, which is stored whole (the
-    // lanes past the kept ones are overwritten next or left past the count).
+    const unsigned keep = near[0] & other[0] & in;
 #if HWY_TARGET == HWY_SCALAR
     const auto front = j;
-#elif HWY_TARGET <= HWY_AVX3
-    // vpcompressd in a register (Highway's CompressStore stores through memory, which is
-    // slow on some CPUs).
-    std::uint8_t keep_bits[8] = {static_cast<std::uint8_t>(keep)};
-    const auto front = hn::Compress(j, hn::LoadMaskBits(di, keep_bits));
 #else
     if (lanes > 4) {  // scalable vectors wider than the table (SVE at 512 bits): one by one
       for (unsigned left = keep; left != 0; left &= left - 1)
         out[cnt++] = cj[k + __builtin_ctz(left)];
-      continue;
+      return;
     }
     const auto front = hn::TableLookupLanes(j, hn::SetTableIndices(di, kKeptFirst[keep]));
 #endif
     hn::StoreU(front, di, out + cnt);
     cnt += __builtin_popcount(keep);
+#endif
+  };
+  const unsigned all = (1u << lanes) - 1;
+  for (int r = 0; r < nruns; ++r) {
+    cx = runs[r].x;
+    cy = runs[r].y;
+    cz = runs[r].z;
+    cj = runs[r].j;
+    const int m = runs[r].m;
+    int k = 0;
+    for (; k + lanes <= m; k += lanes) one(k, all);
+    if (k < m) one(k, (1u << (m - k)) - 1);
   }
   return cnt;
+}
+
+// Copies the len particles of one cell (positions moved by a periodic shift, and their
+// indices) into the candidate arrays, in whole vectors: the sources are readable, and the
+// destinations writable, up to a whole vector past len (the lanes past len are written
+// over by the next cell or left past the candidates).
+void CopyShifted(const double* HWY_RESTRICT x0, const double* HWY_RESTRICT y0,
+                 const double* HWY_RESTRICT z0, const std::int32_t* HWY_RESTRICT j0, int len,
+                 double shx, double shy, double shz, double* HWY_RESTRICT X, double* HWY_RESTRICT Y,
+                 double* HWY_RESTRICT Z, std::int32_t* HWY_RESTRICT J) {
+  const hn::CappedTag<double, NeighbourList::kRowPad> d;
+  const hn::Rebind<std::int32_t, decltype(d)> di;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const auto vx = hn::Set(d, shx), vy = hn::Set(d, shy), vz = hn::Set(d, shz);
+  for (int k = 0; k < len; k += lanes) {
+    hn::StoreU(hn::Add(hn::LoadU(d, x0 + k), vx), d, X + k);
+    hn::StoreU(hn::Add(hn::LoadU(d, y0 + k), vy), d, Y + k);
+    hn::StoreU(hn::Add(hn::LoadU(d, z0 + k), vz), d, Z + k);
+    hn::StoreU(hn::LoadU(di, j0 + k), di, J + k);
+  }
 }
 
 }  // namespace magchain::sph::HWY_NAMESPACE
@@ -155,7 +205,8 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
   cell_start_.assign(ncell + 1, 0);
   for (std::int64_t i = 0; i < n; ++i) ++cell_start_[cell[i] + 1];
   for (int c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
-  cell_particles_.resize(n);
+  // Padded by a whole vector (readable past the last cell: CopyShifted).
+  cell_particles_.assign(static_cast<std::size_t>(n) + kRowPad, 0);
   {
     std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::int64_t i = 0; i < n; ++i)
@@ -182,9 +233,9 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
   }
   // Positions in cell order, so the candidates of a row of cells are contiguous.
   // Kept after the build: build_positions() gives them back for checkpoints.
-  sx_.resize(static_cast<std::size_t>(n));
-  sy_.resize(static_cast<std::size_t>(n));
-  sz_.resize(static_cast<std::size_t>(n));
+  sx_.assign(static_cast<std::size_t>(n) + kRowPad, 0.0);
+  sy_.assign(static_cast<std::size_t>(n) + kRowPad, 0.0);
+  sz_.assign(static_cast<std::size_t>(n) + kRowPad, 0.0);
 #pragma omp parallel for schedule(static) num_threads(team)
   for (std::int64_t k = 0; k < n; ++k) {
     const std::int32_t j = cell_particles_[k];
@@ -206,7 +257,25 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
   static const SimdEntry<decltype(HWY_STATIC_DISPATCH(CompactWithin))> table[] =
       MAGCHAIN_SIMD_TABLE(CompactWithin);
   const auto compact_within = pick_simd(simd_, table);
-  const int columns = n_[0] * n_[1], nz = n_[2], slabs = nz + 2 * reach_;
+  static const SimdEntry<decltype(HWY_STATIC_DISPATCH(CopyShifted))> copy_table[] =
+      MAGCHAIN_SIMD_TABLE(CopyShifted);
+  const auto copy_shifted = pick_simd(simd_, copy_table);
+  const int nx = n_[0], ny = n_[1], nz = n_[2], slabs = nz + 2 * reach_, width = 2 * reach_ + 1;
+  // The work of a build: the rows of columns (the columns ix, iy along y), each split in
+  // y_parts pieces when there are few rows, so that the threads' shares stay even.
+  const int y_parts = std::min(ny, std::max(1, (16 * team + nx - 1) / nx));
+  const int items = nx * y_parts;
+  // The candidates of one z index around a piece of a row of columns: a block for each
+  // y index, appended in order, holding the cells (ix + ox, y) for ox = -reach .. reach,
+  // each as the image nearest to the row (the cells past an end are those of the other
+  // side, moved by one box length). block[b] .. block[b + 1] is block b; the arrays are
+  // readable a whole vector past the last block.
+  struct Slab {
+    std::vector<double> x, y, z;
+    std::vector<std::int32_t> j;
+    std::vector<int> block;
+    int used = 0;
+  };
   for (;;) {
     const std::size_t entries = static_cast<std::size_t>(n) * stride_;
     if (neighbours_.size() != entries) {
@@ -219,73 +288,75 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
     int longest = 0;
 #pragma omp parallel num_threads(team) reduction(max : longest)
     {
-      // The candidates of a column of cells (ix, iy), slab by slab along z: slab s holds
-      // the particles of the (2 reach + 1)^2 cells at z index s - reach around the column,
-      // in (ox, oy) order, each as the image nearest to the column (z indices past an end
-      // are the cells of the other side, moved by one box length). The candidates of cell
-      // iz are then the contiguous slabs iz .. iz + 2 reach: each particle is copied once
-      // a column instead of once a cell.
-      std::vector<double> cx, cy, cz;
-      std::vector<std::int32_t> cj, found;
-      std::vector<int> slab_start(static_cast<std::size_t>(slabs) + 1);
+      // The candidates of column iy in slab s (z index s - reach) are its blocks
+      // iy - reach .. iy + reach, contiguous; those of a cell iz are the runs of slabs
+      // iz .. iz + 2 reach. Moving to the next column appends one block to each slab, so
+      // each particle is copied once a row of columns instead of once a column.
+      std::vector<Slab> slab(static_cast<std::size_t>(slabs));
+      std::vector<std::int32_t> found;
+      std::vector<CandidateRun> runs(static_cast<std::size_t>(width));
 #pragma omp for schedule(static)
-      for (int col = 0; col < columns; ++col) {
-        const int ix = col / n_[1], iy = col % n_[1];
-        const int row0 = col * nz;
-        if (cell_start_[row0] == cell_start_[row0 + nz]) continue;  // an empty column
-        int m = 0;                                                  // candidates so far
-        for (int sl = 0; sl < slabs; ++sl) {
-          slab_start[sl] = m;
-          const int oz = sl - reach_, wz = (oz + nz) % nz;
-          const double shz = shift(0, oz, 2);
-          for (int ox = -reach_; ox <= reach_; ++ox)
-            for (int oy = -reach_; oy <= reach_; ++oy) {
-              const int nx = (ix + ox + n_[0]) % n_[0], ny = (iy + oy + n_[1]) % n_[1];
-              const int nc = (nx * n_[1] + ny) * nz + wz;
+      for (int item = 0; item < items; ++item) {
+        const int ix = item / y_parts, part = item % y_parts;
+        const int y0 = part * ny / y_parts, y1 = (part + 1) * ny / y_parts;
+        for (Slab& S : slab) {
+          S.used = 0;
+          S.block.assign(1, 0);
+        }
+        const auto append = [&](int yy) {  // the blocks of y index yy
+          const int wy = (yy + ny) % ny;
+          const double shy = shift(0, yy, 1);
+          for (int sl = 0; sl < slabs; ++sl) {
+            Slab& S = slab[static_cast<std::size_t>(sl)];
+            const int oz = sl - reach_, wz = (oz + nz) % nz;
+            const double shz = shift(0, oz, 2);
+            for (int ox = -reach_; ox <= reach_; ++ox) {
+              const int nc = (((ix + ox + nx) % nx) * ny + wy) * nz + wz;
               const int from = cell_start_[nc], len = cell_start_[nc + 1] - from;
-              if (static_cast<int>(cx.size()) < m + len + kRowPad) {
-                const std::size_t grown = 2 * static_cast<std::size_t>(m + len + kRowPad);
-                cx.resize(grown);
-                cy.resize(grown);
-                cz.resize(grown);
-                cj.resize(grown);
+              if (static_cast<int>(S.x.size()) < S.used + len + kRowPad) {
+                const std::size_t grown = 2 * static_cast<std::size_t>(S.used + len + kRowPad);
+                S.x.resize(grown);
+                S.y.resize(grown);
+                S.z.resize(grown);
+                S.j.resize(grown);
               }
-              const double shx = shift(ix, ox, 0), shy = shift(iy, oy, 1);
-              double* HWY_RESTRICT X = cx.data() + m;
-              double* HWY_RESTRICT Y = cy.data() + m;
-              double* HWY_RESTRICT Z = cz.data() + m;
-              const double *x0 = sx.data() + from, *y0 = sy.data() + from, *z0 = sz.data() + from;
-              for (int k = 0; k < len; ++k) {
-                X[k] = x0[k] + shx;
-                Y[k] = y0[k] + shy;
-                Z[k] = z0[k] + shz;
-              }
-              std::copy_n(cell_particles_.data() + from, len, cj.data() + m);
-              m += len;
+              const int at = S.used;
+              copy_shifted(sx.data() + from, sy.data() + from, sz.data() + from,
+                           cell_particles_.data() + from, len, shift(ix, ox, 0), shy, shz,
+                           S.x.data() + at, S.y.data() + at, S.z.data() + at, S.j.data() + at);
+              S.used += len;
             }
-        }
-        slab_start[slabs] = m;
-        // Readable (and never kept) up to a whole vector past the last slab.
-        for (int k = m; k < m + kRowPad; ++k) {
-          cx[k] = cy[k] = cz[k] = std::numeric_limits<double>::quiet_NaN();
-          cj[k] = -1;
-        }
-        for (int iz = 0; iz < nz; ++iz) {
-          const int first = cell_start_[row0 + iz], last = cell_start_[row0 + iz + 1];
-          if (first == last) continue;
-          const int w0 = slab_start[iz], wm = slab_start[iz + 2 * reach_ + 1] - w0;
-          found.resize(static_cast<std::size_t>(wm) + kRowPad);
-          for (int s = first; s < last; ++s) {
-            const std::int32_t i = cell_particles_[s];
-            const int cnt = compact_within(sx[s], sy[s], sz[s], i, cx.data() + w0, cy.data() + w0,
-                                           cz.data() + w0, cj.data() + w0, wm, r2, found.data());
-            const int kept = std::min(cnt, stride_);
-            const int padded = std::min((cnt + kRowPad - 1) / kRowPad * kRowPad, stride_);
-            std::copy(found.begin(), found.begin() + kept, neighbours_.begin() + i * stride_);
-            std::fill(neighbours_.begin() + i * stride_ + kept,
-                      neighbours_.begin() + i * stride_ + padded, i);
-            count_[i] = cnt;
-            longest = std::max(longest, cnt);
+            S.block.push_back(S.used);
+          }
+        };
+        for (int yy = y0 - reach_; yy < y0 + reach_; ++yy) append(yy);
+        for (int iy = y0; iy < y1; ++iy) {
+          append(iy + reach_);
+          const int row0 = (ix * ny + iy) * nz, b0 = iy - y0;
+          for (int iz = 0; iz < nz; ++iz) {
+            const int first = cell_start_[row0 + iz], last = cell_start_[row0 + iz + 1];
+            if (first == last) continue;
+            int wm = 0;
+            for (int oz = 0; oz < width; ++oz) {
+              const Slab& S = slab[static_cast<std::size_t>(iz + oz)];
+              const int at = S.block[b0];
+              runs[oz] = {S.x.data() + at, S.y.data() + at, S.z.data() + at, S.j.data() + at,
+                          S.block[b0 + width] - at};
+              wm += runs[oz].m;
+            }
+            if (found.size() < static_cast<std::size_t>(wm) + kRowPad) found.resize(wm + kRowPad);
+            for (int s = first; s < last; ++s) {
+              const std::int32_t i = cell_particles_[s];
+              const int cnt =
+                  compact_within(sx[s], sy[s], sz[s], i, runs.data(), width, r2, found.data());
+              const int kept = std::min(cnt, stride_);
+              const int padded = std::min((cnt + kRowPad - 1) / kRowPad * kRowPad, stride_);
+              std::copy(found.begin(), found.begin() + kept, neighbours_.begin() + i * stride_);
+              std::fill(neighbours_.begin() + i * stride_ + kept,
+                        neighbours_.begin() + i * stride_ + padded, i);
+              count_[i] = cnt;
+              longest = std::max(longest, cnt);
+            }
           }
         }
       }
@@ -297,7 +368,7 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
 
 void NeighbourList::build_positions(std::vector<double>& x, std::vector<double>& y,
                                     std::vector<double>& z) const {
-  const std::size_t n = cell_particles_.size();
+  const std::size_t n = count_.size();
   x.resize(n);
   y.resize(n);
   z.resize(n);

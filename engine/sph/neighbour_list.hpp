@@ -1,12 +1,13 @@
 // Neighbour search for SPH in a periodic box: a cell grid and a Verlet list, each
 // particle's neighbours within rcut + skin in a fixed order (the stencil's cells by z
-// offset, then x and y offset; in particle order within a cell), so the sums over them are
+// offset, then y and x offset; in particle order within a cell), so the sums over them are
 // the same for any thread count. Cells are half the list radius wide (a 5 x 5 x 5
 // stencil) when at least 5 fit across the box, else the full radius (3 x 3 x 3, at least
-// 3 cells). The build works column by column (the cells of one x, y along z): the
-// particles around the column are gathered once, slab by slab along z, as the images
-// nearest to the column, so the stencil of each of its cells is a contiguous run of them,
-// which every particle of the cell scans. The list is stored in rows of a fixed
+// 3 cells). The build walks the columns of cells (the cells of one x, y along z) along y,
+// a row of columns at a time: for each z index it keeps the particles of the cells
+// around the row as the images nearest to it, in blocks of one y index each, and appends
+// one block a column; the stencil of a cell is then one contiguous run of blocks for
+// each z offset, which every particle of the cell scans. The list is stored in rows of a fixed
 // stride (row i at i * stride, count[i] entries), filled in one pass; after its
 // entries, each row is padded up to a multiple of kRowPad with the row's own index, so
 // vectorised passes run whole vectors: a particle paired with itself is at r = 0, where
