@@ -96,8 +96,20 @@ TEST(SphNeighbourList, MatchesBruteForceOnRandomAndEdgeParticles) {
     z.push_back(i % 5 ? edge(rng) * 1e-6 : 4.2 - edge(rng));
   }
   for (double skin : {0.0, 0.1}) {
-    NeighbourList nl(box, 1.0, skin);
+    NeighbourList nl(box, 1.0, skin, 1);
     nl.build(x, y, z);
+    // The build shares its work among threads in pieces that depend on their number; the
+    // rows are the same, entry for entry.
+    for (int threads : {2, 3}) {
+      NeighbourList other(box, 1.0, skin, threads);
+      other.build(x, y, z);
+      for (std::size_t i = 0; i < x.size(); ++i)
+        ASSERT_TRUE(std::equal(nl.neighbours().begin() + nl.begin(i),
+                               nl.neighbours().begin() + nl.padded_end(i),
+                               other.neighbours().begin() + other.begin(i),
+                               other.neighbours().begin() + other.padded_end(i)))
+            << "row " << i << " on " << threads << " threads";
+    }
     const double r2 = nl.radius() * nl.radius();
     for (std::size_t i = 0; i < x.size(); ++i) {
       std::set<int> brute, listed;
