@@ -10,6 +10,7 @@
 #ifndef MAGCHAIN_SPH_CANDIDATE_RUN
 #define MAGCHAIN_SPH_CANDIDATE_RUN
 namespace magchain::sph {
+constexpr int kGroup = 4;  // particles of a cell filtered together (CompactGroup)
 // A run of m candidates for the distance filter (positions and indices), readable up to
 // a whole vector past m.
 struct CandidateRun {
@@ -42,57 +43,62 @@ constexpr std::int32_t kKeptFirst[16][4] = {{0, 1, 2, 3}, {0, 1, 2, 3}, {1, 0, 2
                                             {2, 3, 0, 1}, {0, 2, 3, 1}, {1, 2, 3, 0}, {0, 1, 2, 3}};
 #endif
 
-// Writes the candidates j of i (j != i) with squared distance below r2 to out, run after
-// run, in candidate order; returns how many. Lanes past a run's end are left out; out has
-// room for the runs' candidates and kRowPad entries more.
+// For the G particles p of one cell (at xi[p], yi[p], zi[p], index self[p]), which share
+// their candidates: writes the candidates j != self[p] with squared distance below r2 to
+// out + p * out_stride, run after run, in candidate order, and their number to count[p].
+// Each vector of candidates is loaded once for the G particles. Lanes past a run's end
+// are left out; each particle's out has room for the runs' candidates and kRowPad more.
 // The squared distance is (dx^2 + dy^2) + dz^2 without fused multiply-adds on every target
 // (this file is compiled with -ffp-contract=off), so all targets keep the same candidates.
-int CompactWithin(double xi, double yi, double zi, std::int32_t i, const CandidateRun* runs,
-                  int nruns, double r2, std::int32_t* out) {
+template <int G>
+void CompactGroup(const double* xi, const double* yi, const double* zi, const std::int32_t* self,
+                  const CandidateRun* runs, int nruns, double r2, std::int32_t* out,
+                  std::int64_t out_stride, int* count) {
   const hn::CappedTag<double, NeighbourList::kRowPad> d;
   const hn::Rebind<std::int32_t, decltype(d)> di;
   const int lanes = static_cast<int>(hn::Lanes(d));
-  const auto vx = hn::Set(d, xi), vy = hn::Set(d, yi), vz = hn::Set(d, zi), vr2 = hn::Set(d, r2);
-  const auto self = hn::Set(di, i);
-  int cnt = 0;
+  const auto vr2 = hn::Set(d, r2);
+  int cnt[G] = {};
   const double *cx = nullptr, *cy = nullptr, *cz = nullptr;
   const std::int32_t* cj = nullptr;
   // One vector of candidates from k on; `in`: the lanes that are candidates (all but in the
-  // last vector).
+  // last vector). The particles' broadcasts are hoisted out of the loops by the compiler
+  // (no arrays of vectors: scalable vectors cannot be held in them).
   const auto one = [&](int k, unsigned in) HWY_ATTR {
-    const auto dx = hn::Sub(vx, hn::LoadU(d, cx + k));
-    const auto dy = hn::Sub(vy, hn::LoadU(d, cy + k));
-    const auto dz = hn::Sub(vz, hn::LoadU(d, cz + k));
-    const auto d2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
+    const auto X = hn::LoadU(d, cx + k), Y = hn::LoadU(d, cy + k), Z = hn::LoadU(d, cz + k);
     const auto j = hn::LoadU(di, cj + k);
-    // The kept indices moved to the front of the vector, which is stored whole (the
-    // lanes past the kept ones are overwritten next or left past the count).
+    for (int p = 0; p < G; ++p) {
+      const auto dx = hn::Sub(hn::Set(d, xi[p]), X);
+      const auto dy = hn::Sub(hn::Set(d, yi[p]), Y);
+      const auto dz = hn::Sub(hn::Set(d, zi[p]), Z);
+      const auto d2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
+      std::int32_t* o = out + p * out_stride + cnt[p];
+      // The kept indices moved to the front of the vector, which is stored whole (the
+      // lanes past the kept ones are overwritten next or left past the count).
 #if HWY_TARGET <= HWY_AVX3
-    // The masks combined in mask registers, and vpcompressd in a register (Highway's
-    // CompressStore stores through memory, which is slow on some CPUs).
-    const unsigned keep =
-        _cvtmask8_u32(hn::Lt(d2, vr2).raw) & _cvtmask8_u32(hn::Ne(j, self).raw) & in;
-    hn::StoreU(hn::VFromD<decltype(di)>{_mm256_maskz_compress_epi32(_cvtu32_mask8(keep), j.raw)},
-               di, out + cnt);
-    cnt += __builtin_popcount(keep);
+      // vpcompressd in a register (Highway's CompressStore stores through memory, which is
+      // slow on some CPUs).
+      const unsigned keep = _cvtmask8_u32(hn::Lt(d2, vr2).raw) &
+                            _cvtmask8_u32(hn::Ne(j, hn::Set(di, self[p])).raw) & in;
+      hn::StoreU(hn::VFromD<decltype(di)>{_mm256_maskz_compress_epi32(_cvtu32_mask8(keep), j.raw)},
+                 di, o);
 #else
-    std::uint8_t near[8] = {}, other[8] = {};
-    hn::StoreMaskBits(d, hn::Lt(d2, vr2), near);
-    hn::StoreMaskBits(di, hn::Ne(j, self), other);
-    const unsigned keep = near[0] & other[0] & in;
+      std::uint8_t near[8] = {}, other[8] = {};
+      hn::StoreMaskBits(d, hn::Lt(d2, vr2), near);
+      hn::StoreMaskBits(di, hn::Ne(j, hn::Set(di, self[p])), other);
+      const unsigned keep = near[0] & other[0] & in;
 #if HWY_TARGET == HWY_SCALAR
-    const auto front = j;
+      hn::StoreU(j, di, o);
 #else
-    if (lanes > 4) {  // scalable vectors wider than the table (SVE at 512 bits): one by one
-      for (unsigned left = keep; left != 0; left &= left - 1)
-        out[cnt++] = cj[k + __builtin_ctz(left)];
-      return;
+      if (lanes > 4) {  // scalable vectors wider than the table (SVE at 512 bits): one by one
+        for (unsigned left = keep; left != 0; left &= left - 1) *o++ = cj[k + __builtin_ctz(left)];
+      } else {
+        hn::StoreU(hn::TableLookupLanes(j, hn::SetTableIndices(di, kKeptFirst[keep])), di, o);
+      }
+#endif
+#endif
+      cnt[p] += __builtin_popcount(keep);
     }
-    const auto front = hn::TableLookupLanes(j, hn::SetTableIndices(di, kKeptFirst[keep]));
-#endif
-    hn::StoreU(front, di, out + cnt);
-    cnt += __builtin_popcount(keep);
-#endif
   };
   const unsigned all = (1u << lanes) - 1;
   for (int r = 0; r < nruns; ++r) {
@@ -105,7 +111,23 @@ int CompactWithin(double xi, double yi, double zi, std::int32_t i, const Candida
     for (; k + lanes <= m; k += lanes) one(k, all);
     if (k < m) one(k, (1u << (m - k)) - 1);
   }
-  return cnt;
+  for (int p = 0; p < G; ++p) count[p] = cnt[p];
+}
+
+// CompactGroup for a group of 1 to kGroup particles.
+void CompactWithin(int group, const double* xi, const double* yi, const double* zi,
+                   const std::int32_t* self, const CandidateRun* runs, int nruns, double r2,
+                   std::int32_t* out, std::int64_t out_stride, int* count) {
+  switch (group) {
+    case 1:
+      return CompactGroup<1>(xi, yi, zi, self, runs, nruns, r2, out, out_stride, count);
+    case 2:
+      return CompactGroup<2>(xi, yi, zi, self, runs, nruns, r2, out, out_stride, count);
+    case 3:
+      return CompactGroup<3>(xi, yi, zi, self, runs, nruns, r2, out, out_stride, count);
+    default:
+      return CompactGroup<4>(xi, yi, zi, self, runs, nruns, r2, out, out_stride, count);
+  }
 }
 
 // Copies the len particles of one cell (positions moved by a periodic shift, and their
@@ -344,18 +366,27 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
                           S.block[b0 + width] - at};
               wm += runs[oz].m;
             }
-            if (found.size() < static_cast<std::size_t>(wm) + kRowPad) found.resize(wm + kRowPad);
-            for (int s = first; s < last; ++s) {
-              const std::int32_t i = cell_particles_[s];
-              const int cnt =
-                  compact_within(sx[s], sy[s], sz[s], i, runs.data(), width, r2, found.data());
-              const int kept = std::min(cnt, stride_);
-              const int padded = std::min((cnt + kRowPad - 1) / kRowPad * kRowPad, stride_);
-              std::copy(found.begin(), found.begin() + kept, neighbours_.begin() + i * stride_);
-              std::fill(neighbours_.begin() + i * stride_ + kept,
-                        neighbours_.begin() + i * stride_ + padded, i);
-              count_[i] = cnt;
-              longest = std::max(longest, cnt);
+            // The cell's particles in groups of up to kGroup, each row written from found.
+            const std::int64_t room = wm + kRowPad;
+            if (found.size() < static_cast<std::size_t>(kGroup * room))
+              found.resize(static_cast<std::size_t>(kGroup * room));
+            for (int s0 = first; s0 < last; s0 += kGroup) {
+              const int group = std::min(kGroup, last - s0);
+              int cnt[kGroup];
+              compact_within(group, sx.data() + s0, sy.data() + s0, sz.data() + s0,
+                             cell_particles_.data() + s0, runs.data(), width, r2, found.data(),
+                             room, cnt);
+              for (int p = 0; p < group; ++p) {
+                const std::int32_t i = cell_particles_[s0 + p];
+                const auto row = found.begin() + p * room;
+                const int kept = std::min(cnt[p], stride_);
+                const int padded = std::min((cnt[p] + kRowPad - 1) / kRowPad * kRowPad, stride_);
+                std::copy(row, row + kept, neighbours_.begin() + i * stride_);
+                std::fill(neighbours_.begin() + i * stride_ + kept,
+                          neighbours_.begin() + i * stride_ + padded, i);
+                count_[i] = cnt[p];
+                longest = std::max(longest, cnt[p]);
+              }
             }
           }
         }
