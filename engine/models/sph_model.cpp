@@ -121,8 +121,10 @@ SphModel::SphModel(const Params& p, const RunSetup& setup, SimState initial)
   no_slip_settings_.dt = setup.dt_auto ? dt_limit_ : setup.dt;
 
   try {
+    // Rows start with their entries beyond 2h, which take the kernel's outer bracket alone.
+    const double inner = 2 * kernel_.h;
     list_ = std::make_unique<sph::NeighbourList>(box_, kernel_.rcut, p.fluid.skin * dx, threads_,
-                                                 simd_);
+                                                 simd_, inner);
   } catch (const std::invalid_argument& e) {
     throw ParamException("fluid.dx", e.what());
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "engine/sph/pair_pass_jobs.hpp"
@@ -24,13 +25,15 @@ namespace hn = hwy::HWY_NAMESPACE;
 template <bool kImage, class D>
 HWY_INLINE double DensityRowSum(D d, const PairLanes<D>& pl, const double* HWY_RESTRICT X,
                                 std::int64_t i) {
-  const auto zero = hn::Zero(d), m6 = hn::Set(d, -6.0), p15 = hn::Set(d, 15.0);
+  const auto zero = hn::Zero(d), m6 = hn::Set(d, -6.0), p15 = hn::Set(d, 15.0),
+             three = hn::Set(d, 3.0);
   const auto xi = hn::Set(d, X[4 * i]), yi = hn::Set(d, X[4 * i + 1]),
              zi = hn::Set(d, X[4 * i + 2]);
   auto acc = zero;
   // Pairs in the skin (rcut <= r) give w = 0 (the brackets are clamped); the padding
-  // entries past end(i) (i itself) are left out of the row's last vector.
-  const std::int64_t kb = pl.list->begin(i), e = pl.list->end(i),
+  // entries past end(i) (i itself) are left out of the row's last vector. The far entries
+  // first, with the outer bracket alone (the others are zero there: the same bits).
+  const std::int64_t kb = pl.list->begin(i), kf = pl.far_end(i), e = pl.list->end(i),
                      ke = pl.list->padded_end(i, pl.lanes);
   // Each chunk of the row in two loops: the distances r_ij (loads, transpose, square root)
   // into a buffer, then the kernel and the sum. Each loop's chain of dependent operations a
@@ -39,27 +42,37 @@ HWY_INLINE double DensityRowSum(D d, const PairLanes<D>& pl, const double* HWY_R
   // waiting (docs/simd.md). The same operations in the same order: the same bits.
   constexpr std::int64_t kChunk = 128;
   HWY_ALIGN double dist[kChunk];
-  for (std::int64_t k0 = kb; k0 < ke; k0 += kChunk) {
-    const std::int64_t m = std::min(ke - k0, kChunk);
-    for (std::int64_t k = 0; k < m; k += pl.lanes) {
-      hn::Vec<D> xj[4], r[3];  // the neighbours' positions; minimum-image r_ij
-      hn::Store(hn::Sqrt(LoadNeighbours<4, kImage>(d, pl, X, k0 + k, xi, yi, zi, xj, r)), d,
-                dist + k);
+  const auto entries = [&](auto outer_only, std::int64_t from, std::int64_t to) HWY_ATTR {
+    for (std::int64_t k0 = from; k0 < to; k0 += kChunk) {
+      const std::int64_t m = std::min(to - k0, kChunk);
+      for (std::int64_t k = 0; k < m; k += pl.lanes) {
+        hn::Vec<D> xj[4], r[3];  // the neighbours' positions; minimum-image r_ij
+        hn::Store(hn::Sqrt(LoadNeighbours<4, kImage>(d, pl, X, k0 + k, xi, yi, zi, xj, r)), d,
+                  dist + k);
+      }
+      for (std::int64_t k = 0; k < m; k += pl.lanes) {
+        hn::Vec<D> w;
+        if constexpr (decltype(outer_only)::value) {
+          const auto a = hn::Max(hn::NegMulAdd(hn::Load(d, dist + k), pl.inv_h, three), zero);
+          const auto a2 = hn::Mul(a, a);
+          w = hn::Mul(hn::Mul(a2, a2), a);
+        } else {
+          hn::Vec<D> a, b, c;
+          QuinticBrackets(d, hn::Load(d, dist + k), pl.inv_h, a, b, c);
+          const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(c, c);
+          w = hn::MulAdd(p15, hn::Mul(hn::Mul(cc, cc), c),
+                         hn::MulAdd(m6, hn::Mul(hn::Mul(b2, b2), b), hn::Mul(hn::Mul(a2, a2), a)));
+        }
+        const std::int64_t at = k0 + k;
+        acc = at + pl.lanes <= e
+                  ? hn::Add(acc, w)
+                  : hn::Add(acc,
+                            hn::IfThenElseZero(hn::FirstN(d, static_cast<std::size_t>(e - at)), w));
+      }
     }
-    for (std::int64_t k = 0; k < m; k += pl.lanes) {
-      hn::Vec<D> a, b, c;
-      QuinticBrackets(d, hn::Load(d, dist + k), pl.inv_h, a, b, c);
-      const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(c, c);
-      const auto w =
-          hn::MulAdd(p15, hn::Mul(hn::Mul(cc, cc), c),
-                     hn::MulAdd(m6, hn::Mul(hn::Mul(b2, b2), b), hn::Mul(hn::Mul(a2, a2), a)));
-      const std::int64_t at = k0 + k;
-      acc = at + pl.lanes <= e
-                ? hn::Add(acc, w)
-                : hn::Add(acc,
-                          hn::IfThenElseZero(hn::FirstN(d, static_cast<std::size_t>(e - at)), w));
-    }
-  }
+  };
+  entries(std::true_type{}, kb, kf);
+  entries(std::false_type{}, kf, ke);
   return hn::GetLane(hn::SumOfLanes(d, acc));
 }
 

@@ -22,7 +22,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 // The force pass's constants in lanes.
 template <class D>
 struct ForceLanes {
-  hn::Vec<D> central, velocity, eps2, one, tiny, m6, p15;
+  hn::Vec<D> central, velocity, eps2, one, tiny, m6, p15, three;
   ForceLanes(D d, double central_coef, double velocity_coef, double eps2_abs)
       : central(hn::Set(d, central_coef)),
         velocity(hn::Set(d, velocity_coef)),
@@ -30,7 +30,8 @@ struct ForceLanes {
         one(hn::Set(d, 1.0)),
         tiny(hn::Set(d, 1e-300)),
         m6(hn::Set(d, -6.0)),
-        p15(hn::Set(d, 15.0)) {}
+        p15(hn::Set(d, 15.0)),
+        three(hn::Set(d, 3.0)) {}
   ForceLanes(D d, const ForceJob& job) : ForceLanes(d, job.central, job.velocity, job.eps2) {}
 };
 
@@ -56,10 +57,13 @@ struct ForceSums {
 // ForceRowSums in chunks of this many (whole vectors), each in two loops (below).
 constexpr std::int64_t kPairChunk = 128;
 
+// nb[0, far) (a whole number of vectors) are far entries (NeighbourList::far_end): the
+// kernel's outer bracket alone, which gives the same bits there.
 template <bool kVelocityTerm, bool kImage, bool kLimiter, class D>
 HWY_INLINE ForceSums ForceRowSums(D d, const PairLanes<D>& pl, const ForceLanes<D>& c,
                                   const double* HWY_RESTRICT R, std::int64_t i,
-                                  const std::int32_t* HWY_RESTRICT nb, std::int64_t count) {
+                                  const std::int32_t* HWY_RESTRICT nb, std::int64_t far,
+                                  std::int64_t count) {
   const double* ri = R + 8 * i;
   const auto xi = hn::Set(d, ri[0]), yi = hn::Set(d, ri[1]), zi = hn::Set(d, ri[2]);
   const auto vxi = hn::Set(d, ri[3]), vyi = hn::Set(d, ri[4]), vzi = hn::Set(d, ri[5]);
@@ -73,7 +77,7 @@ HWY_INLINE ForceSums ForceRowSums(D d, const PairLanes<D>& pl, const ForceLanes<
   enum Term { kDx, kDy, kDz, kRv, kP, kI, kDist, kInvR2, kDvx, kDvy, kDvz, kRr };
   constexpr int kTerms = kVelocityTerm ? 12 : 8;
   using Terms = hn::Vec<D>[kTerms];
-  auto pair_terms = [&](std::int64_t k, Terms& t) HWY_ATTR {
+  auto pair_terms = [&](std::int64_t k, Terms& t) HWY_ATTR MAGCHAIN_INLINE_LAMBDA {
     hn::Vec<D> rj[8], r[3];  // the neighbours' records, field by field; r_ij
     LoadRecordsTransposed<8>(d, R, nb + k, rj);
     const auto r2 = RowDifference<kImage>(pl.box, xi, yi, zi, rj[0], rj[1], rj[2], r);
@@ -98,14 +102,20 @@ HWY_INLINE ForceSums ForceRowSums(D d, const PairLanes<D>& pl, const ForceLanes<
       t[kRr] = rr;
     }
   };
-  auto add_pairs = [&](const Terms& t) HWY_ATTR {
+  auto add_pairs = [&](auto outer_only, const Terms& t) HWY_ATTR {
     const auto dx = t[kDx], dy = t[kDy], dz = t[kDz], inv_r2 = t[kInvR2], Iij = t[kI];
     const auto inv_r = hn::Mul(t[kDist], inv_r2);
-    hn::Vec<D> a, b, cb;
-    QuinticBrackets(d, t[kDist], pl.inv_h, a, b, cb);
-    const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(cb, cb);
-    const auto s =
-        hn::MulAdd(c.p15, hn::Mul(cc, cc), hn::MulAdd(c.m6, hn::Mul(b2, b2), hn::Mul(a2, a2)));
+    hn::Vec<D> s;
+    if constexpr (decltype(outer_only)::value) {
+      const auto a = hn::Max(hn::NegMulAdd(t[kDist], pl.inv_h, c.three), hn::Zero(d));
+      const auto a2 = hn::Mul(a, a);
+      s = hn::Mul(a2, a2);
+    } else {
+      hn::Vec<D> a, b, cb;
+      QuinticBrackets(d, t[kDist], pl.inv_h, a, b, cb);
+      const auto a2 = hn::Mul(a, a), b2 = hn::Mul(b, b), cc = hn::Mul(cb, cb);
+      s = hn::MulAdd(c.p15, hn::Mul(cc, cc), hn::MulAdd(c.m6, hn::Mul(b2, b2), hn::Mul(a2, a2)));
+    }
     const auto s_over_r = hn::Mul(s, inv_r);  // W'(r)/r without its constant factor
     const auto AIij = kVelocityTerm ? hn::Mul(c.central, Iij) : Iij;
     // Along r_ij = (dx, dy, dz): (A (1/d_i^2 + 1/d_j^2) (r.v)/r^2 - (P_i/d_i^2 +
@@ -143,24 +153,33 @@ HWY_INLINE ForceSums ForceRowSums(D d, const PairLanes<D>& pl, const ForceLanes<
     // core overlaps more vectors of it. On AVX-512 one loop is faster (docs/simd.md). The
     // same operations in the same order: the same bits either way.
     HWY_ALIGN double buffer[kTerms * kPairChunk];
-    for (std::int64_t k0 = 0; k0 < count; k0 += kPairChunk) {
-      const std::int64_t m = std::min(count - k0, kPairChunk);
-      for (std::int64_t k = 0; k < m; k += pl.lanes) {
-        Terms t;
-        pair_terms(k0 + k, t);
-        for (int e = 0; e < kTerms; ++e) hn::Store(t[e], d, buffer + e * kPairChunk + k);
+    const auto entries = [&](auto outer_only, std::int64_t from, std::int64_t to) HWY_ATTR {
+      for (std::int64_t k0 = from; k0 < to; k0 += kPairChunk) {
+        const std::int64_t m = std::min(to - k0, kPairChunk);
+        for (std::int64_t k = 0; k < m; k += pl.lanes) {
+          Terms t;
+          pair_terms(k0 + k, t);
+          for (int e = 0; e < kTerms; ++e) hn::Store(t[e], d, buffer + e * kPairChunk + k);
+        }
+        for (std::int64_t k = 0; k < m; k += pl.lanes) {
+          Terms t;
+          for (int e = 0; e < kTerms; ++e) t[e] = hn::Load(d, buffer + e * kPairChunk + k);
+          add_pairs(outer_only, t);
+        }
       }
-      for (std::int64_t k = 0; k < m; k += pl.lanes) {
-        Terms t;
-        for (int e = 0; e < kTerms; ++e) t[e] = hn::Load(d, buffer + e * kPairChunk + k);
-        add_pairs(t);
-      }
-    }
+    };
+    entries(std::true_type{}, 0, far);
+    entries(std::false_type{}, far, count);
   } else {
-    for (std::int64_t k = 0; k < count; k += pl.lanes) {
+    for (std::int64_t k = 0; k < far; k += pl.lanes) {
       Terms t;
       pair_terms(k, t);
-      add_pairs(t);
+      add_pairs(std::true_type{}, t);
+    }
+    for (std::int64_t k = far; k < count; k += pl.lanes) {
+      Terms t;
+      pair_terms(k, t);
+      add_pairs(std::false_type{}, t);
     }
   }
   ForceSums out{};
@@ -177,8 +196,8 @@ template <bool kVelocityTerm, bool kImage, class D>
 HWY_INLINE void ForceRow(D d, const PairLanes<D>& pl, const ForceLanes<D>& c, const ForceJob& job,
                          std::int64_t i) {
   const std::int64_t kb = pl.list->begin(i), ke = pl.list->padded_end(i, pl.lanes);
-  const ForceSums sum =
-      ForceRowSums<kVelocityTerm, kImage, false>(d, pl, c, job.rec, i, pl.nb + kb, ke - kb);
+  const ForceSums sum = ForceRowSums<kVelocityTerm, kImage, false>(d, pl, c, job.rec, i, pl.nb + kb,
+                                                                   pl.far_end(i) - kb, ke - kb);
   job.ax[i] = sum.f[0] * job.scale;
   job.ay[i] = sum.f[1] * job.scale;
   job.az[i] = sum.f[2] * job.scale;
@@ -216,7 +235,7 @@ void PlainPairRow(const PlainPairJob& job, std::int64_t i, bool image, const std
   const ForceLanes<D> c(d, job.central, job.velocity, job.eps2);
   auto run = [&](auto velocity_term, auto with_image, auto with_limiter) {
     return ForceRowSums<decltype(velocity_term)::value, decltype(with_image)::value,
-                        decltype(with_limiter)::value>(d, pl, c, job.rec, i, nb, count);
+                        decltype(with_limiter)::value>(d, pl, c, job.rec, i, nb, 0, count);
   };
   using T = std::true_type;
   using F = std::false_type;

@@ -37,6 +37,17 @@
 
 #include "engine/sph/pair_pass_jobs.hpp"
 
+// A per-vector lambda of a pass that the compiler must inline on AVX-512, where it kept
+// the force pass's pair terms out of line once two loops called them (a call a vector, the
+// terms through memory: 17.8 against 14.1 ms a step). On AVX2 the forced inlining made the
+// force pass slower (20.5 against 18.9 ms), so the compiler decides there.
+#undef MAGCHAIN_INLINE_LAMBDA
+#if HWY_TARGET <= HWY_AVX3
+#define MAGCHAIN_INLINE_LAMBDA __attribute__((always_inline))
+#else
+#define MAGCHAIN_INLINE_LAMBDA
+#endif
+
 HWY_BEFORE_NAMESPACE();
 namespace magchain::sph::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
@@ -174,13 +185,19 @@ struct PairLanes {
   const std::uint8_t* interior;
   BoxLanes<D> box;
   hn::Vec<D> inv_h;
+  bool far_outer;  // PairGeometry::far_outer
   PairLanes(D d, const PairGeometry& g)
       : lanes(static_cast<std::int64_t>(hn::Lanes(d))),
         list(g.list),
         nb(g.list->neighbours().data()),
         interior(g.list->interior()),
         box(d, g.L, g.inv_L),
-        inv_h(hn::Set(d, g.inv_h)) {}
+        inv_h(hn::Set(d, g.inv_h)),
+        far_outer(g.far_outer) {}
+  // The end of row i's entries that take the kernel's outer bracket alone.
+  std::int64_t far_end(std::int64_t i) const {
+    return far_outer ? list->far_end(i) : list->begin(i);
+  }
 };
 
 // The records of the neighbours at list entries [k, k + lanes) (rec[f], as

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #ifndef MAGCHAIN_SPH_CANDIDATE_RUN
 #define MAGCHAIN_SPH_CANDIDATE_RUN
@@ -43,24 +45,61 @@ constexpr std::int32_t kKeptFirst[16][4] = {{0, 1, 2, 3}, {0, 1, 2, 3}, {1, 0, 2
                                             {2, 3, 0, 1}, {0, 2, 3, 1}, {1, 2, 3, 0}, {0, 1, 2, 3}};
 #endif
 
-// For the G particles p of one cell (at xi[p], yi[p], zi[p], index self[p]), which share
-// their candidates: writes the candidates j != self[p] with squared distance below r2 to
-// out + p * out_stride, run after run, in candidate order, and their number to count[p].
-// Each vector of candidates is loaded once for the G particles. Lanes past a run's end
-// are left out; each particle's out has room for the runs' candidates and kRowPad more.
+// For the G particles p of one cell (at xi[p], yi[p], zi[p]), which share their
+// candidates: writes the candidates with squared distance below r2, run after run, in
+// candidate order, those at f2 or beyond to far + p * stride (kSplit) and the others to
+// near + p * stride, and how many to n_far[p] and n_near[p]. Each particle finds itself
+// among the near ones (at distance 0; the caller takes it out). Each vector of candidates
+// is loaded once for the G particles. Lanes past a run's end are left out; each particle's
+// far and near have room for the runs' candidates and kRowPad entries more.
 // The squared distance is (dx^2 + dy^2) + dz^2 without fused multiply-adds on every target
 // (this file is compiled with -ffp-contract=off), so all targets keep the same candidates.
-template <int G>
-void CompactGroup(const double* xi, const double* yi, const double* zi, const std::int32_t* self,
-                  const CandidateRun* runs, int nruns, double r2, std::int32_t* out,
-                  std::int64_t out_stride, int* count) {
+template <int G, bool kSplit>
+void CompactGroup(const double* xi, const double* yi, const double* zi, const CandidateRun* runs,
+                  int nruns, double r2, double f2, std::int32_t* far, std::int32_t* near,
+                  std::int64_t stride, int* n_far, int* n_near) {
   const hn::CappedTag<double, NeighbourList::kRowPad> d;
   const hn::Rebind<std::int32_t, decltype(d)> di;
   const int lanes = static_cast<int>(hn::Lanes(d));
-  const auto vr2 = hn::Set(d, r2);
-  int cnt[G] = {};
+  const auto vr2 = hn::Set(d, r2), vf2 = hn::Set(d, f2);
+  int cf[G] = {}, cn[G] = {};
   const double *cx = nullptr, *cy = nullptr, *cz = nullptr;
   const std::int32_t* cj = nullptr;
+  // The lanes of a mask as the bits of an integer.
+  const auto bits = [](auto tag, auto mask) HWY_ATTR -> unsigned {
+#if HWY_TARGET <= HWY_AVX3
+    (void)tag;
+    return _cvtmask8_u32(mask.raw);  // straight from the mask register
+#else
+    std::uint8_t b[8] = {};
+    hn::StoreMaskBits(tag, mask, b);
+    return b[0];
+#endif
+  };
+  // Stores the lanes of j set in keep, moved to the front of the vector, at o; the vector
+  // is stored whole (the lanes past the kept ones are overwritten next or left past the
+  // count).
+  // (j was loaded from src).
+  const auto store_kept = [&](unsigned keep, hn::Vec<decltype(di)> j, const std::int32_t* src,
+                              std::int32_t* o) HWY_ATTR {
+#if HWY_TARGET <= HWY_AVX3
+    // vpcompressd in a register (Highway's CompressStore stores through memory, which is
+    // slow on some CPUs).
+    (void)src;
+    hn::StoreU(hn::VFromD<decltype(di)>{_mm256_maskz_compress_epi32(_cvtu32_mask8(keep), j.raw)},
+               di, o);
+#elif HWY_TARGET == HWY_SCALAR
+    (void)keep;
+    (void)src;
+    hn::StoreU(j, di, o);
+#else
+    if (lanes > 4) {  // scalable vectors wider than the table (SVE at 512 bits): one by one
+      for (unsigned left = keep; left != 0; left &= left - 1) *o++ = src[__builtin_ctz(left)];
+    } else {
+      hn::StoreU(hn::TableLookupLanes(j, hn::SetTableIndices(di, kKeptFirst[keep])), di, o);
+    }
+#endif
+  };
   // One vector of candidates from k on; `in`: the lanes that are candidates (all but in the
   // last vector). The particles' broadcasts are hoisted out of the loops by the compiler
   // (no arrays of vectors: scalable vectors cannot be held in them).
@@ -72,32 +111,17 @@ void CompactGroup(const double* xi, const double* yi, const double* zi, const st
       const auto dy = hn::Sub(hn::Set(d, yi[p]), Y);
       const auto dz = hn::Sub(hn::Set(d, zi[p]), Z);
       const auto d2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
-      std::int32_t* o = out + p * out_stride + cnt[p];
-      // The kept indices moved to the front of the vector, which is stored whole (the
-      // lanes past the kept ones are overwritten next or left past the count).
-#if HWY_TARGET <= HWY_AVX3
-      // vpcompressd in a register (Highway's CompressStore stores through memory, which is
-      // slow on some CPUs).
-      const unsigned keep = _cvtmask8_u32(hn::Lt(d2, vr2).raw) &
-                            _cvtmask8_u32(hn::Ne(j, hn::Set(di, self[p])).raw) & in;
-      hn::StoreU(hn::VFromD<decltype(di)>{_mm256_maskz_compress_epi32(_cvtu32_mask8(keep), j.raw)},
-                 di, o);
-#else
-      std::uint8_t near[8] = {}, other[8] = {};
-      hn::StoreMaskBits(d, hn::Lt(d2, vr2), near);
-      hn::StoreMaskBits(di, hn::Ne(j, hn::Set(di, self[p])), other);
-      const unsigned keep = near[0] & other[0] & in;
-#if HWY_TARGET == HWY_SCALAR
-      hn::StoreU(j, di, o);
-#else
-      if (lanes > 4) {  // scalable vectors wider than the table (SVE at 512 bits): one by one
-        for (unsigned left = keep; left != 0; left &= left - 1) *o++ = cj[k + __builtin_ctz(left)];
+      const unsigned keep = bits(d, hn::Lt(d2, vr2)) & in;
+      if (kSplit) {
+        const unsigned keep_far = keep & bits(d, hn::Ge(d2, vf2)), keep_near = keep & ~keep_far;
+        store_kept(keep_far, j, cj + k, far + p * stride + cf[p]);
+        cf[p] += __builtin_popcount(keep_far);
+        store_kept(keep_near, j, cj + k, near + p * stride + cn[p]);
+        cn[p] += __builtin_popcount(keep_near);
       } else {
-        hn::StoreU(hn::TableLookupLanes(j, hn::SetTableIndices(di, kKeptFirst[keep])), di, o);
+        store_kept(keep, j, cj + k, near + p * stride + cn[p]);
+        cn[p] += __builtin_popcount(keep);
       }
-#endif
-#endif
-      cnt[p] += __builtin_popcount(keep);
     }
   };
   const unsigned all = (1u << lanes) - 1;
@@ -111,23 +135,36 @@ void CompactGroup(const double* xi, const double* yi, const double* zi, const st
     for (; k + lanes <= m; k += lanes) one(k, all);
     if (k < m) one(k, (1u << (m - k)) - 1);
   }
-  for (int p = 0; p < G; ++p) count[p] = cnt[p];
+  for (int p = 0; p < G; ++p) {
+    n_far[p] = cf[p];
+    n_near[p] = cn[p];
+  }
 }
 
-// CompactGroup for a group of 1 to kGroup particles.
+// CompactGroup for a group of 1 to kGroup particles, split at f2 unless it is infinite.
 void CompactWithin(int group, const double* xi, const double* yi, const double* zi,
-                   const std::int32_t* self, const CandidateRun* runs, int nruns, double r2,
-                   std::int32_t* out, std::int64_t out_stride, int* count) {
-  switch (group) {
-    case 1:
-      return CompactGroup<1>(xi, yi, zi, self, runs, nruns, r2, out, out_stride, count);
-    case 2:
-      return CompactGroup<2>(xi, yi, zi, self, runs, nruns, r2, out, out_stride, count);
-    case 3:
-      return CompactGroup<3>(xi, yi, zi, self, runs, nruns, r2, out, out_stride, count);
-    default:
-      return CompactGroup<4>(xi, yi, zi, self, runs, nruns, r2, out, out_stride, count);
-  }
+                   const CandidateRun* runs, int nruns, double r2, double f2, std::int32_t* far,
+                   std::int32_t* near, std::int64_t stride, int* n_far, int* n_near) {
+  const auto run = [&](auto g, auto split) HWY_ATTR {
+    CompactGroup<decltype(g)::value, decltype(split)::value>(xi, yi, zi, runs, nruns, r2, f2, far,
+                                                             near, stride, n_far, n_near);
+  };
+  const auto with = [&](auto split) HWY_ATTR {
+    switch (group) {
+      case 1:
+        return run(std::integral_constant<int, 1>{}, split);
+      case 2:
+        return run(std::integral_constant<int, 2>{}, split);
+      case 3:
+        return run(std::integral_constant<int, 3>{}, split);
+      default:
+        return run(std::integral_constant<int, 4>{}, split);
+    }
+  };
+  if (std::isinf(f2))
+    with(std::false_type{});
+  else
+    with(std::true_type{});
 }
 
 // Copies the len particles of one cell (positions moved by a periodic shift, and their
@@ -160,10 +197,11 @@ HWY_AFTER_NAMESPACE();
 namespace magchain::sph {
 
 NeighbourList::NeighbourList(const PeriodicBox& box, double rcut, double skin, int threads,
-                             SimdTarget simd)
+                             SimdTarget simd, double inner)
     : box_(box),
       rcut_(rcut),
       skin_(skin),
+      inner_(std::max(inner, 0.0)),
       threads_(threads > 0 ? threads : omp_get_max_threads()),
       simd_(resolve(simd)) {
   for (int k = 0; k < 3; ++k) {
@@ -235,6 +273,11 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
       cell_particles_[fill[cell[i]]++] = static_cast<std::int32_t>(i);
   }
   const double r2 = radius_ * radius_;
+  // The far entries: at least inner + skin away (and a relative margin beyond the
+  // roundings of the distance), so beyond inner while every particle moves less than
+  // skin/2; none without an inner radius.
+  const double f2 = inner_ > 0 ? (inner_ + skin_) * (inner_ + skin_) * (1 + 1e-9)
+                               : std::numeric_limits<double>::infinity();
   const double L[3] = {box_.L[0], box_.L[1], box_.L[2]};
   // The rows that need no periodic image (interior()): at least radius + skin from every
   // periodic face.
@@ -275,6 +318,7 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
   // One pass into rows of a fixed stride (a multiple of kRowPad); if a row overflows,
   // grow the stride and redo.
   count_.assign(n, 0);
+  far_.assign(n, 0);
   if (stride_ == 0) stride_ = 64;
   static const SimdEntry<decltype(HWY_STATIC_DISPATCH(CompactWithin))> table[] =
       MAGCHAIN_SIMD_TABLE(CompactWithin);
@@ -366,26 +410,40 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
                           S.block[b0 + width] - at};
               wm += runs[oz].m;
             }
-            // The cell's particles in groups of up to kGroup, each row written from found.
+            // The cell's particles in groups of up to kGroup. A row: its far entries in
+            // whole vectors, then the rest of them and the near ones, then i up to a whole
+            // vector.
             const std::int64_t room = wm + kRowPad;
-            if (found.size() < static_cast<std::size_t>(kGroup * room))
-              found.resize(static_cast<std::size_t>(kGroup * room));
+            if (found.size() < static_cast<std::size_t>(2 * kGroup * room))
+              found.resize(static_cast<std::size_t>(2 * kGroup * room));
+            std::int32_t* far = found.data();
+            std::int32_t* near = far + kGroup * room;
             for (int s0 = first; s0 < last; s0 += kGroup) {
               const int group = std::min(kGroup, last - s0);
-              int cnt[kGroup];
-              compact_within(group, sx.data() + s0, sy.data() + s0, sz.data() + s0,
-                             cell_particles_.data() + s0, runs.data(), width, r2, found.data(),
-                             room, cnt);
+              int n_far[kGroup], n_near[kGroup];
+              compact_within(group, sx.data() + s0, sy.data() + s0, sz.data() + s0, runs.data(),
+                             width, r2, f2, far, near, room, n_far, n_near);
               for (int p = 0; p < group; ++p) {
                 const std::int32_t i = cell_particles_[s0 + p];
-                const auto row = found.begin() + p * room;
-                const int kept = std::min(cnt[p], stride_);
-                const int padded = std::min((cnt[p] + kRowPad - 1) / kRowPad * kRowPad, stride_);
-                std::copy(row, row + kept, neighbours_.begin() + i * stride_);
-                std::fill(neighbours_.begin() + i * stride_ + kept,
-                          neighbours_.begin() + i * stride_ + padded, i);
-                count_[i] = cnt[p];
-                longest = std::max(longest, cnt[p]);
+                // i itself, among its near candidates (once: the stencil holds each cell
+                // once), taken out.
+                std::int32_t* const own = near + p * room;
+                std::int32_t* const at = std::find(own, own + n_near[p], i);
+                if (at != own + n_near[p]) {
+                  std::copy(at + 1, own + n_near[p], at);
+                  --n_near[p];
+                }
+                const int cnt = n_far[p] + n_near[p];
+                std::int32_t* row = neighbours_.data() + i * stride_;
+                const int kept_far = std::min(n_far[p], stride_);
+                const int kept_near = std::min(n_near[p], stride_ - kept_far);
+                std::copy_n(far + p * room, kept_far, row);
+                std::copy_n(near + p * room, kept_near, row + kept_far);
+                const int padded = std::min((cnt + kRowPad - 1) / kRowPad * kRowPad, stride_);
+                std::fill(row + kept_far + kept_near, row + padded, i);
+                count_[i] = cnt;
+                far_[i] = n_far[p] / kRowPad * kRowPad;
+                longest = std::max(longest, cnt);
               }
             }
           }

@@ -30,8 +30,11 @@ class NeighbourList {
   // Throws std::invalid_argument when the box has fewer than 3 cells of size rcut.
   // threads: OpenMP threads of the build (0 = the OpenMP default); simd: the instruction
   // set of the distance filter (engine/sph/simd_target.hpp; the list is the same for all).
+  // inner (0: none): each row starts with whole vectors of kRowPad entries that were at
+  // least inner + skin away at the build (far_end()), so that they stay beyond inner for as
+  // long as the list is used; the pair passes give them the kernel's outer term alone.
   NeighbourList(const PeriodicBox& box, double rcut, double skin, int threads = 0,
-                SimdTarget simd = kSimdAuto);
+                SimdTarget simd = kSimdAuto, double inner = 0);
 
   // Builds the list for positions (x, y, z) (wrapped into the box).
   void build(const std::vector<double>& x, const std::vector<double>& y,
@@ -51,6 +54,11 @@ class NeighbourList {
     return i * stride_ + (count_[i] + lanes - 1) / lanes * lanes;
   }
   int count(std::int64_t i) const { return count_[i]; }
+  // Row i's entries from begin(i) to far_end(i) (a whole number of kRowPad) were at least
+  // inner() + skin() from i at the build; the rest of the row (the nearer entries and the
+  // far ones that did not fill a vector) follows.
+  std::int64_t far_end(std::int64_t i) const { return i * stride_ + far_[i]; }
+  double inner() const { return inner_; }
   const std::vector<std::int32_t>& neighbours() const { return neighbours_; }
   // interior()[i] is 1 when row i needs no periodic image for as long as the list is used:
   // at the build, its particle was at least radius() + skin() from every periodic face
@@ -73,14 +81,14 @@ class NeighbourList {
   int cell_of(double x, double y, double z) const;
 
   PeriodicBox box_;
-  double rcut_, skin_, radius_;
+  double rcut_, skin_, radius_, inner_ = 0;
   int n_[3];
   int reach_ = 1;  // stencil half-width in cells
   int threads_ = 0;
   SimdTarget simd_ = kSimdAuto;
   double cell_size_[3];
   int stride_ = 0;
-  std::vector<std::int32_t> count_;
+  std::vector<std::int32_t> count_, far_;
   std::vector<std::int32_t> neighbours_;
   std::vector<std::uint8_t> interior_;
   std::vector<std::int32_t> cell_start_, cell_particles_;

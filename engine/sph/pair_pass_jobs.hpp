@@ -15,11 +15,19 @@ struct PairGeometry {
   const NeighbourList* list;
   double L[3], inv_L[3];
   double inv_h;
+  // The list's far entries (NeighbourList::far_end) stay beyond 2h, where the kernel's
+  // inner brackets (2 - q, 1 - q) are clamped to zero: the passes take the outer one alone
+  // there, which gives the same bits.
+  bool far_outer;
 };
 
 inline PairGeometry pair_geometry(const NeighbourList& nl, const PeriodicBox& box,
                                   const QuinticKernel& kernel) {
-  return {&nl, {box.L[0], box.L[1], box.L[2]}, {box.inv[0], box.inv[1], box.inv[2]}, kernel.inv_h};
+  return {&nl,
+          {box.L[0], box.L[1], box.L[2]},
+          {box.inv[0], box.inv[1], box.inv[2]},
+          kernel.inv_h,
+          nl.inner() * kernel.inv_h >= 2 * (1 - 1e-12)};
 }
 
 // Number density: d_i = w0 + sigma sum_j w(q_ij) over the list row of i.

@@ -125,6 +125,43 @@ TEST(SphNeighbourList, MatchesBruteForceOnRandomAndEdgeParticles) {
       ASSERT_EQ(listed, brute) << "particle " << i << " skin " << skin;
     }
   }
+  // With an inner radius, each row the same entries, its first ones (whole vectors) at least
+  // inner + skin away, and fewer than a vector of such ones left in the rest.
+  // (A box a little longer in x and y, so that the skin is not cut to fit.)
+  const PeriodicBox longer(Vec3(3.6, 3.6, 4.2));
+  for (double& v : x) v *= 1.2;
+  for (double& v : y) v *= 3.6 / 3.3;
+  const double inner = 0.6, skin = 0.1;
+  NeighbourList plain(longer, 1.0, skin), split(longer, 1.0, skin, 0, kSimdAuto, inner);
+  plain.build(x, y, z);
+  split.build(x, y, z);
+  ASSERT_EQ(split.inner(), inner);
+  ASSERT_EQ(split.skin(), skin);
+  std::int64_t far_entries = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const auto row = [&](const NeighbourList& nl) {
+      return std::multiset<int>(nl.neighbours().begin() + nl.begin(i),
+                                nl.neighbours().begin() + nl.end(i));
+    };
+    ASSERT_EQ(row(split), row(plain)) << "particle " << i;
+    const std::int64_t far = split.far_end(i) - split.begin(i);
+    ASSERT_EQ(far % NeighbourList::kRowPad, 0);
+    far_entries += far;
+    int beyond_in_rest = 0;
+    for (auto k = split.begin(i); k < split.end(i); ++k) {
+      const auto j = static_cast<std::size_t>(split.neighbours()[k]);
+      const double dx = PeriodicBox::image(x[i] - x[j], 3.6, 1 / 3.6);
+      const double dy = PeriodicBox::image(y[i] - y[j], 3.6, 1 / 3.6);
+      const double dz = PeriodicBox::image(z[i] - z[j], 4.2, 1 / 4.2);
+      const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (k < split.far_end(i))
+        ASSERT_GE(r, inner + skin) << "particle " << i << ", far entry " << j;
+      else
+        beyond_in_rest += r > (inner + skin) * (1 + 1e-8);
+    }
+    ASSERT_LT(beyond_in_rest, NeighbourList::kRowPad) << "particle " << i;
+  }
+  EXPECT_GT(far_entries, plain.pairs() / 2);  // most entries are far ones
   EXPECT_THROW(NeighbourList(PeriodicBox(Vec3(2.9, 3, 3)), 1.0, 0.0), std::invalid_argument);
 }
 
@@ -373,19 +410,25 @@ TEST(SphFluid, ThreadedForcePassMatchesABruteForceSerialReference) {
   const std::vector<double> d = reference::sph_number_density(q, L, w);
   const std::vector<double> P = reference::sph_pressure(d, m.particle_mass(), eos);
   const Vec3s a = reference::sph_accelerations(q, L, w, d, P, 0.2, m.particle_mass());
-  Particles c = q;  // the fast path on a copy, 2 threads
-  const PeriodicBox box(L);
-  NeighbourList nl(box, w.rcut, 0.1);
-  nl.build(c.x, c.y, c.z);
-  compute_density(c, nl, box, w, 2);
-  compute_pressure(c, m.particle_mass(), eos, 2);
-  compute_accelerations(c, c.vx, c.vy, c.vz, nl, box, w, 0.2, m.particle_mass(), 2);
-  double worst = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    EXPECT_NEAR(c.d[i], d[i], 1e-12 * d[i]);
-    worst = std::max(worst, (Vec3(c.ax[i], c.ay[i], c.az[i]) - a[i]).norm() / (a[i].norm() + 1e-3));
+  // The fast path on a copy, 2 threads: rows as they come, and rows that start with their
+  // entries beyond 2h (the model's), where the passes take the kernel's outer bracket alone.
+  for (const double inner : {0.0, 2 * w.h}) {
+    SCOPED_TRACE("inner radius " + std::to_string(inner));
+    Particles c = q;
+    const PeriodicBox box(L);
+    NeighbourList nl(box, w.rcut, 0.1, 2, kSimdAuto, inner);
+    nl.build(c.x, c.y, c.z);
+    compute_density(c, nl, box, w, 2);
+    compute_pressure(c, m.particle_mass(), eos, 2);
+    compute_accelerations(c, c.vx, c.vy, c.vz, nl, box, w, 0.2, m.particle_mass(), 2);
+    double worst = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_NEAR(c.d[i], d[i], 1e-12 * d[i]);
+      worst =
+          std::max(worst, (Vec3(c.ax[i], c.ay[i], c.az[i]) - a[i]).norm() / (a[i].norm() + 1e-3));
+    }
+    EXPECT_LT(worst, 1e-9);
   }
-  EXPECT_LT(worst, 1e-9);
 }
 
 TEST(SphFluid, TheEquationOfStateMatchesTheTaitFormula) {

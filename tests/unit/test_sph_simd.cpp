@@ -69,18 +69,20 @@ Set lattice_with_beads() {
 }
 
 struct Result {
-  std::vector<std::int32_t> list;  // rows, their entries up to count(i), then -1
+  std::vector<std::int32_t> list;  // rows: the far entries' count, the entries, then -1
   std::vector<double> d, ax, ay, az;
 };
 
 Result passes(const Set& s, SimdTarget t, int threads, ViscousOperator op) {
   Particles q = s.q;
   const QuinticKernel kernel(1.0 / 3.0);
-  NeighbourList nl(s.box, kernel.rcut, 0.1 / 3, threads, t);
+  // The model's list: rows that start with their entries beyond 2h.
+  NeighbourList nl(s.box, kernel.rcut, 0.1 / 3, threads, t, 2 * kernel.h);
   nl.build(q.x, q.y, q.z);
   Result r;
   for (std::size_t i = 0; i < q.size(); ++i) {
     const auto ii = static_cast<std::int64_t>(i);
+    r.list.push_back(static_cast<std::int32_t>(nl.far_end(ii) - nl.begin(ii)));
     for (std::int64_t k = nl.begin(ii); k < nl.end(ii); ++k) r.list.push_back(nl.neighbours()[k]);
     r.list.push_back(-1);
   }
