@@ -95,19 +95,29 @@ constexpr PassOps kDensity{17, 7, 1, 0};  // r^2 3, brackets 3, polynomial 11; d
 constexpr PassOps kForces{25, 12, 1, 1};  // r^2 3, 1/r 1, brackets 3, s 8, s/r 1, r.v 3,
                                           // coefficient 3, sums 3; differences 6, clamps 4,
                                           // two sums of pairs 2; square root, division
+// A vector of far entries (NeighbourList::far_end): the outer bracket alone.
+constexpr PassOps kDensityFar{7, 5, 1, 0};  // r^2 3, bracket 1, polynomial 3; differences 3,
+                                            // clamp 1, sum 1; the square root
+constexpr PassOps kForcesFar{17, 10, 1, 1};  // r^2 3, 1/r 1, bracket 1, s 2, s/r 1, r.v 3,
+                                             // coefficient 3, sums 3; differences 6, clamps 2,
+                                             // two sums of pairs 2; square root, division
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"The arithmetic bound of the SPH pair passes on this machine"};
   std::string simd_arg = "all";
-  double neighbours = 122.4;
+  double neighbours = 122.4, far = 0.65;
   int threads = 2;
   std::int64_t reps = 20'000'000;
   app.add_option("--simd", simd_arg, "SIMD targets: auto, all, or a comma-separated list");
   app.add_option("--neighbours", neighbours,
                  "list entries a particle (bench_sph_throughput's `neigh`; 122.4 at nx = 46)")
       ->check(CLI::Range(1.0, 1e6));
+  app.add_option("--far", far,
+                 "fraction of the entries in far vectors (bench_sph_throughput's `far "
+                 "entries`)")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--threads", threads, "cores the bound counts (linear in them)")
       ->check(CLI::Range(1, 100000));
   app.add_option("--reps", reps, "repetitions of each timed loop")
@@ -116,9 +126,9 @@ int main(int argc, char** argv) {
 
   fmt::print(
       "One core, independent chains; vectors of doubles per ns for multiply-add, add, square "
-      "root, division; the passes' bound with {} list entries a particle on {} cores, if "
-      "only this arithmetic took time\n",
-      neighbours, threads);
+      "root, division; the passes' bound with {} list entries a particle ({} of them in far "
+      "vectors) on {} cores, if only this arithmetic took time\n",
+      neighbours, far, threads);
   fmt::print("{:>8} {:>5} {:>8} {:>8} {:>8} {:>8} {:>13} {:>13} {:>16}\n", "simd", "lanes", "fma",
              "add", "sqrt", "div", "density ns/v", "forces ns/v", "bound M p-st/s");
   for (const std::string& name : magchain::bench::simd_choice(simd_arg)) {
@@ -141,7 +151,10 @@ int main(int argc, char** argv) {
     auto ns_a_vector = [&](const PassOps& o) {
       return std::max({o.fma / rate[0], o.add / rate[1], o.sqrt / rate[2] + o.div / rate[3]});
     };
-    const double dens = ns_a_vector(kDensity), forc = ns_a_vector(kForces);
+    const auto mix = [&](const PassOps& whole, const PassOps& outer) {
+      return far * ns_a_vector(outer) + (1 - far) * ns_a_vector(whole);
+    };
+    const double dens = mix(kDensity, kDensityFar), forc = mix(kForces, kForcesFar);
     // Each row runs its entries rounded up to whole vectors (half a vector more on average).
     const double vectors = (neighbours + 0.5 * (lanes - 1)) / lanes;
     const double ns_a_particle_step = vectors * (dens + forc);

@@ -111,10 +111,12 @@ Result measure(int nx, int threads, int timed, const std::string& simd) {
                total = (t_after.total - t_before.total) * ms;
   fmt::print(
       "{:>22} ms a step: list {:.2f} ({} builds in {} steps, {:.2f} ms each), density "
-      "{:.2f}, forces {:.2f}, rest {:.2f}\n",
+      "{:.2f}, forces {:.2f}, rest {:.2f}; far entries {:.1f} % of the list\n",
       "", list, m.list_builds() - builds_before, timed,
       list / std::max<double>(1.0, static_cast<double>(m.list_builds() - builds_before)) * timed,
-      density, forces, total - list - density - forces);
+      density, forces, total - list - density - forces,
+      100.0 * static_cast<double>(m.neighbour_list().far_pairs()) /
+          static_cast<double>(m.neighbour_list().pairs()));
   std::fflush(stdout);
   return r;
 }

@@ -473,5 +473,9 @@ std::int64_t NeighbourList::pairs() const {
   return std::accumulate(count_.begin(), count_.end(), std::int64_t{0});
 }
 
+std::int64_t NeighbourList::far_pairs() const {
+  return std::accumulate(far_.begin(), far_.end(), std::int64_t{0});
+}
+
 }  // namespace magchain::sph
 #endif  // HWY_ONCE

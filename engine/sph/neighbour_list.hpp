@@ -69,6 +69,7 @@ class NeighbourList {
   double radius() const { return radius_; }
   double skin() const { return skin_; }
   std::int64_t pairs() const;  // entries of the list (each pair counted from both sides)
+  std::int64_t far_pairs() const;  // the entries before far_end() of their rows
   int cells(int k) const { return n_[k]; }
   // The positions of the last build, in particle order (exact checkpoints: building
   // again from them gives the same list, entry for entry).
