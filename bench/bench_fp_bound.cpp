@@ -107,7 +107,7 @@ constexpr PassOps kForcesFar{17, 10, 1, 1};  // r^2 3, 1/r 1, bracket 1, s 2, s/
 int main(int argc, char** argv) {
   CLI::App app{"The arithmetic bound of the SPH pair passes on this machine"};
   std::string simd_arg = "all";
-  double neighbours = 122.4, far = 0.65;
+  double neighbours = 122.4, far = 0.721;
   int threads = 2;
   std::int64_t reps = 20'000'000;
   app.add_option("--simd", simd_arg, "SIMD targets: auto, all, or a comma-separated list");
