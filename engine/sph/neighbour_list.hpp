@@ -1,20 +1,20 @@
 // Neighbour search for SPH in a periodic box: a cell grid and a Verlet list, each
 // particle's neighbours within rcut + skin in a fixed order (the stencil's cells by z
-// offset, then y and x offset; in particle order within a cell), so the sums over them are
-// the same for any thread count. Cells are half the list radius wide (a 5 x 5 x 5
-// stencil) when at least 5 fit across the box, else the full radius (3 x 3 x 3, at least
-// 3 cells). The build walks the columns of cells (the cells of one x, y along z) along y,
-// a row of columns at a time: for each z index it keeps the particles of the cells
-// around the row as the images nearest to it, in blocks of one y index each, and appends
-// one block a column; the stencil of a cell is then one contiguous run of blocks for
-// each z offset, which every particle of the cell scans. The list is stored in rows of a fixed
-// stride (row i at i * stride, count[i] entries), filled in one pass; after its
-// entries, each row is padded up to a multiple of kRowPad with the row's own index, so
-// vectorised passes run whole vectors: a particle paired with itself is at r = 0, where
-// W'(0) = 0 gives the force passes an exact zero (the density pass leaves those lanes
-// out). The list is rebuilt when a particle
-// has moved more than skin/2 since the last build.
-// Particles can be reordered along the cells for memory locality.
+// offset, then y and x offset; in particle order within a cell; with an inner radius,
+// the far entries first: far_end()), so the sums over them are the same for any thread
+// count. Cells are half the list radius wide (a 5 x 5 x 5 stencil) when at least 5 fit
+// across the box, else the full radius (3 x 3 x 3, at least 3 cells). The build walks
+// the columns of cells (the cells of one x, y along z) along y, a row of columns at a
+// time: for each z index it keeps the particles of the cells around the row as the
+// images nearest to it, in blocks of one y index each, and appends one block a column;
+// the stencil of a cell is then one contiguous run of blocks for each z offset, which
+// every particle of the cell scans. The list is stored in rows of a fixed stride (row i
+// at i * stride, count[i] entries), filled in one pass; after its entries, each row is
+// padded up to a multiple of kRowPad with the row's own index, so vectorised passes run
+// whole vectors: a particle paired with itself is at r = 0, where W'(0) = 0 gives the
+// force passes an exact zero (the density pass leaves those lanes out). The list is
+// rebuilt when a particle has moved more than skin/2 since the last build. Particles can
+// be reordered along the cells for memory locality.
 #pragma once
 #include <cstdint>
 #include <numeric>
@@ -68,7 +68,7 @@ class NeighbourList {
   const std::uint8_t* interior() const { return interior_.data(); }
   double radius() const { return radius_; }
   double skin() const { return skin_; }
-  std::int64_t pairs() const;  // entries of the list (each pair counted from both sides)
+  std::int64_t pairs() const;      // entries of the list (each pair counted from both sides)
   std::int64_t far_pairs() const;  // the entries before far_end() of their rows
   int cells(int k) const { return n_[k]; }
   // The positions of the last build, in particle order (exact checkpoints: building
