@@ -25,8 +25,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 template <bool kImage, class D>
 HWY_INLINE double DensityRowSum(D d, const PairLanes<D>& pl, const double* HWY_RESTRICT X,
                                 std::int64_t i) {
-  const auto zero = hn::Zero(d), m6 = hn::Set(d, -6.0), p15 = hn::Set(d, 15.0),
-             three = hn::Set(d, 3.0);
+  const auto zero = hn::Zero(d), m6 = hn::Set(d, -6.0), p15 = hn::Set(d, 15.0);
   const auto xi = hn::Set(d, X[4 * i]), yi = hn::Set(d, X[4 * i + 1]),
              zi = hn::Set(d, X[4 * i + 2]);
   auto acc = zero;
@@ -53,7 +52,7 @@ HWY_INLINE double DensityRowSum(D d, const PairLanes<D>& pl, const double* HWY_R
       for (std::int64_t k = 0; k < m; k += pl.lanes) {
         hn::Vec<D> w;
         if constexpr (decltype(outer_only)::value) {
-          const auto a = hn::Max(hn::NegMulAdd(hn::Load(d, dist + k), pl.inv_h, three), zero);
+          const auto a = QuinticOuterBracket(d, hn::Load(d, dist + k), pl.inv_h);
           const auto a2 = hn::Mul(a, a);
           w = hn::Mul(hn::Mul(a2, a2), a);
         } else {

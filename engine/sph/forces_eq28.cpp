@@ -22,7 +22,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 // The force pass's constants in lanes.
 template <class D>
 struct ForceLanes {
-  hn::Vec<D> central, velocity, eps2, one, tiny, m6, p15, three;
+  hn::Vec<D> central, velocity, eps2, one, tiny, m6, p15;
   ForceLanes(D d, double central_coef, double velocity_coef, double eps2_abs)
       : central(hn::Set(d, central_coef)),
         velocity(hn::Set(d, velocity_coef)),
@@ -30,8 +30,7 @@ struct ForceLanes {
         one(hn::Set(d, 1.0)),
         tiny(hn::Set(d, 1e-300)),
         m6(hn::Set(d, -6.0)),
-        p15(hn::Set(d, 15.0)),
-        three(hn::Set(d, 3.0)) {}
+        p15(hn::Set(d, 15.0)) {}
   ForceLanes(D d, const ForceJob& job) : ForceLanes(d, job.central, job.velocity, job.eps2) {}
 };
 
@@ -107,7 +106,7 @@ HWY_INLINE ForceSums ForceRowSums(D d, const PairLanes<D>& pl, const ForceLanes<
     const auto inv_r = hn::Mul(t[kDist], inv_r2);
     hn::Vec<D> s;
     if constexpr (decltype(outer_only)::value) {
-      const auto a = hn::Max(hn::NegMulAdd(t[kDist], pl.inv_h, c.three), hn::Zero(d));
+      const auto a = QuinticOuterBracket(d, t[kDist], pl.inv_h);
       const auto a2 = hn::Mul(a, a);
       s = hn::Mul(a2, a2);
     } else {

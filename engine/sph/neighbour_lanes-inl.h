@@ -210,13 +210,20 @@ HWY_INLINE V LoadNeighbours(D d, const P& pl, const double* HWY_RESTRICT R, std:
   return RowDifference<kImage>(pl.box, xi, yi, zi, rec[0], rec[1], rec[2], r);
 }
 
-// The quintic kernel's brackets at q = r/h (engine/sph/kernel_quintic.hpp), each clamped at
-// zero so that the polynomial needs no branch: a = (3 - q)+, b = (2 - q)+, c = (1 - q)+,
-// each bracket k - r/h one fused multiply-add.
+// The quintic kernel's outer bracket at q = r/h (engine/sph/kernel_quintic.hpp), clamped at
+// zero: a = (3 - q)+, one fused multiply-add. Beyond r = 2h it is the only one not zero (the
+// far entries of a row, NeighbourList::far_end).
+template <class D, class V>
+HWY_INLINE V QuinticOuterBracket(D d, V r, V inv_h) {
+  return hn::Max(hn::NegMulAdd(r, inv_h, hn::Set(d, 3.0)), hn::Zero(d));
+}
+
+// All three brackets, each clamped at zero so that the polynomial needs no branch:
+// a = (3 - q)+, b = (2 - q)+, c = (1 - q)+, each bracket k - r/h one fused multiply-add.
 template <class D, class V>
 HWY_INLINE void QuinticBrackets(D d, V r, V inv_h, V& a, V& b, V& c) {
   const V zero = hn::Zero(d);
-  a = hn::Max(hn::NegMulAdd(r, inv_h, hn::Set(d, 3.0)), zero);
+  a = QuinticOuterBracket(d, r, inv_h);
   b = hn::Max(hn::NegMulAdd(r, inv_h, hn::Set(d, 2.0)), zero);
   c = hn::Max(hn::NegMulAdd(r, inv_h, hn::Set(d, 1.0)), zero);
 }
