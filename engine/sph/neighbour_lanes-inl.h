@@ -53,6 +53,9 @@ namespace magchain::sph::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 // out[f] = field f of records R + F idx[r], r = 0..Lanes(d)-1: records of F doubles (4 or 8).
+// Each record's address is taken once, before its loads: written out per load, GCC
+// computed the second half's address of each 8-double record apart (a copy, a shift and an
+// lea a lane; 106 instead of 82 instructions a vector in the AVX-512 force pass).
 template <std::size_t F, class D>
 HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
                                       const std::int32_t* HWY_RESTRICT idx, hn::Vec<D> (&out)[F]) {
@@ -61,21 +64,24 @@ HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
   static_assert(N <= 2 * F && (F % N == 0 || N == 2 * F), "lanes divide the record or hold two");
 #if HWY_TARGET == HWY_SCALAR  // one lane: the record's fields one by one
   (void)d;
-  for (std::size_t f = 0; f < F; ++f)
-    out[f] = hn::Set(d, R[F * static_cast<std::int64_t>(idx[0]) + f]);
+  const double* rec = R + F * static_cast<std::int64_t>(idx[0]);
+  for (std::size_t f = 0; f < F; ++f) out[f] = hn::Set(d, rec[f]);
 #else
   if constexpr (N == 2) {  // SSE4, EMU128: each pair of fields is a 2 x 2 transpose
+    const double* ra = R + F * static_cast<std::int64_t>(idx[0]);
+    const double* rb = R + F * static_cast<std::int64_t>(idx[1]);
     for (std::size_t f = 0; f < F; f += 2) {
-      const auto a = hn::LoadU(d, R + F * static_cast<std::int64_t>(idx[0]) + f);
-      const auto b = hn::LoadU(d, R + F * static_cast<std::int64_t>(idx[1]) + f);
+      const auto a = hn::LoadU(d, ra + f);
+      const auto b = hn::LoadU(d, rb + f);
       out[f] = hn::InterleaveLower(d, a, b);
       out[f + 1] = hn::InterleaveUpper(d, a, b);
     }
   } else if constexpr (N == 4) {  // AVX2: each four fields are a 4 x 4 transpose
+    const double* rec[4];
+    for (std::size_t k = 0; k < 4; ++k) rec[k] = R + F * static_cast<std::int64_t>(idx[k]);
     for (std::size_t f = 0; f < F; f += 4) {
       hn::Vec<D> r[4];
-      for (std::size_t k = 0; k < 4; ++k)
-        r[k] = hn::LoadU(d, R + F * static_cast<std::int64_t>(idx[k]) + f);
+      for (std::size_t k = 0; k < 4; ++k) r[k] = hn::LoadU(d, rec[k] + f);
       // Within each 128-bit half: (r0, r1) and (r2, r3) interleaved; then the halves.
       const auto t0 = hn::InterleaveLower(d, r[0], r[1]), t1 = hn::InterleaveUpper(d, r[0], r[1]);
       const auto t2 = hn::InterleaveLower(d, r[2], r[3]), t3 = hn::InterleaveUpper(d, r[2], r[3]);
@@ -94,11 +100,13 @@ HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
     // a field, where three rounds of two-source permutes take three.
     const hn::Half<D> dh;
     constexpr std::size_t kRec[4][2] = {{0, 2}, {1, 3}, {4, 6}, {5, 7}};  // (lower, upper)
+    const double* rec[8];
+    for (std::size_t r = 0; r < 8; ++r) rec[r] = R + F * static_cast<std::int64_t>(idx[r]);
     for (std::size_t f = 0; f < F; f += 4) {
       hn::Vec<D> v[4];
       for (std::size_t k = 0; k < 4; ++k)
-        v[k] = hn::Combine(d, hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[kRec[k][1]]) + f),
-                           hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[kRec[k][0]]) + f));
+        v[k] =
+            hn::Combine(d, hn::LoadU(dh, rec[kRec[k][1]] + f), hn::LoadU(dh, rec[kRec[k][0]] + f));
       const auto t0 = hn::InterleaveLower(d, v[0], v[1]), t1 = hn::InterleaveUpper(d, v[0], v[1]);
       const auto t2 = hn::InterleaveLower(d, v[2], v[3]), t3 = hn::InterleaveUpper(d, v[2], v[3]);
       // Blocks (0, 2) of the first source, then of the second; blocks (1, 3) the same.
