@@ -68,9 +68,9 @@ class PlainPairs {
   PlainPairs(const RecordVector& records, const NeighbourList& nl, const PeriodicBox& box,
              const QuinticKernel& kernel, double central, double velocity, double eps2,
              SimdTarget simd);
-  // Row i's pairs with nb[0, count), count a multiple of NeighbourList::kRowPad (padded with
-  // i); image: through the periodic box (a row that is not interior()); limiter: also the
-  // drag sums (else they are 0).
+  // Row i's pairs with the list entries nb[0, count), count a multiple of
+  // NeighbourList::kRowPad (padded with i's entry); image: through the periodic box (a row
+  // that is not interior()); limiter: also the drag sums (else they are 0).
   PlainPairSums row(std::int32_t i, bool image, const std::int32_t* nb, std::int64_t count,
                     bool limiter) const {
     PlainPairSums out;

@@ -52,10 +52,20 @@ HWY_BEFORE_NAMESPACE();
 namespace magchain::sph::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// out[f] = field f of records R + F idx[r], r = 0..Lanes(d)-1: records of F doubles (4 or 8).
-// Each record's address is taken once, before its loads: written out per load, GCC
-// computed the second half's address of each 8-double record apart (a copy, a shift and an
-// lea a lane; 106 instead of 82 instructions a vector in the AVX-512 force pass).
+// The record of F doubles of the particle with list entry e (NeighbourList::kEntryScale):
+// e F bytes from R, the entry as a scaled index of the address.
+template <std::size_t F>
+HWY_INLINE const double* RecordAt(const double* R, std::int32_t e) {
+  static_assert(F * sizeof(double) % NeighbourList::kEntryScale == 0, "whole bytes an entry");
+  constexpr std::int64_t kBytes = F * sizeof(double) / NeighbourList::kEntryScale;
+  return reinterpret_cast<const double*>(reinterpret_cast<const char*>(R) +
+                                         kBytes * static_cast<std::int64_t>(e));
+}
+
+// out[f] = field f of the records of F doubles (4 or 8) of the list entries idx[r],
+// r = 0..Lanes(d)-1 (RecordAt). Each record's address is taken once, before its loads:
+// written out per load, GCC computed the second half's address of each 8-double record
+// apart (a copy, a shift and an lea a lane).
 template <std::size_t F, class D>
 HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
                                       const std::int32_t* HWY_RESTRICT idx, hn::Vec<D> (&out)[F]) {
@@ -64,12 +74,12 @@ HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
   static_assert(N <= 2 * F && (F % N == 0 || N == 2 * F), "lanes divide the record or hold two");
 #if HWY_TARGET == HWY_SCALAR  // one lane: the record's fields one by one
   (void)d;
-  const double* rec = R + F * static_cast<std::int64_t>(idx[0]);
+  const double* rec = RecordAt<F>(R, idx[0]);
   for (std::size_t f = 0; f < F; ++f) out[f] = hn::Set(d, rec[f]);
 #else
   if constexpr (N == 2) {  // SSE4, EMU128: each pair of fields is a 2 x 2 transpose
-    const double* ra = R + F * static_cast<std::int64_t>(idx[0]);
-    const double* rb = R + F * static_cast<std::int64_t>(idx[1]);
+    const double* ra = RecordAt<F>(R, idx[0]);
+    const double* rb = RecordAt<F>(R, idx[1]);
     for (std::size_t f = 0; f < F; f += 2) {
       const auto a = hn::LoadU(d, ra + f);
       const auto b = hn::LoadU(d, rb + f);
@@ -78,7 +88,7 @@ HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
     }
   } else if constexpr (N == 4) {  // AVX2: each four fields are a 4 x 4 transpose
     const double* rec[4];
-    for (std::size_t k = 0; k < 4; ++k) rec[k] = R + F * static_cast<std::int64_t>(idx[k]);
+    for (std::size_t k = 0; k < 4; ++k) rec[k] = RecordAt<F>(R, idx[k]);
     for (std::size_t f = 0; f < F; f += 4) {
       hn::Vec<D> r[4];
       for (std::size_t k = 0; k < 4; ++k) r[k] = hn::LoadU(d, rec[k] + f);
@@ -101,7 +111,7 @@ HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
     const hn::Half<D> dh;
     constexpr std::size_t kRec[4][2] = {{0, 2}, {1, 3}, {4, 6}, {5, 7}};  // (lower, upper)
     const double* rec[8];
-    for (std::size_t r = 0; r < 8; ++r) rec[r] = R + F * static_cast<std::int64_t>(idx[r]);
+    for (std::size_t r = 0; r < 8; ++r) rec[r] = RecordAt<F>(R, idx[r]);
     for (std::size_t f = 0; f < F; f += 4) {
       hn::Vec<D> v[4];
       for (std::size_t k = 0; k < 4; ++k)
@@ -119,12 +129,12 @@ HWY_INLINE void LoadRecordsTransposed(D d, const double* HWY_RESTRICT R,
   } else if constexpr (N == 2 * F) {
     const hn::Half<D> dh;
     for (std::size_t m = 0; m < F; ++m)
-      out[m] = hn::Combine(d, hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[2 * m + 1])),
-                           hn::LoadU(dh, R + F * static_cast<std::int64_t>(idx[2 * m])));
+      out[m] = hn::Combine(d, hn::LoadU(dh, RecordAt<F>(R, idx[2 * m + 1])),
+                           hn::LoadU(dh, RecordAt<F>(R, idx[2 * m])));
   } else {
     for (std::size_t m = 0; m < F; ++m) {
       const std::size_t e = m * N;  // first element of A in out[m]
-      out[m] = hn::LoadU(d, R + F * static_cast<std::int64_t>(idx[e / F]) + e % F);
+      out[m] = hn::LoadU(d, RecordAt<F>(R, idx[e / F]) + e % F);
     }
   }
   if constexpr (N != 2 && N != 4 && !(N == 8 && HWY_TARGET <= HWY_AVX3)) {  // the rounds

@@ -168,9 +168,10 @@ void CompactWithin(int group, const double* xi, const double* yi, const double* 
 }
 
 // Copies the len particles of one cell (positions moved by a periodic shift, and their
-// indices) into the candidate arrays, in whole vectors: the sources are readable, and the
-// destinations writable, up to a whole vector past len (the lanes past len are written
-// over by the next cell or left past the candidates).
+// list entries: index times NeighbourList::kEntryScale) into the candidate arrays, in
+// whole vectors: the sources are readable, and the destinations writable, up to a whole
+// vector past len (the lanes past len are written over by the next cell or left past the
+// candidates).
 void CopyShifted(const double* HWY_RESTRICT x0, const double* HWY_RESTRICT y0,
                  const double* HWY_RESTRICT z0, const std::int32_t* HWY_RESTRICT j0, int len,
                  double shx, double shy, double shz, double* HWY_RESTRICT X, double* HWY_RESTRICT Y,
@@ -178,12 +179,13 @@ void CopyShifted(const double* HWY_RESTRICT x0, const double* HWY_RESTRICT y0,
   const hn::CappedTag<double, NeighbourList::kRowPad> d;
   const hn::Rebind<std::int32_t, decltype(d)> di;
   const int lanes = static_cast<int>(hn::Lanes(d));
+  static_assert(NeighbourList::kEntryScale == 1 << 3, "entries are indices shifted by 3");
   const auto vx = hn::Set(d, shx), vy = hn::Set(d, shy), vz = hn::Set(d, shz);
   for (int k = 0; k < len; k += lanes) {
     hn::StoreU(hn::Add(hn::LoadU(d, x0 + k), vx), d, X + k);
     hn::StoreU(hn::Add(hn::LoadU(d, y0 + k), vy), d, Y + k);
     hn::StoreU(hn::Add(hn::LoadU(d, z0 + k), vz), d, Z + k);
-    hn::StoreU(hn::LoadU(di, j0 + k), di, J + k);
+    hn::StoreU(hn::ShiftLeft<3>(hn::LoadU(di, j0 + k)), di, J + k);
   }
 }
 
@@ -254,6 +256,10 @@ std::vector<std::int32_t> NeighbourList::cell_order(const std::vector<double>& x
 void NeighbourList::build(const std::vector<double>& x, const std::vector<double>& y,
                           const std::vector<double>& z) {
   const std::int64_t n = static_cast<std::int64_t>(x.size());
+  if (n > kMaxParticles)
+    throw std::length_error("neighbour list: " + std::to_string(n) +
+                            " particles, more than the list's entries can address (" +
+                            std::to_string(kMaxParticles) + ")");
   const int ncell = n_[0] * n_[1] * n_[2];
   // The O(n) loops run on the build's threads, each over its own rows, as the passes do
   // (a serial loop would pull every row into one core's cache).
@@ -424,11 +430,11 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
               compact_within(group, sx.data() + s0, sy.data() + s0, sz.data() + s0, runs.data(),
                              width, r2, f2, far, near, room, n_far, n_near);
               for (int p = 0; p < group; ++p) {
-                const std::int32_t i = cell_particles_[s0 + p];
+                const std::int32_t i = cell_particles_[s0 + p], self = entry_of(i);
                 // i itself, among its near candidates (once: the stencil holds each cell
                 // once), taken out.
                 std::int32_t* const own = near + p * room;
-                std::int32_t* const at = std::find(own, own + n_near[p], i);
+                std::int32_t* const at = std::find(own, own + n_near[p], self);
                 if (at != own + n_near[p]) {
                   std::copy(at + 1, own + n_near[p], at);
                   --n_near[p];
@@ -440,7 +446,7 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
                 std::copy_n(far + p * room, kept_far, row);
                 std::copy_n(near + p * room, kept_near, row + kept_far);
                 const int padded = std::min((cnt + kRowPad - 1) / kRowPad * kRowPad, stride_);
-                std::fill(row + kept_far + kept_near, row + padded, i);
+                std::fill(row + kept_far + kept_near, row + padded, self);
                 count_[i] = cnt;
                 far_[i] = n_far[p] / kRowPad * kRowPad;
                 longest = std::max(longest, cnt);

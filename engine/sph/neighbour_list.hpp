@@ -10,12 +10,13 @@
 // the stencil of a cell is then one contiguous run of blocks for each z offset, which
 // every particle of the cell scans. The list is stored in rows of a fixed stride (row i
 // at i * stride, count[i] entries), filled in one pass; after its entries, each row is
-// padded up to a multiple of kRowPad with the row's own index, so vectorised passes run
+// padded up to a multiple of kRowPad with the row's own entry, so vectorised passes run
 // whole vectors: a particle paired with itself is at r = 0, where W'(0) = 0 gives the
 // force passes an exact zero (the density pass leaves those lanes out). The list is
 // rebuilt when a particle has moved more than skin/2 since the last build. Particles can
 // be reordered along the cells for memory locality.
 #pragma once
+#include <climits>
 #include <cstdint>
 #include <numeric>
 #include <vector>
@@ -36,6 +37,15 @@ class NeighbourList {
   NeighbourList(const PeriodicBox& box, double rcut, double skin, int threads = 0,
                 SimdTarget simd = kSimdAuto, double inner = 0);
 
+  // A list entry is the neighbour's index times kEntryScale: times 8 it is the byte offset
+  // of the neighbour's record of 8 doubles, times 4 that of a record of 4, so the passes'
+  // loads take it as the scaled index of their addresses, without a shift a lane. It caps
+  // the particles at kMaxParticles (build throws std::length_error beyond).
+  static constexpr std::int32_t kEntryScale = 8;
+  static constexpr std::int64_t kMaxParticles = INT32_MAX / kEntryScale;
+  static constexpr std::int32_t entry_of(std::int32_t j) { return j * kEntryScale; }
+  static constexpr std::int32_t index_of(std::int32_t entry) { return entry / kEntryScale; }
+
   // Builds the list for positions (x, y, z) (wrapped into the box).
   void build(const std::vector<double>& x, const std::vector<double>& y,
              const std::vector<double>& z);
@@ -45,9 +55,9 @@ class NeighbourList {
                                        const std::vector<double>& z) const;
 
   static constexpr int kRowPad = 8;
-  // Neighbours of i: neighbours()[begin(i) .. end(i)); up to padded_end(i) the row holds
-  // i itself. padded_end(i, lanes): end(i) rounded up to whole vectors of `lanes` (a
-  // divisor of kRowPad), the entries a vectorised pass runs over.
+  // The entries of i's neighbours: neighbours()[begin(i) .. end(i)); up to padded_end(i)
+  // the row holds i's own entry. padded_end(i, lanes): end(i) rounded up to whole vectors of
+  // `lanes` (a divisor of kRowPad), the entries a vectorised pass runs over.
   std::int64_t begin(std::int64_t i) const { return i * stride_; }
   std::int64_t end(std::int64_t i) const { return i * stride_ + count_[i]; }
   std::int64_t padded_end(std::int64_t i, std::int64_t lanes = kRowPad) const {

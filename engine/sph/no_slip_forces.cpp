@@ -20,7 +20,8 @@ std::vector<std::int32_t> no_slip_rows(const Particles& p, const NeighbourList& 
 #pragma omp parallel for schedule(static) num_threads(threads_for_pass(threads))
   for (std::int64_t i = 0; i < n; ++i) {
     bool b = bead[i] >= 0;
-    for (std::int64_t k = nl.begin(i), e = nl.end(i); k < e && !b; ++k) b = bead[nb[k]] >= 0;
+    for (std::int64_t k = nl.begin(i), e = nl.end(i); k < e && !b; ++k)
+      b = bead[NeighbourList::index_of(nb[k])] >= 0;
     near[i] = b;
   }
   std::vector<std::int32_t> rows;
@@ -142,7 +143,7 @@ std::int64_t compute_no_slip_accelerations(Particles& p, const std::vector<std::
   for (int pass = 0; pass < 2; ++pass) {
 #pragma omp parallel num_threads(threads_for_pass(threads)) reduction(+ : limited)
     {
-      // A fluid row's neighbours split: fluid particles (padded with the row's own index
+      // A fluid row's list entries split: fluid particles (padded with the row's own entry
       // to whole vectors) and bead particles (the no-slip pairs, below).
       std::vector<std::int32_t> fluid_nb, bead_nb;
 #pragma omp for schedule(static)
@@ -164,14 +165,14 @@ std::int64_t compute_no_slip_accelerations(Particles& p, const std::vector<std::
           bead_nb.resize(static_cast<std::size_t>(count));
           std::int64_t nf = 0, nbd = 0;
           for (std::int64_t k = 0; k < count; ++k) {
-            const std::int32_t j = entries[k];
-            const bool is_bead = bead[j] >= 0;
-            fluid_nb[nf] = j;
-            bead_nb[nbd] = j;
+            const std::int32_t e = entries[k];
+            const bool is_bead = bead[NeighbourList::index_of(e)] >= 0;
+            fluid_nb[nf] = e;
+            bead_nb[nbd] = e;
             nf += !is_bead;
             nbd += is_bead;
           }
-          while (nf % NeighbourList::kRowPad != 0) fluid_nb[nf++] = i;
+          while (nf % NeighbourList::kRowPad != 0) fluid_nb[nf++] = NeighbourList::entry_of(i);
           const PlainPairSums sum = plain.row(i, !interior[i], fluid_nb.data(), nf, limit);
           f = Vec3(sum.f[0], sum.f[1], sum.f[2]);
           if (limit) {
@@ -183,7 +184,7 @@ std::int64_t compute_no_slip_accelerations(Particles& p, const std::vector<std::
           count = nbd;
         }
         for (std::int64_t k = 0; k < count; ++k) {
-          const std::int32_t j = entries[k];
+          const std::int32_t j = NeighbourList::index_of(entries[k]);
           const int bj = p.bead[j];
           if (bi >= 0 && bj >= 0 && (bi == bj || !bead_bead)) continue;
           const double dx = PeriodicBox::image(p.x[i] - p.x[j], box.L[0], box.inv[0]);

@@ -120,8 +120,11 @@ TEST(SphNeighbourList, MatchesBruteForceOnRandomAndEdgeParticles) {
         const double dz = PeriodicBox::image(z[i] - z[j], 4.2, 1 / 4.2);
         if (dx * dx + dy * dy + dz * dz < r2) brute.insert(static_cast<int>(j));
       }
-      for (auto k = nl.begin(i); k < nl.end(i); ++k) listed.insert(nl.neighbours()[k]);
+      for (auto k = nl.begin(i); k < nl.end(i); ++k)
+        listed.insert(NeighbourList::index_of(nl.neighbours()[k]));
       ASSERT_EQ(listed.size(), static_cast<std::size_t>(nl.count(i))) << "duplicates for " << i;
+      for (auto k = nl.end(i); k < nl.padded_end(i); ++k)  // padded with the row's own entry
+        ASSERT_EQ(nl.neighbours()[k], NeighbourList::entry_of(static_cast<std::int32_t>(i)));
       ASSERT_EQ(listed, brute) << "particle " << i << " skin " << skin;
     }
   }
@@ -149,7 +152,7 @@ TEST(SphNeighbourList, MatchesBruteForceOnRandomAndEdgeParticles) {
     far_entries += far;
     int beyond_in_rest = 0;
     for (auto k = split.begin(i); k < split.end(i); ++k) {
-      const auto j = static_cast<std::size_t>(split.neighbours()[k]);
+      const auto j = static_cast<std::size_t>(NeighbourList::index_of(split.neighbours()[k]));
       const double dx = PeriodicBox::image(x[i] - x[j], 3.6, 1 / 3.6);
       const double dy = PeriodicBox::image(y[i] - y[j], 3.6, 1 / 3.6);
       const double dz = PeriodicBox::image(z[i] - z[j], 4.2, 1 / 4.2);
@@ -204,7 +207,7 @@ TEST(SphNeighbourList, InteriorRowsNeedNoImageWhileParticlesMoveLessThanHalfTheS
   const double* c[3] = {x.data(), y.data(), z.data()};
   for (std::size_t i = 0; i < x.size(); ++i)
     for (auto k = nl.begin(i); k < nl.end(i); ++k) {
-      const auto j = static_cast<std::size_t>(nl.neighbours()[k]);
+      const auto j = static_cast<std::size_t>(NeighbourList::index_of(nl.neighbours()[k]));
       bool plain_is_image = true;
       for (int a = 0; a < 3; ++a) {
         const double diff = c[a][i] - c[a][j];
