@@ -62,7 +62,12 @@ void CompactGroup(const double* xi, const double* yi, const double* zi, const Ca
   const hn::Rebind<std::int32_t, decltype(d)> di;
   const int lanes = static_cast<int>(hn::Lanes(d));
   const auto vr2 = hn::Set(d, r2), vf2 = hn::Set(d, f2);
-  int cf[G] = {}, cn[G] = {};
+  // Where each particle's next far and near entries go.
+  std::int32_t *of[G], *on[G];
+  for (int p = 0; p < G; ++p) {
+    of[p] = far + p * stride;
+    on[p] = near + p * stride;
+  }
   const double *cx = nullptr, *cy = nullptr, *cz = nullptr;
   const std::int32_t* cj = nullptr;
   // The lanes of a mask as the bits of an integer.
@@ -114,13 +119,13 @@ void CompactGroup(const double* xi, const double* yi, const double* zi, const Ca
       const unsigned keep = bits(d, hn::Lt(d2, vr2)) & in;
       if (kSplit) {
         const unsigned keep_far = keep & bits(d, hn::Ge(d2, vf2)), keep_near = keep & ~keep_far;
-        store_kept(keep_far, j, cj + k, far + p * stride + cf[p]);
-        cf[p] += __builtin_popcount(keep_far);
-        store_kept(keep_near, j, cj + k, near + p * stride + cn[p]);
-        cn[p] += __builtin_popcount(keep_near);
+        store_kept(keep_far, j, cj + k, of[p]);
+        of[p] += __builtin_popcount(keep_far);
+        store_kept(keep_near, j, cj + k, on[p]);
+        on[p] += __builtin_popcount(keep_near);
       } else {
-        store_kept(keep, j, cj + k, near + p * stride + cn[p]);
-        cn[p] += __builtin_popcount(keep);
+        store_kept(keep, j, cj + k, on[p]);
+        on[p] += __builtin_popcount(keep);
       }
     }
   };
@@ -136,8 +141,8 @@ void CompactGroup(const double* xi, const double* yi, const double* zi, const Ca
     if (k < m) one(k, (1u << (m - k)) - 1);
   }
   for (int p = 0; p < G; ++p) {
-    n_far[p] = cf[p];
-    n_near[p] = cn[p];
+    n_far[p] = static_cast<int>(of[p] - (far + p * stride));
+    n_near[p] = static_cast<int>(on[p] - (near + p * stride));
   }
 }
 
