@@ -105,16 +105,33 @@ void CompactGroup(const double* xi, const double* yi, const double* zi, const Ca
     }
 #endif
   };
+  // The particles' positions broadcast once, before the loops (in registers: broadcast
+  // from memory in the loop, each was a load a vector). Scalable vectors cannot be held in
+  // arrays; there the broadcasts stay in the loop.
+#if HWY_HAVE_SCALABLE
+  const auto px = [&](int p) HWY_ATTR { return hn::Set(d, xi[p]); };
+  const auto py = [&](int p) HWY_ATTR { return hn::Set(d, yi[p]); };
+  const auto pz = [&](int p) HWY_ATTR { return hn::Set(d, zi[p]); };
+#else
+  hn::Vec<decltype(d)> bx[G], by[G], bz[G];
+  for (int p = 0; p < G; ++p) {
+    bx[p] = hn::Set(d, xi[p]);
+    by[p] = hn::Set(d, yi[p]);
+    bz[p] = hn::Set(d, zi[p]);
+  }
+  const auto px = [&](int p) HWY_ATTR { return bx[p]; };
+  const auto py = [&](int p) HWY_ATTR { return by[p]; };
+  const auto pz = [&](int p) HWY_ATTR { return bz[p]; };
+#endif
   // One vector of candidates from k on; `in`: the lanes that are candidates (all but in the
-  // last vector). The particles' broadcasts are hoisted out of the loops by the compiler
-  // (no arrays of vectors: scalable vectors cannot be held in them).
+  // last vector).
   const auto one = [&](int k, unsigned in) HWY_ATTR {
     const auto X = hn::LoadU(d, cx + k), Y = hn::LoadU(d, cy + k), Z = hn::LoadU(d, cz + k);
     const auto j = hn::LoadU(di, cj + k);
     for (int p = 0; p < G; ++p) {
-      const auto dx = hn::Sub(hn::Set(d, xi[p]), X);
-      const auto dy = hn::Sub(hn::Set(d, yi[p]), Y);
-      const auto dz = hn::Sub(hn::Set(d, zi[p]), Z);
+      const auto dx = hn::Sub(px(p), X);
+      const auto dy = hn::Sub(py(p), Y);
+      const auto dz = hn::Sub(pz(p), Z);
       const auto d2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
       const unsigned keep = bits(d, hn::Lt(d2, vr2)) & in;
       if (kSplit) {
