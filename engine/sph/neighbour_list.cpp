@@ -389,7 +389,10 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
       std::vector<Slab> slab(static_cast<std::size_t>(slabs));
       std::vector<std::int32_t> found;
       std::vector<CandidateRun> runs(static_cast<std::size_t>(width));
-#pragma omp for schedule(static)
+      // Taken as threads come free: a row's entries do not depend on which thread builds
+      // it, and a thread on a slower core (on a shared machine) takes fewer items instead
+      // of holding the others at the end of the build.
+#pragma omp for schedule(dynamic)
       for (int item = 0; item < items; ++item) {
         const int ix = item / y_parts, part = item % y_parts;
         const int y0 = part * ny / y_parts, y1 = (part + 1) * ny / y_parts;
