@@ -16,7 +16,6 @@
 // rebuilt when a particle has moved more than skin/2 since the last build. Particles can
 // be reordered along the cells for memory locality.
 #pragma once
-#include <climits>
 #include <cstdint>
 #include <numeric>
 #include <vector>
