@@ -389,10 +389,12 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
       std::vector<Slab> slab(static_cast<std::size_t>(slabs));
       std::vector<std::int32_t> found;
       std::vector<CandidateRun> runs(static_cast<std::size_t>(width));
-      // Taken as threads come free: a row's entries do not depend on which thread builds
-      // it, and a thread on a slower core (on a shared machine) takes fewer items instead
-      // of holding the others at the end of the build.
-#pragma omp for schedule(dynamic)
+      // Guided: each thread takes a run of items while the rest are shared out in smaller
+      // runs, so a thread on a slower core (a shared machine) takes fewer instead of holding
+      // the other at the end of the build (on two cores, the second one busy with another
+      // program: 19-24 against 30-31 ms a build; the same with both free). A row's entries do
+      // not depend on which thread builds it.
+#pragma omp for schedule(guided)
       for (int item = 0; item < items; ++item) {
         const int ix = item / y_parts, part = item % y_parts;
         const int y0 = part * ny / y_parts, y1 = (part + 1) * ny / y_parts;

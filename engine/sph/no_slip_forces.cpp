@@ -146,9 +146,7 @@ std::int64_t compute_no_slip_accelerations(Particles& p, const std::vector<std::
       // A fluid row's list entries split: fluid particles (padded with the row's own entry
       // to whole vectors) and bead particles (the no-slip pairs, below).
       std::vector<std::int32_t> fluid_nb, bead_nb;
-      // Rows in blocks of 16 as threads come free (a row's result does not depend on the
-      // thread; the rows' costs differ, and so may the cores' speeds).
-#pragma omp for schedule(dynamic, 16)
+#pragma omp for schedule(static)
       for (std::int64_t r = 0; r < nrows; ++r) {
         const std::int32_t i = rows[r];
         const int bi = p.bead[i];
