@@ -43,7 +43,11 @@ class NeighbourList {
   static constexpr std::int32_t kEntryScale = 8;
   static constexpr std::int64_t kMaxParticles = INT32_MAX / kEntryScale;
   static constexpr std::int32_t entry_of(std::int32_t j) { return j * kEntryScale; }
-  static constexpr std::int32_t index_of(std::int32_t entry) { return entry / kEntryScale; }
+  // (Entries are not negative: as unsigned, the division is one shift, not a signed one's
+  // rounding fix-up, in the scans over every entry.)
+  static constexpr std::int32_t index_of(std::int32_t entry) {
+    return static_cast<std::int32_t>(static_cast<std::uint32_t>(entry) / kEntryScale);
+  }
 
   // Builds the list for positions (x, y, z) (wrapped into the box).
   void build(const std::vector<double>& x, const std::vector<double>& y,
