@@ -15,11 +15,35 @@ namespace magchain::sph {
 constexpr int kGroup = 4;  // particles of a cell filtered together (CompactGroup)
 // A run of m candidates for the distance filter (positions and indices), readable up to
 // a whole vector past m.
+// The positions are in single precision (CopyShifted); see NeighbourList::build for the
+// thresholds that make the filter keep every pair within the list radius.
 struct CandidateRun {
-  const double *x, *y, *z;
+  const float *x, *y, *z;
   const std::int32_t* j;
   int m;
 };
+// The filter's vectors hold twice the lanes of the passes' (floats, not doubles); its
+// candidate arrays and output rows are readable and writable this far past their ends.
+constexpr int kFilterLanes = 2 * NeighbourList::kRowPad;
+// With 4 or 8 lanes (AVX2, SSE4, the portable target, NEON; SVE and RVV up to 256 bits):
+// for each mask of kept lanes, the lanes in the order that moves the kept ones first (then
+// the others), for TableLookupLanes. At namespace scope: a local table (as Highway's own
+// Compress tables) may be copied onto the stack at every call.
+template <int L>
+struct KeptFirst {
+  std::uint8_t lane[1 << L][L];
+  constexpr KeptFirst() : lane{} {
+    for (int m = 0; m < (1 << L); ++m) {
+      int k = 0;
+      for (int b = 0; b < L; ++b)
+        if (m >> b & 1) lane[m][k++] = static_cast<std::uint8_t>(b);
+      for (int b = 0; b < L; ++b)
+        if (!(m >> b & 1)) lane[m][k++] = static_cast<std::uint8_t>(b);
+    }
+  }
+};
+inline constexpr KeptFirst<4> kKeptFirst4{};
+inline constexpr KeptFirst<8> kKeptFirst8{};
 }  // namespace magchain::sph
 #endif
 
@@ -34,32 +58,23 @@ HWY_BEFORE_NAMESPACE();
 namespace magchain::sph::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-#if HWY_TARGET != HWY_SCALAR && HWY_TARGET > HWY_AVX3
-// With up to four lanes (AVX2, SSE4, the portable target, NEON; SVE and RVV at up to 256
-// bits): for each mask of kept lanes, the lanes in the order that moves the
-// kept ones first (then the others), for TableLookupLanes. A namespace-scope table: a local
-// one (as Highway's own Compress tables) may be copied onto the stack at every call.
-constexpr std::int32_t kKeptFirst[16][4] = {{0, 1, 2, 3}, {0, 1, 2, 3}, {1, 0, 2, 3}, {0, 1, 2, 3},
-                                            {2, 0, 1, 3}, {0, 2, 1, 3}, {1, 2, 0, 3}, {0, 1, 2, 3},
-                                            {3, 0, 1, 2}, {0, 3, 1, 2}, {1, 3, 0, 2}, {0, 1, 3, 2},
-                                            {2, 3, 0, 1}, {0, 2, 3, 1}, {1, 2, 3, 0}, {0, 1, 2, 3}};
-#endif
-
 // For the G particles p of one cell (at xi[p], yi[p], zi[p]), which share their
 // candidates: writes the candidates with squared distance below r2, run after run, in
 // candidate order, those at f2 or beyond to far + p * stride (kSplit) and the others to
 // near + p * stride, and how many to n_far[p] and n_near[p]. Each particle finds itself
 // among the near ones (at distance 0; the caller takes it out). Each vector of candidates
 // is loaded once for the G particles. Lanes past a run's end are left out; each particle's
-// far and near have room for the runs' candidates and kRowPad entries more.
-// The squared distance is (dx^2 + dy^2) + dz^2 without fused multiply-adds on every target
-// (this file is compiled with -ffp-contract=off), so all targets keep the same candidates.
+// far and near have room for the runs' candidates and kFilterLanes entries more.
+// Single precision (twice the lanes of double): the caller's thresholds r2 and f2 hold the
+// bound of the roundings (NeighbourList::build). The squared distance is (dx^2 + dy^2) +
+// dz^2 without fused multiply-adds on every target (this file is compiled with
+// -ffp-contract=off), so all targets keep the same candidates.
 template <int G, bool kSplit>
 void CompactGroup(const double* xi, const double* yi, const double* zi, const CandidateRun* runs,
-                  int nruns, double r2, double f2, std::int32_t* far, std::int32_t* near,
+                  int nruns, float r2, float f2, std::int32_t* far, std::int32_t* near,
                   std::int64_t stride, int* n_far, int* n_near) {
-  const hn::CappedTag<double, NeighbourList::kRowPad> d;
-  const hn::Rebind<std::int32_t, decltype(d)> di;
+  const hn::CappedTag<float, kFilterLanes> d;
+  const hn::RebindToSigned<decltype(d)> di;
   const int lanes = static_cast<int>(hn::Lanes(d));
   const auto vr2 = hn::Set(d, r2), vf2 = hn::Set(d, f2);
   // Where each particle's next far and near entries go.
@@ -68,17 +83,17 @@ void CompactGroup(const double* xi, const double* yi, const double* zi, const Ca
     of[p] = far + p * stride;
     on[p] = near + p * stride;
   }
-  const double *cx = nullptr, *cy = nullptr, *cz = nullptr;
+  const float *cx = nullptr, *cy = nullptr, *cz = nullptr;
   const std::int32_t* cj = nullptr;
   // The lanes of a mask as the bits of an integer.
   const auto bits = [](auto tag, auto mask) HWY_ATTR -> unsigned {
 #if HWY_TARGET <= HWY_AVX3
     (void)tag;
-    return _cvtmask8_u32(mask.raw);  // straight from the mask register
+    return _cvtmask16_u32(mask.raw);  // straight from the mask register
 #else
     std::uint8_t b[8] = {};
     hn::StoreMaskBits(tag, mask, b);
-    return b[0];
+    return b[0] | unsigned{b[1]} << 8;
 #endif
   };
   // Stores the lanes of j set in keep, moved to the front of the vector, at o; the vector
@@ -91,17 +106,20 @@ void CompactGroup(const double* xi, const double* yi, const double* zi, const Ca
     // vpcompressd in a register (Highway's CompressStore stores through memory, which is
     // slow on some CPUs).
     (void)src;
-    hn::StoreU(hn::VFromD<decltype(di)>{_mm256_maskz_compress_epi32(_cvtu32_mask8(keep), j.raw)},
+    hn::StoreU(hn::VFromD<decltype(di)>{_mm512_maskz_compress_epi32(_cvtu32_mask16(keep), j.raw)},
                di, o);
 #elif HWY_TARGET == HWY_SCALAR
     (void)keep;
     (void)src;
     hn::StoreU(j, di, o);
 #else
-    if (lanes > 4) {  // scalable vectors wider than the table (SVE at 512 bits): one by one
+    if (lanes > 8) {  // scalable vectors wider than the tables (SVE at 512 bits): one by one
       for (unsigned left = keep; left != 0; left &= left - 1) *o++ = src[__builtin_ctz(left)];
     } else {
-      hn::StoreU(hn::TableLookupLanes(j, hn::SetTableIndices(di, kKeptFirst[keep])), di, o);
+      const hn::Rebind<std::uint8_t, decltype(di)> du8;
+      const std::uint8_t* order = lanes == 8 ? kKeptFirst8.lane[keep] : kKeptFirst4.lane[keep];
+      const auto idx = hn::PromoteTo(di, hn::LoadU(du8, order));
+      hn::StoreU(hn::TableLookupLanes(j, hn::IndicesFromVec(di, idx)), di, o);
     }
 #endif
   };
@@ -109,15 +127,15 @@ void CompactGroup(const double* xi, const double* yi, const double* zi, const Ca
   // from memory in the loop, each was a load a vector). Scalable vectors cannot be held in
   // arrays; there the broadcasts stay in the loop.
 #if HWY_HAVE_SCALABLE
-  const auto px = [&](int p) HWY_ATTR { return hn::Set(d, xi[p]); };
-  const auto py = [&](int p) HWY_ATTR { return hn::Set(d, yi[p]); };
-  const auto pz = [&](int p) HWY_ATTR { return hn::Set(d, zi[p]); };
+  const auto px = [&](int p) HWY_ATTR { return hn::Set(d, static_cast<float>(xi[p])); };
+  const auto py = [&](int p) HWY_ATTR { return hn::Set(d, static_cast<float>(yi[p])); };
+  const auto pz = [&](int p) HWY_ATTR { return hn::Set(d, static_cast<float>(zi[p])); };
 #else
   hn::Vec<decltype(d)> bx[G], by[G], bz[G];
   for (int p = 0; p < G; ++p) {
-    bx[p] = hn::Set(d, xi[p]);
-    by[p] = hn::Set(d, yi[p]);
-    bz[p] = hn::Set(d, zi[p]);
+    bx[p] = hn::Set(d, static_cast<float>(xi[p]));
+    by[p] = hn::Set(d, static_cast<float>(yi[p]));
+    bz[p] = hn::Set(d, static_cast<float>(zi[p]));
   }
   const auto px = [&](int p) HWY_ATTR { return bx[p]; };
   const auto py = [&](int p) HWY_ATTR { return by[p]; };
@@ -163,50 +181,52 @@ void CompactGroup(const double* xi, const double* yi, const double* zi, const Ca
   }
 }
 
-// CompactGroup for a group of 1 to kGroup particles, split at f2 unless it is infinite.
+// CompactGroup for a group of 1 to kGroup particles, split at f2 unless split is false.
 void CompactWithin(int group, const double* xi, const double* yi, const double* zi,
-                   const CandidateRun* runs, int nruns, double r2, double f2, std::int32_t* far,
-                   std::int32_t* near, std::int64_t stride, int* n_far, int* n_near) {
-  const auto run = [&](auto g, auto split) HWY_ATTR {
-    CompactGroup<decltype(g)::value, decltype(split)::value>(xi, yi, zi, runs, nruns, r2, f2, far,
-                                                             near, stride, n_far, n_near);
+                   const CandidateRun* runs, int nruns, float r2, float f2, bool split,
+                   std::int32_t* far, std::int32_t* near, std::int64_t stride, int* n_far,
+                   int* n_near) {
+  const auto run = [&](auto g, auto with_split) HWY_ATTR {
+    CompactGroup<decltype(g)::value, decltype(with_split)::value>(xi, yi, zi, runs, nruns, r2, f2,
+                                                                  far, near, stride, n_far, n_near);
   };
-  const auto with = [&](auto split) HWY_ATTR {
+  const auto with = [&](auto with_split) HWY_ATTR {
     switch (group) {
       case 1:
-        return run(std::integral_constant<int, 1>{}, split);
+        return run(std::integral_constant<int, 1>{}, with_split);
       case 2:
-        return run(std::integral_constant<int, 2>{}, split);
+        return run(std::integral_constant<int, 2>{}, with_split);
       case 3:
-        return run(std::integral_constant<int, 3>{}, split);
+        return run(std::integral_constant<int, 3>{}, with_split);
       default:
-        return run(std::integral_constant<int, 4>{}, split);
+        return run(std::integral_constant<int, 4>{}, with_split);
     }
   };
-  if (std::isinf(f2))
-    with(std::false_type{});
-  else
+  if (split)
     with(std::true_type{});
+  else
+    with(std::false_type{});
 }
 
-// Copies the len particles of one cell (positions moved by a periodic shift, and their
-// list entries: index times NeighbourList::kEntryScale) into the candidate arrays, in
-// whole vectors: the sources are readable, and the destinations writable, up to a whole
-// vector past len (the lanes past len are written over by the next cell or left past the
-// candidates).
+// Copies the len particles of one cell (positions moved by a periodic shift and rounded
+// to single precision, and their list entries: index times NeighbourList::kEntryScale)
+// into the candidate arrays, in whole vectors: the sources are readable, and the
+// destinations writable, up to a whole vector of kRowPad past len (the lanes past len are
+// written over by the next cell or left past the candidates).
 void CopyShifted(const double* HWY_RESTRICT x0, const double* HWY_RESTRICT y0,
                  const double* HWY_RESTRICT z0, const std::int32_t* HWY_RESTRICT j0, int len,
-                 double shx, double shy, double shz, double* HWY_RESTRICT X, double* HWY_RESTRICT Y,
-                 double* HWY_RESTRICT Z, std::int32_t* HWY_RESTRICT J) {
+                 double shx, double shy, double shz, float* HWY_RESTRICT X, float* HWY_RESTRICT Y,
+                 float* HWY_RESTRICT Z, std::int32_t* HWY_RESTRICT J) {
   const hn::CappedTag<double, NeighbourList::kRowPad> d;
+  const hn::Rebind<float, decltype(d)> df;
   const hn::Rebind<std::int32_t, decltype(d)> di;
   const int lanes = static_cast<int>(hn::Lanes(d));
   static_assert(NeighbourList::kEntryScale == 1 << 3, "entries are indices shifted by 3");
   const auto vx = hn::Set(d, shx), vy = hn::Set(d, shy), vz = hn::Set(d, shz);
   for (int k = 0; k < len; k += lanes) {
-    hn::StoreU(hn::Add(hn::LoadU(d, x0 + k), vx), d, X + k);
-    hn::StoreU(hn::Add(hn::LoadU(d, y0 + k), vy), d, Y + k);
-    hn::StoreU(hn::Add(hn::LoadU(d, z0 + k), vz), d, Z + k);
+    hn::StoreU(hn::DemoteTo(df, hn::Add(hn::LoadU(d, x0 + k), vx)), df, X + k);
+    hn::StoreU(hn::DemoteTo(df, hn::Add(hn::LoadU(d, y0 + k), vy)), df, Y + k);
+    hn::StoreU(hn::DemoteTo(df, hn::Add(hn::LoadU(d, z0 + k), vz)), df, Z + k);
     hn::StoreU(hn::ShiftLeft<3>(hn::LoadU(di, j0 + k)), di, J + k);
   }
 }
@@ -300,13 +320,31 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
     for (std::int64_t i = 0; i < n; ++i)
       cell_particles_[fill[cell[i]]++] = static_cast<std::int32_t>(i);
   }
-  const double r2 = radius_ * radius_;
-  // The far entries: at least inner + skin away (and a relative margin beyond the
-  // roundings of the distance), so beyond inner while every particle moves less than
-  // skin/2; none without an inner radius.
-  const double f2 = inner_ > 0 ? (inner_ + skin_) * (inner_ + skin_) * (1 + 1e-9)
-                               : std::numeric_limits<double>::infinity();
   const double L[3] = {box_.L[0], box_.L[1], box_.L[2]};
+  // The filter's thresholds on its single-precision squared distances. Its coordinates
+  // (within 2 L of 0: the positions are in the box, the images of the stencil within one
+  // box length of it) are each rounded by at most u M (u = 2^-24, M = 2 max L + radius), so
+  // its r_ij is within E = 2 sqrt(3) u M (times a margin) of the double one's, and the
+  // rounding of the difference, the squares and the sums scale r^2 by at most (1 + 6u):
+  // a pair at distance r has d2 <= (r + E)^2 (1 + 6u). So with threshold (R + E)^2 (1 + 8u)
+  // (rounded up) every pair nearer than R passes; a few more, within E of R, may too, which
+  // the passes give exact zeros (beyond the cut-off, as the skin's).
+  const double u = std::ldexp(1.0, -24);
+  const double E = 2 * std::sqrt(3.0) * u * (2 * std::max({L[0], L[1], L[2]}) + radius_) * 1.01;
+  const auto threshold = [&](double R) {
+    const double v = (R + E) * (R + E) * (1 + 8 * u);
+    float t = static_cast<float>(v);
+    if (static_cast<double>(t) < v) t = std::nextafter(t, std::numeric_limits<float>::infinity());
+    return t;
+  };
+  const float r2 = threshold(radius_);
+  // The far entries: at least inner + skin away (with a relative margin beyond the
+  // roundings of the passes' distance), so beyond inner while every particle moves less
+  // than skin/2; none without an inner radius. A pair at or beyond the threshold of that
+  // distance is at least as far (the bound above, read the other way); a pair just
+  // inside it goes with the near ones, which gives it the same value.
+  const bool split = inner_ > 0;
+  const float f2 = split ? threshold((inner_ + skin_) * std::sqrt(1 + 1e-9)) : 0.0f;
   // The rows that need no periodic image (interior()): at least radius + skin from every
   // periodic face.
   interior_.resize(static_cast<std::size_t>(n));
@@ -363,9 +401,9 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
   // y index, appended in order, holding the cells (ix + ox, y) for ox = -reach .. reach,
   // each as the image nearest to the row (the cells past an end are those of the other
   // side, moved by one box length). block[b] .. block[b + 1] is block b; the arrays are
-  // readable a whole vector past the last block.
+  // readable kFilterLanes past the last block.
   struct Slab {
-    std::vector<double> x, y, z;
+    std::vector<float> x, y, z;
     std::vector<std::int32_t> j;
     std::vector<int> block;
     int used = 0;
@@ -412,8 +450,8 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
             for (int ox = -reach_; ox <= reach_; ++ox) {
               const int nc = (((ix + ox + nx) % nx) * ny + wy) * nz + wz;
               const int from = cell_start_[nc], len = cell_start_[nc + 1] - from;
-              if (static_cast<int>(S.x.size()) < S.used + len + kRowPad) {
-                const std::size_t grown = 2 * static_cast<std::size_t>(S.used + len + kRowPad);
+              if (static_cast<int>(S.x.size()) < S.used + len + kFilterLanes) {
+                const std::size_t grown = 2 * static_cast<std::size_t>(S.used + len + kFilterLanes);
                 S.x.resize(grown);
                 S.y.resize(grown);
                 S.z.resize(grown);
@@ -446,7 +484,7 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
             // The cell's particles in groups of up to kGroup. A row: its far entries in
             // whole vectors, then the rest of them and the near ones, then i up to a whole
             // vector.
-            const std::int64_t room = wm + kRowPad;
+            const std::int64_t room = wm + kFilterLanes;
             if (found.size() < static_cast<std::size_t>(2 * kGroup * room))
               found.resize(static_cast<std::size_t>(2 * kGroup * room));
             std::int32_t* far = found.data();
@@ -455,7 +493,7 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
               const int group = std::min(kGroup, last - s0);
               int n_far[kGroup], n_near[kGroup];
               compact_within(group, sx.data() + s0, sy.data() + s0, sz.data() + s0, runs.data(),
-                             width, r2, f2, far, near, room, n_far, n_near);
+                             width, r2, f2, split, far, near, room, n_far, n_near);
               for (int p = 0; p < group; ++p) {
                 const std::int32_t i = cell_particles_[s0 + p], self = entry_of(i);
                 // i itself, among its near candidates (once: the stencil holds each cell

@@ -1,5 +1,8 @@
 // Neighbour search for SPH in a periodic box: a cell grid and a Verlet list, each
-// particle's neighbours within rcut + skin in a fixed order (the stencil's cells by z
+// particle's neighbours within rcut + skin (the distance filter is in single precision,
+// twice the lanes of double: it keeps every pair within that radius and may keep a few
+// more within its rounding bound beyond it, about 4e-7 of the box length; the passes give
+// those, as the skin's, exact zeros) in a fixed order (the stencil's cells by z
 // offset, then y and x offset; in particle order within a cell; with an inner radius,
 // the far entries first: far_end()), so the sums over them are the same for any thread
 // count. Cells are half the list radius wide (a 5 x 5 x 5 stencil) when at least 5 fit

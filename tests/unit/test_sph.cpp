@@ -110,23 +110,35 @@ TEST(SphNeighbourList, MatchesBruteForceOnRandomAndEdgeParticles) {
                                other.neighbours().begin() + other.padded_end(i)))
             << "row " << i << " on " << threads << " threads";
     }
+    // Every pair within the list radius, and none beyond it by more than the single-
+    // precision filter's rounding (NeighbourList::build: 2e-6 here; allowed 1e-5).
     const double r2 = nl.radius() * nl.radius();
+    const double r2_beyond = (nl.radius() + 1e-5) * (nl.radius() + 1e-5);
+    std::int64_t extra = 0;
     for (std::size_t i = 0; i < x.size(); ++i) {
-      std::set<int> brute, listed;
+      std::set<int> brute, near_brute, listed;
       for (std::size_t j = 0; j < x.size(); ++j) {
         if (j == i) continue;
         const double dx = PeriodicBox::image(x[i] - x[j], 3.0, 1 / 3.0);
         const double dy = PeriodicBox::image(y[i] - y[j], 3.3, 1 / 3.3);
         const double dz = PeriodicBox::image(z[i] - z[j], 4.2, 1 / 4.2);
-        if (dx * dx + dy * dy + dz * dz < r2) brute.insert(static_cast<int>(j));
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 < r2) brute.insert(static_cast<int>(j));
+        if (d2 < r2_beyond) near_brute.insert(static_cast<int>(j));
       }
       for (auto k = nl.begin(i); k < nl.end(i); ++k)
         listed.insert(NeighbourList::index_of(nl.neighbours()[k]));
       ASSERT_EQ(listed.size(), static_cast<std::size_t>(nl.count(i))) << "duplicates for " << i;
       for (auto k = nl.end(i); k < nl.padded_end(i); ++k)  // padded with the row's own entry
         ASSERT_EQ(nl.neighbours()[k], NeighbourList::entry_of(static_cast<std::int32_t>(i)));
-      ASSERT_EQ(listed, brute) << "particle " << i << " skin " << skin;
+      ASSERT_TRUE(std::includes(listed.begin(), listed.end(), brute.begin(), brute.end()))
+          << "particle " << i << " skin " << skin << ": a pair within the radius is missing";
+      ASSERT_TRUE(std::includes(near_brute.begin(), near_brute.end(), listed.begin(), listed.end()))
+          << "particle " << i << " skin " << skin << ": an entry beyond the radius";
+      extra += static_cast<std::int64_t>(listed.size() - brute.size());
     }
+    // Those in the band beyond the radius: one entry in 10 000 at most (a few here).
+    EXPECT_LE(extra, nl.pairs() / 10000) << "skin " << skin;
   }
   // With an inner radius, each row the same entries, its first ones (whole vectors) at least
   // inner + skin away, and fewer than a vector of such ones left in the rest.
