@@ -138,6 +138,8 @@ TEST(SphNeighbourList, MatchesBruteForceOnRandomAndEdgeParticles) {
       extra += static_cast<std::int64_t>(listed.size() - brute.size());
     }
     // Those in the band beyond the radius: one entry in 10 000 at most (a few here).
+    std::printf("skin %g: %lld entries, %lld of them beyond the radius\n", skin,
+                static_cast<long long>(nl.pairs()), static_cast<long long>(extra));
     EXPECT_LE(extra, nl.pairs() / 10000) << "skin " << skin;
   }
   // With an inner radius, each row the same entries, its first ones (whole vectors) at least
