@@ -69,10 +69,21 @@ namespace hn = hwy::HWY_NAMESPACE;
 // bound of the roundings (NeighbourList::build). The squared distance is (dx^2 + dy^2) +
 // dz^2 without fused multiply-adds on every target (this file is compiled with
 // -ffp-contract=off), so all targets keep the same candidates.
+// On AVX2, GCC's SLP vectorizer packs the four particles' output pointers (of, on) into
+// vectors kept on the stack, and takes them apart again at every store: 20.4-21.0 ms a
+// build without it against 23.2-23.9 (TG3D nx = 46, one thread). The same speed either way
+// on SSE4 and AVX-512, so AVX2 alone. The file's -ffp-contract=off still holds in this
+// function (objdump shows no fused multiply-add in it).
+#if HWY_TARGET == HWY_AVX2
+#define MAGCHAIN_FILTER_ATTR __attribute__((optimize("no-tree-slp-vectorize")))
+#else
+#define MAGCHAIN_FILTER_ATTR
+#endif
 template <int G, bool kSplit>
-void CompactGroup(const double* xi, const double* yi, const double* zi, const CandidateRun* runs,
-                  int nruns, float r2, float f2, std::int32_t* far, std::int32_t* near,
-                  std::int64_t stride, int* n_far, int* n_near) {
+MAGCHAIN_FILTER_ATTR void CompactGroup(const double* xi, const double* yi, const double* zi,
+                                       const CandidateRun* runs, int nruns, float r2, float f2,
+                                       std::int32_t* far, std::int32_t* near, std::int64_t stride,
+                                       int* n_far, int* n_near) {
   const hn::CappedTag<float, kFilterLanes> d;
   const hn::RebindToSigned<decltype(d)> di;
   const int lanes = static_cast<int>(hn::Lanes(d));
@@ -180,6 +191,8 @@ void CompactGroup(const double* xi, const double* yi, const double* zi, const Ca
     n_near[p] = static_cast<int>(on[p] - (near + p * stride));
   }
 }
+
+#undef MAGCHAIN_FILTER_ATTR
 
 // CompactGroup for a group of 1 to kGroup particles, split at f2 unless split is false.
 void CompactWithin(int group, const double* xi, const double* yi, const double* zi,
