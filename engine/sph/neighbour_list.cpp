@@ -73,8 +73,9 @@ namespace hn = hwy::HWY_NAMESPACE;
 // vectors kept on the stack, and takes them apart again at every store: 20.4-21.0 ms a
 // build without it against 23.2-23.9 (TG3D nx = 46, one thread). The same speed either way
 // on SSE4 and AVX-512, so AVX2 alone. The file's -ffp-contract=off still holds in this
-// function (objdump shows no fused multiply-add in it).
-#if HWY_TARGET == HWY_AVX2
+// function (objdump shows no fused multiply-add in it). GCC's attribute (clang has no such
+// switch and would warn).
+#if HWY_TARGET == HWY_AVX2 && defined(__GNUC__) && !defined(__clang__)
 #define MAGCHAIN_FILTER_ATTR __attribute__((optimize("no-tree-slp-vectorize")))
 #else
 #define MAGCHAIN_FILTER_ATTR
