@@ -71,8 +71,9 @@ namespace hn = hwy::HWY_NAMESPACE;
 // -ffp-contract=off), so all targets keep the same candidates.
 // On AVX2, GCC's SLP vectorizer packs the four particles' output pointers (of, on) into
 // vectors kept on the stack, and takes them apart again at every store: 20.4-21.0 ms a
-// build without it against 23.2-23.9 (TG3D nx = 46, one thread). The same speed either way
-// on SSE4 and AVX-512, so AVX2 alone. The file's -ffp-contract=off still holds in this
+// build without it against 23.2-23.9 (TG3D nx = 46, one thread). SSE4 is the same speed
+// either way, and AVX-512 keeps it (without it for the whole file, AVX-512's builds were
+// 3 % slower), so AVX2 alone. The file's -ffp-contract=off still holds in this
 // function (objdump shows no fused multiply-add in it). GCC's attribute (clang has no such
 // switch and would warn).
 #if HWY_TARGET == HWY_AVX2 && defined(__GNUC__) && !defined(__clang__)
