@@ -13,17 +13,17 @@
 #define MAGCHAIN_SPH_CANDIDATE_RUN
 namespace magchain::sph {
 constexpr int kGroup = 4;  // particles of a cell filtered together (CompactGroup)
-// A run of m candidates for the distance filter (positions and indices), readable up to
-// a whole vector past m.
-// The positions are in single precision (CopyShifted); see NeighbourList::build for the
-// thresholds that make the filter keep every pair within the list radius.
+// A run of m candidates for the distance filter (positions and indices), readable
+// kFilterLanes past m. The positions are in single precision (CopyShifted); see
+// NeighbourList::build for the thresholds that make the filter keep every pair within
+// the list radius.
 struct CandidateRun {
   const float *x, *y, *z;
   const std::int32_t* j;
   int m;
 };
 // The filter's vectors hold twice the lanes of the passes' (floats, not doubles); its
-// candidate arrays and output rows are readable and writable this far past their ends.
+// candidate arrays and output buffers are readable and writable this far past their ends.
 constexpr int kFilterLanes = 2 * NeighbourList::kRowPad;
 // With 4 or 8 lanes (AVX2, SSE4, the portable target, NEON; SVE and RVV up to 256 bits):
 // for each mask of kept lanes, the lanes in the order that moves the kept ones first (then
