@@ -162,28 +162,41 @@ class Page:
             a.pause(0.05)
         a.pause(0.1).release().perform()
 
+    def frame_js(self, body, seconds=10):
+        """body's value, evaluated with the frame the page shows drawn on a canvas c (its 2D
+        context x). While the page loads its next frame the image element has no size
+        (naturalWidth 0; the page's framePos says so too): then this tries again."""
+        end = time.time() + seconds
+        while True:
+            got = self.js("""(() => {
+              const img = document.getElementById('frame');
+              if (!img.complete || !img.naturalWidth) return null;
+              const c = document.createElement('canvas');
+              c.width = img.naturalWidth; c.height = img.naturalHeight;
+              const x = c.getContext('2d'); x.drawImage(img, 0, 0);
+              """ + body + " })()")
+            if got is not None:
+                return got
+            if time.time() > end:
+                raise Failure("waited %g s for a loaded frame on the page" % seconds)
+            time.sleep(0.05)
+
     def white_fraction(self):
         """The fraction of near-white pixels in the left 60 % of the frame the page shows
         (the panel is at the right): Fig. 4's background is white, Fig. 2's a coloured field."""
-        return self.js("""(() => {
-          const img = document.getElementById('frame'), c = document.createElement('canvas');
-          c.width = img.naturalWidth; c.height = img.naturalHeight;
-          const x = c.getContext('2d'); x.drawImage(img, 0, 0);
+        return self.frame_js("""
           const d = x.getImageData(0, 0, Math.floor(0.6 * c.width), c.height).data;
           let white = 0;
           for (let i = 0; i < d.length; i += 4) if (d[i] > 235 && d[i + 1] > 235 && d[i + 2] > 235) white++;
-          return white / (d.length / 4); })()""")
+          return white / (d.length / 4);""")
 
     def pixels(self):
         """The RGBA bytes of the frame the page shows (its image element drawn on a canvas)."""
-        data = self.js("""(() => {
-          const img = document.getElementById('frame'), c = document.createElement('canvas');
-          c.width = img.naturalWidth; c.height = img.naturalHeight;
-          const x = c.getContext('2d'); x.drawImage(img, 0, 0);
+        data = self.frame_js("""
           const d = x.getImageData(0, 0, c.width, c.height).data;
           let s = '';
           for (let i = 0; i < d.length; i += 0x8000) s += String.fromCharCode.apply(null, d.subarray(i, i + 0x8000));
-          return [c.width, c.height, btoa(s)]; })()""")
+          return [c.width, c.height, btoa(s)];""")
         return data[0], data[1], base64.b64decode(data[2])
 
     def close(self):
